@@ -1,0 +1,107 @@
+// Scene: every parameter of a run, as plain data with the defaults a user gets
+// when a key is absent. Units are SI (2D: masses per area in kg/m^2, stresses
+// and stiffnesses in N/m). Times given "in t_s" are multiples of
+// t_s = sqrt(mean disk mass / k_n) (MODEL.md §4). Documented key by key in
+// docs/scenes.md; parsed and validated by scene_io.h.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace ratchet {
+
+enum class Integrator { gear5, verlet };
+// MODEL.md §2 and §8. classic: the paper (branch vectors to the contact point,
+// stored spring projected on the new tangent). objective: constant branch
+// vectors R n, spring carried with the pair (an exact function of the state).
+enum class TangentialLaw { classic, objective };
+
+struct ParticleParams {
+  int count = 400;
+  double radius_mean = 0.01;      // m
+  double radius_sd = 0.2;         // standard deviation / mean (MODEL.md §1: "variance 0.36" is ambiguous)
+  double radius_min = 0.5;        // truncation, / mean (resampled outside)
+  double radius_max = 1.5;        // truncation, / mean
+  double density = 25.0;          // kg/m^2 (glass, 1 cm thick)
+  std::uint64_t seed = 1;
+  double initial_solid_fraction = 0.35;  // of the loose grid the packing starts from
+  std::string packing;            // optional: start from a prepared packing (checkpoint file or "x y r" text)
+};
+
+struct ContactParams {
+  double k_n = 2.0e6;             // N/m, normal stiffness (force = k_n * lens area / (R_i + R_j))
+  double kt_over_kn = 0.33;       // k_t / k_n
+  double mu = 0.1;                // Coulomb friction between disks
+  double mu_wall = 0.0;           // Coulomb friction between disks and walls (paper: frictionless walls)
+  double inv_gamma_n = 400.0;     // 1/gamma_n in t_s: normal viscous damping time
+  double inv_gamma_t = 80.0;      // 1/gamma_t in t_s: tangential viscous damping time
+  double inv_gamma_b = 400.0;     // 1/gamma_b in t_s: disk-wall normal damping time
+  TangentialLaw tangential = TangentialLaw::classic;
+};
+
+struct WallParams {
+  // Wall mass in units of the mass of one row of mean disks along the wall
+  // (L / (2 R_mean) disks). Heavier walls are slower but never ring.
+  double mass_rows = 2.0;
+  // Wall viscous damping as a damping ratio of the wall on a packing of
+  // stiffness ~ k_n (the wall mode of the box); see docs/model.md.
+  double damping_ratio = 1.0;
+};
+
+struct PrepParams {
+  double p0_ramp = 200.0;         // t_s over which the confining stress is ramped up
+  double global_damping = 0.05;   // extra drag on disks during preparation, in 1/t_s
+  double rest_ke = 1.0e-8;        // at rest: kinetic energy / (N * P0 * R_mean^2) below this ...
+  double rest_stress = 1.0e-3;    // ... and |sigma_wall / P0 - 1| below this for both walls ...
+  double rest_hold = 50.0;        // ... continuously for this long, in t_s
+  double max_time = 2.0e5;        // give up (error) after this long, in t_s
+};
+
+struct LoadingParams {
+  double p0 = 6.0e-4;             // confining stress P0 in units of k_n
+  double delta_sigma = 0.2;       // maximum deviatoric stress, in units of P0
+  double t0 = 2.0e4;              // loading period in t_s
+  int cycles = 20;
+};
+
+struct IntegrationParams {
+  Integrator integrator = Integrator::gear5;
+  double dt_fraction = 0.5;       // dt as a fraction of the integrator's stability bound (<= 1)
+  double skin = 0.2;              // Verlet-list skin, in units of the mean radius
+  int threads = 1;
+};
+
+struct OutputParams {
+  int series_per_cycle = 100;     // rows of series.csv per loading cycle
+  int checkpoint_every = 5;       // cycles between checkpoints (and one at exit)
+  bool energy = true;             // energy ledger per cycle
+  bool fields = false;            // per-cycle displacement field at disk centres
+  bool contact_displacements = false;  // per-cycle embedded-point displacements at contacts
+  int vtk_every = 0;              // cycles between VTK files (0 = none)
+};
+
+struct AnalysisParams {
+  int samples_per_cycle = 400;    // internal samples for A_H and the B_L/B_U fits
+  double shakedown_ratio = 2.0e-3;  // shakedown: |d gamma/dN| < ratio * gamma_R
+  double collapse_strain = 0.05;  // collapse: gamma_P beyond this, or an accelerating rate
+};
+
+struct Scene {
+  std::string name = "default";
+  std::string description;
+  ParticleParams particles;
+  ContactParams contact;
+  WallParams walls;
+  PrepParams prep;
+  LoadingParams loading;
+  IntegrationParams integration;
+  OutputParams output;
+  AnalysisParams analysis;
+};
+
+inline Scene DefaultScene() { return Scene{}; }
+
+const char* to_string(Integrator);
+const char* to_string(TangentialLaw);
+
+}  // namespace ratchet

@@ -1,0 +1,36 @@
+// Snapshot: an immutable copy of what a view or a file writer needs of the
+// simulation at one instant. Plain arrays, no engine internals; produced by
+// Simulation::snapshot(), consumed by VTK writers and the renderer.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace ratchet {
+
+struct SnapshotContact {
+  int i = 0, j = 0;          // disk indices (j < 0: a wall, -1 left, -2 bottom, -3 right, -4 top)
+  double fn = 0.0;           // normal force magnitude (elastic + viscous), N
+  double ft = 0.0;           // tangential force along t = (-n_y, n_x), N
+  double nx = 0.0, ny = 0.0; // unit normal, from j to i
+  double cx = 0.0, cy = 0.0; // contact point
+  bool sliding = false;      // |f_t| = mu f_n
+};
+
+struct Snapshot {
+  double time = 0.0;         // s, since the start of cyclic loading (negative during preparation)
+  double time_s = 0.0;       // t_s, the time unit
+  int cycle = 0;             // completed loading cycles
+  int phase = 0;             // 0 preparation, 1 cyclic loading
+  double box_w = 0.0, box_h = 0.0;  // L1, L2: the box is [0, L1] x [0, L2]
+  double sigma1 = 0.0, sigma2 = 0.0;  // applied wall stresses, N/m
+  std::vector<double> x, y, r, phi;   // disk centres, radii, rotation angles
+  std::vector<double> vx, vy, omega;  // velocities
+  std::vector<int> z;                 // contacts per disk
+  // Per-cycle displacement of each disk centre over the last completed cycle
+  // (empty unless fields are on).
+  std::vector<double> dx, dy;
+  std::vector<SnapshotContact> contacts;
+};
+
+}  // namespace ratchet

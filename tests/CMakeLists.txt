@@ -1,0 +1,10 @@
+include(GoogleTest)
+file(GLOB RATCHET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(ratchet_tests ${RATCHET_TEST_SOURCES})
+target_include_directories(ratchet_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_link_libraries(ratchet_tests PRIVATE ratchet_engine GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(ratchet_tests PRIVATE
+  RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RATCHET_CLI="$<TARGET_FILE:ratchet>")
+add_dependencies(ratchet_tests ratchet)
+gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
