@@ -1,0 +1,51 @@
+// What a run measures: a time sample, a finished loading cycle, and the
+// run's closing verdict. Strains and stresses are compression-positive
+// (eps_i = (L_i0 - L_i) / L_i0; gamma = eps2 - eps1 grows under the vertical
+// load, as the paper plots it). Stresses in N/m, q and Delta sigma in units of P0.
+#pragma once
+
+#include <string>
+
+namespace ratchet {
+
+struct SeriesSample {
+  double t = 0.0;                 // s since the start of cyclic loading
+  double sigma1 = 0.0, sigma2 = 0.0;  // applied stresses
+  double sigma1_wall = 0.0, sigma2_wall = 0.0;  // measured: force of the disks on the wall / wall length
+  double eps1 = 0.0, eps2 = 0.0, gamma = 0.0;
+  double q = 0.0;                 // (sigma2 - sigma1) / P0, applied
+  double sliding = 0.0;           // fraction of disk-disk contacts with |f_t| = mu f_n
+  double kinetic = 0.0;           // J
+};
+
+struct CycleRecord {
+  int cycle = 0;                  // 1-based index of the finished cycle
+  double t = 0.0;                 // s, at its end
+  double gamma_p = 0.0;           // permanent deviatoric strain at the cycle's end
+  double rate = 0.0;              // gamma_p(N) - gamma_p(N-1)
+  double eps1 = 0.0, eps2 = 0.0;  // at the cycle's end
+  double eps1_r = 0.0, eps2_r = 0.0, gamma_r = 0.0;  // resilient strains: peak minus end
+  double m_r = 0.0;               // resilient modulus Delta sigma / gamma_R (units of P0)
+  double zeta = 0.0;              // -eps1_R / eps2_R
+  double a_h = 0.0;               // loop area: closed integral of q dgamma (q from the wall forces)
+  double b_l = 0.0, b_u = 0.0;    // loading / unloading branch curvature fits (MODEL.md §6)
+  double sliding_mean = 0.0, sliding_peak = 0.0;
+  double phi = 0.0;               // solid fraction at the end
+  double z = 0.0;                 // mean disk-disk contacts per disk at the end
+  // Energy ledger over the cycle, J (zero when off):
+  double work = 0.0;              // by the applied wall loads
+  double d_kinetic = 0.0, d_elastic = 0.0;
+  double friction = 0.0, viscous = 0.0;
+  double imbalance = 0.0;         // work - d_kinetic - d_elastic - friction - viscous
+};
+
+// The regime of the run so far, with the rule in docs/model.md.
+struct Regime {
+  std::string name = "undetermined";  // shakedown | ratcheting | collapse | undetermined
+  double rate = 0.0;              // fitted d gamma_P / dN over the second half of the cycles
+  double rate_error = 0.0;        // its standard error
+  double gamma_r = 0.0;           // mean resilient strain over the same cycles
+  std::string reason;
+};
+
+}  // namespace ratchet

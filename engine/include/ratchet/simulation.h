@@ -1,0 +1,110 @@
+// Simulation: a scene run through the protocol of MODEL.md §5 (generation,
+// isotropic compression to rest at P0, cyclic loading of sigma2) with the
+// measurements of §6. Single-threaded from the caller's point of view; the
+// viewer runs it in a worker thread and reads it through snapshot().
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ratchet/records.h"
+#include "ratchet/scene.h"
+#include "ratchet/snapshot.h"
+
+namespace ratchet {
+
+// A failure of the run itself (NaN, blow-up, no rest reached): what() names
+// the disk, the step and the quantity.
+struct RunError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The time scales of a scene, computed before anything runs.
+struct TimeScales {
+  double t_s = 0.0;        // sqrt(mean disk mass / k_n), s
+  double dt_bound = 0.0;   // stability bound of the chosen integrator, s
+  double dt = 0.0;         // the step used (<= dt_bound), s
+  long long steps_per_cycle = 0;
+  double omega_max = 0.0;  // fastest two-body mode, 1/s (docs/model.md)
+};
+
+struct EmbeddedContactDisplacement {
+  int i = 0, j = 0;
+  double cx = 0.0, cy = 0.0;    // contact point at the cycle's start
+  double six = 0.0, siy = 0.0;  // s_i = displacement of i's embedded point minus that of the contact point
+  double sjx = 0.0, sjy = 0.0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Scene& scene);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  static TimeScales time_scales(const Scene& scene);  // throws SceneError-like std::invalid_argument
+
+  const Scene& scene() const { return scene_; }
+  const TimeScales& scales() const { return scales_; }
+
+  // Isotropic compression to rest at P0 (documented criteria). `progress`
+  // gets the elapsed preparation time in t_s; returning false aborts.
+  void prepare(const std::function<bool(double)>& progress = {});
+  bool prepared() const;
+  // One time step of cyclic loading (requires prepare()). Returns true when
+  // the step finished a cycle; the new record is then cycles().back().
+  bool step();
+  // Runs to the end of the current cycle.
+  void run_cycle();
+  int cycle() const;                        // completed cycles
+  long long step_in_cycle() const;
+  double time() const;                      // s since cyclic loading began
+  const std::vector<CycleRecord>& cycles() const;
+  Regime regime() const;
+
+  // Called for every series sample (series_per_cycle per cycle).
+  void set_series_sink(std::function<void(const SeriesSample&)> sink);
+  SeriesSample sample() const;              // the current state as a series sample
+  Snapshot snapshot(bool with_contacts = true) const;
+  // Last completed cycle's embedded-point displacements (output.contact_displacements).
+  const std::vector<EmbeddedContactDisplacement>& contact_displacements() const;
+
+  // Live parameter changes (viewer): applied between steps. Changing what the
+  // physics cannot take live (particle count, radii, seed) throws.
+  void update_scene(const Scene& scene);
+
+  // Bit-exact checkpoints. `meta` is carried through untouched (the CLI stores
+  // its output file sizes there).
+  void save_checkpoint(const std::string& path, const std::map<std::string, std::int64_t>& meta = {}) const;
+  static Simulation load_checkpoint(const std::string& path, std::map<std::string, std::int64_t>* meta = nullptr);
+
+  // A hash of the complete dynamic state, for determinism checks.
+  std::uint64_t state_hash() const;
+  std::int64_t total_steps() const;
+  std::int64_t contact_rebuilds() const;
+  int threads() const;
+  void set_threads(int threads);
+
+  struct Impl;
+
+ private:
+  Simulation();
+  Scene scene_;
+  TimeScales scales_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Reads "x y r" packing text (an optional first line "box Lx Ly"): the format
+// of shared/anchors/lammps and of assets/packings.
+struct PackingFile {
+  double box_w = 0.0, box_h = 0.0;
+  std::vector<double> x, y, r;
+};
+PackingFile read_packing(const std::string& path);
+void write_packing(const std::string& path, const Snapshot& snapshot);
+
+}  // namespace ratchet

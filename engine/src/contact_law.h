@@ -1,0 +1,99 @@
+// The contact law of MODEL.md §2-3 in one place: lens-area normal force,
+// Cundall-Strack tangential spring with Coulomb truncation (classic and
+// objective variants), viscous damping with the effective mass, and the
+// disk-wall law. Inline: these run in the innermost loop.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "ratchet/scene.h"
+
+namespace ratchet {
+
+// Geometry of two overlapping circles at centre distance d. a_i, a_j are the
+// signed distances from each centre to the common chord (a_i + a_j = d): the
+// classic law's branch lengths. Robust for every geometry: no acos, and the
+// only square root is of a product of non-negative factors.
+struct Lens {
+  double area = 0.0;
+  double a_i = 0.0, a_j = 0.0;
+  bool inside = false;  // one disk wholly inside the other
+};
+
+// (x - sin x) / 2, the area of a circular segment of unit radius with central
+// angle x. The series avoids the cancellation of x - sin x for small overlaps
+// (relative error < 1e-16 for x < 0.5).
+inline double segment_unit(double x) {
+  if (x < 0.5) {
+    const double x2 = x * x;
+    // x^3/12 - x^5/240 + x^7/10080 - x^9/725760 + x^11/79833600 - x^13/12454041600
+    return x * x2 *
+           (1.0 / 12 + x2 * (-1.0 / 240 + x2 * (1.0 / 10080 + x2 * (-1.0 / 725760 + x2 * (1.0 / 79833600 - x2 / 12454041600.0)))));
+  }
+  return 0.5 * (x - std::sin(x));
+}
+
+inline Lens lens(double ri, double rj, double d) {
+  Lens g;
+  const double rs = ri + rj;
+  if (d >= rs) return g;
+  if (d <= std::fabs(ri - rj)) {
+    const double rmin = ri < rj ? ri : rj;
+    g.area = M_PI * rmin * rmin;
+    g.inside = true;
+    // No chord: branch lengths are the radii (the contact point is undefined).
+    g.a_i = ri;
+    g.a_j = rj;
+    return g;
+  }
+  // Heron: 16 * (triangle area)^2 with sides d, ri, rj; each factor >= 0 here.
+  const double p = (rs - d) * (d + ri - rj) * (d - ri + rj) * (d + rs);
+  const double h = 0.5 * std::sqrt(p > 0.0 ? p : 0.0) / d;  // half chord
+  g.a_i = (d * d + ri * ri - rj * rj) / (2.0 * d);
+  g.a_j = d - g.a_i;
+  const double ti = 2.0 * std::atan2(h, g.a_i);  // central angles of the two segments
+  const double tj = 2.0 * std::atan2(h, g.a_j);
+  g.area = ri * ri * segment_unit(ti) + rj * rj * segment_unit(tj);
+  return g;
+}
+
+inline double lens_area(double ri, double rj, double d) { return lens(ri, rj, d).area; }
+
+// Elastic energy stored in the normal spring at distance d:
+// U(d) = (k_n / L_c) * integral_d^{L_c} A(s) ds. Gauss-Legendre in s = L_c - u^2,
+// where the integrand is smooth; used by the energy ledger, never per step.
+double normal_elastic_energy(double ri, double rj, double d, double k_n);
+
+// Scene parameters turned into the numbers the kernels use (SI, per second).
+struct ContactLaw {
+  double k_n = 0.0, k_t = 0.0, mu = 0.0, mu_wall = 0.0;
+  double gamma_n = 0.0, gamma_t = 0.0, gamma_b = 0.0;  // 1/s
+  TangentialLaw law = TangentialLaw::classic;
+  double dt = 0.0;
+  bool friction() const { return mu > 0.0 && k_t > 0.0; }
+  bool wall_friction() const { return mu_wall > 0.0 && k_t > 0.0; }
+};
+
+// One Cundall-Strack update of the stored elastic tangential displacement xi
+// (along t) with the tangential rate vt over dt, truncated so that
+// |k_t xi| <= limit. Returns the elastic tangential force -k_t xi on body i.
+// slip receives the truncated part (for the frictional dissipation).
+inline double tangential_update(double& xi, double vt, double dt, double k_t, double limit, bool& sliding,
+                                double& slip) {
+  const double trial = xi + vt * dt;
+  const double f = -k_t * trial;
+  if (std::fabs(f) > limit) {
+    const double fs = std::copysign(limit, f);
+    xi = -fs / k_t;
+    slip = trial - xi;
+    sliding = true;
+    return fs;
+  }
+  xi = trial;
+  slip = 0.0;
+  sliding = false;
+  return f;
+}
+
+}  // namespace ratchet

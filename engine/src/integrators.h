@@ -1,0 +1,43 @@
+// Time integrators behind one small interface. A step is
+//   predict()  -> positions and velocities at which forces are evaluated,
+//   (forces)   -> Disks::fx, fy, tq and Walls::f_disks,
+//   correct()  -> the state at the end of the step.
+// gear5: fifth-order Gear predictor-corrector (Allen & Tildesley, MODEL.md §4).
+// verlet: velocity Verlet; forces see x(t+dt) and the half-step velocity.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "disks.h"
+#include "ratchet/scene.h"
+
+namespace ratchet {
+
+class TimeIntegrator {
+ public:
+  virtual ~TimeIntegrator() = default;
+  // Starts from the current positions and velocities (higher derivatives zero).
+  virtual void reset(const Disks& d, const Walls& w) = 0;
+  // After reset: the accelerations from the forces already in d and w.
+  virtual void prime(const Disks& d, const Walls& w) = 0;
+  virtual void predict(Disks& d, Walls& w) = 0;
+  virtual void correct(Disks& d, Walls& w) = 0;
+  // The integrator's private state, for checkpoints (bit-exact resume).
+  virtual std::vector<double> save() const = 0;
+  virtual void load(const std::vector<double>& blob) = 0;
+  double dt() const { return dt_; }
+  // Largest stable omega * dt for an undamped oscillator (docs/model.md).
+  static double stability_limit(Integrator kind);
+
+ protected:
+  TimeIntegrator(double dt, bool rotations) : dt_(dt), rotations_(rotations) {}
+  double dt_;
+  bool rotations_;  // false when nothing can exert a torque (mu = 0): angles are not integrated
+};
+
+// velocity_forces: some force depends on velocity (damping), which selects
+// Gear's c0 = 3/20 instead of 3/16.
+std::unique_ptr<TimeIntegrator> make_integrator(Integrator kind, double dt, bool rotations, bool velocity_forces);
+
+}  // namespace ratchet

@@ -1,0 +1,64 @@
+// Plain-text packings: an optional "box Lx Ly" line, then "x y r" per disk
+// (SI units). The format of shared/anchors/lammps and of assets/packings.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "ratchet/simulation.h"
+
+namespace ratchet {
+
+PackingFile read_packing(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::invalid_argument("cannot open packing file '" + path + "': " + std::strerror(errno));
+  PackingFile p;
+  std::string line;
+  int lineno = 0;
+  double xmax = 0.0, ymax = 0.0;
+  while (std::getline(f, line)) {
+    ++lineno;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream in(line);
+    if (line.compare(first, 3, "box") == 0) {
+      std::string word;
+      in >> word >> p.box_w >> p.box_h;
+      if (!in || !(p.box_w > 0) || !(p.box_h > 0))
+        throw std::invalid_argument(path + ":" + std::to_string(lineno) + ": expected 'box Lx Ly' with Lx, Ly > 0");
+      continue;
+    }
+    double x, y, r;
+    if (!(in >> x >> y >> r) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(r))
+      throw std::invalid_argument(path + ":" + std::to_string(lineno) + ": expected 'x y r' (three numbers), got '" +
+                                  line + "'");
+    if (!(r > 0))
+      throw std::invalid_argument(path + ":" + std::to_string(lineno) + ": radius " + std::to_string(r) +
+                                  " must be positive");
+    p.x.push_back(x);
+    p.y.push_back(y);
+    p.r.push_back(r);
+    xmax = std::max(xmax, x + r);
+    ymax = std::max(ymax, y + r);
+  }
+  if (p.r.empty()) throw std::invalid_argument("packing file '" + path + "' holds no disks");
+  if (p.box_w == 0.0) p.box_w = xmax, p.box_h = ymax;
+  return p;
+}
+
+void write_packing(const std::string& path, const Snapshot& s) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write packing '" + tmp + "': " + std::strerror(errno));
+  std::fprintf(f, "box %.17g %.17g\n", s.box_w, s.box_h);
+  for (std::size_t i = 0; i < s.r.size(); ++i) std::fprintf(f, "%.17g %.17g %.17g\n", s.x[i], s.y[i], s.r[i]);
+  const bool ok = std::fflush(f) == 0;
+  std::fclose(f);
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot write packing '" + path + "': " + std::strerror(errno));
+}
+
+}  // namespace ratchet

@@ -1,0 +1,781 @@
+// The protocol of MODEL.md §5 around a World, and the measurements of §6.
+#include "ratchet/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "io/binary.h"
+#include "observe/cycle_analysis.h"
+#include "ratchet/scene_io.h"
+#include "world.h"
+
+namespace ratchet {
+
+namespace {
+
+constexpr char kMagic[8] = {'R', 'A', 'T', 'C', 'H', 'C', 'K', 'P'};
+constexpr std::uint32_t kCheckpointFormat = 1;
+
+// Gaussian radii from mt19937_64 (fully specified by the standard) through
+// Box-Muller of our own: std::normal_distribution differs between libraries.
+std::vector<double> generate_radii(const ParticleParams& p) {
+  std::mt19937_64 rng(p.seed);
+  auto uniform = [&] { return (static_cast<double>(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
+  std::vector<double> r;
+  r.reserve(p.count);
+  while (static_cast<int>(r.size()) < p.count) {
+    const double u1 = uniform(), u2 = uniform();
+    const double g = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+    const double rel = 1.0 + p.radius_sd * g;
+    if (rel >= p.radius_min && rel <= p.radius_max) r.push_back(rel * p.radius_mean);
+  }
+  return r;
+}
+
+std::uint64_t bounded(std::mt19937_64& rng, std::uint64_t n) {  // unbiased, in [0, n)
+  const std::uint64_t limit = ~0ull - (~0ull % n);
+  std::uint64_t v;
+  do v = rng();
+  while (v >= limit);
+  return v % n;
+}
+
+struct Packing {
+  std::vector<double> x, y, r;
+  double w = 0.0, h = 0.0;
+};
+
+// Disks on random sites of a square grid, no overlaps, at roughly the scene's
+// initial solid fraction.
+Packing loose_packing(const ParticleParams& p) {
+  Packing k;
+  k.r = generate_radii(p);
+  const int n = p.count;
+  const double area = std::accumulate(k.r.begin(), k.r.end(), 0.0, [](double s, double r) { return s + M_PI * r * r; });
+  const double rmax = *std::max_element(k.r.begin(), k.r.end());
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const double spacing = std::max(std::sqrt(area / p.initial_solid_fraction) / side, 2.0 * rmax * 1.001);
+  k.w = k.h = side * spacing;
+  std::vector<int> sites(static_cast<std::size_t>(side) * side);
+  std::iota(sites.begin(), sites.end(), 0);
+  std::mt19937_64 rng(p.seed ^ 0x9e3779b97f4a7c15ull);
+  for (std::size_t a = sites.size() - 1; a > 0; --a) std::swap(sites[a], sites[bounded(rng, a + 1)]);
+  for (int i = 0; i < n; ++i) {
+    k.x.push_back((sites[i] % side + 0.5) * spacing);
+    k.y.push_back((sites[i] / side + 0.5) * spacing);
+  }
+  return k;
+}
+
+bool is_checkpoint(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char m[8] = {};
+  f.read(m, 8);
+  return f && std::equal(m, m + 8, kMagic);
+}
+
+Packing initial_packing(const ParticleParams& p) {
+  if (p.packing.empty()) return loose_packing(p);
+  Packing k;
+  if (is_checkpoint(p.packing)) {
+    Simulation s = Simulation::load_checkpoint(p.packing);
+    const Snapshot snap = s.snapshot(false);
+    k.x = snap.x, k.y = snap.y, k.r = snap.r, k.w = snap.box_w, k.h = snap.box_h;
+  } else {
+    const PackingFile f = read_packing(p.packing);
+    k.x = f.x, k.y = f.y, k.r = f.r, k.w = f.box_w, k.h = f.box_h;
+  }
+  if (static_cast<int>(k.r.size()) != p.count) {
+    throw std::invalid_argument("particles.packing '" + p.packing + "' holds " + std::to_string(k.r.size()) +
+                                " disks but particles.count = " + std::to_string(p.count) +
+                                ": set particles.count to " + std::to_string(k.r.size()));
+  }
+  return k;
+}
+
+double mean_mass(const std::vector<double>& r, double density) {
+  double s = 0.0;
+  for (double v : r) s += density * M_PI * v * v;
+  return s / static_cast<double>(r.size());
+}
+
+TimeScales scales_for(const Scene& sc, const std::vector<double>& radii) {
+  TimeScales t;
+  const double kn = sc.contact.k_n, kt = sc.contact.k_n * sc.contact.kt_over_kn;
+  t.t_s = std::sqrt(mean_mass(radii, sc.particles.density) / kn);
+  const double rmin = *std::min_element(radii.begin(), radii.end());
+  const double m_min = sc.particles.density * M_PI * rmin * rmin;
+  // Two smallest disks: normal mode with k_eff = k_n chord / L_c <= k_n and
+  // m_eff = m/2; tangential mode through the rims, 1/m_eff = 2/m + 2 R^2/I = 6/m.
+  const double w_n = std::sqrt(2.0 * kn / m_min);
+  const double w_t = (sc.contact.mu > 0 || sc.contact.mu_wall > 0) ? std::sqrt(6.0 * kt / m_min) : 0.0;
+  t.omega_max = std::max(w_n, w_t);
+  t.dt_bound = TimeIntegrator::stability_limit(sc.integration.integrator) / t.omega_max;
+  double dt = sc.integration.dt > 0.0 ? sc.integration.dt : sc.integration.dt_fraction * t.dt_bound;
+  if (dt > t.dt_bound * (1.0 + 1e-12)) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "integration.dt = %.6g s exceeds the stability bound %.6g s of %s for this scene "
+                  "(%.4g / omega_max, omega_max = %.6g 1/s from the smallest disk); use dt <= %.6g s or "
+                  "integration.dt_fraction <= 1",
+                  dt, t.dt_bound, to_string(sc.integration.integrator),
+                  TimeIntegrator::stability_limit(sc.integration.integrator), t.omega_max, t.dt_bound);
+    throw std::invalid_argument(msg);
+  }
+  // Whole steps per cycle, a multiple of everything sampled within it.
+  const long long a = sc.analysis.samples_per_cycle, b = sc.output.series_per_cycle;
+  const long long unit = std::lcm(std::lcm(a, b), 2LL);
+  const double period = sc.loading.t0 * t.t_s;
+  t.steps_per_cycle = static_cast<long long>(std::ceil(period / dt / static_cast<double>(unit))) * unit;
+  t.dt = period / static_cast<double>(t.steps_per_cycle);
+  return t;
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  World world;
+  double density = 0.0;
+  double r_mean = 0.0;
+  bool prepared = false;
+  double L0[2] = {0.0, 0.0};
+  int cycle = 0;
+  long long cycle_step = 0;
+  std::vector<CycleRecord> records;
+  std::function<void(const SeriesSample&)> sink;
+
+  // The current cycle.
+  std::vector<CycleSample> samples;
+  double eps_peak[2] = {0.0, 0.0};
+  double e_kin0 = 0.0, e_el0 = 0.0;
+  EnergyAccumulators acc0;
+  std::vector<double> x_start, y_start;       // fields
+  std::vector<double> field_dx, field_dy;     // last completed cycle
+  struct Embedded {
+    int i, j;
+    double cx, cy, pix, piy, pjx, pjy;
+  };
+  std::vector<Embedded> embedded;
+  std::vector<EmbeddedContactDisplacement> contact_disp;
+
+  double eps(int k) const { return (L0[k] - world.walls.L[k]) / L0[k]; }
+  double wall_stress(int k) const { return world.walls.f_disks[k] / world.walls.L[1 - k]; }
+  double sliding_fraction() const {
+    long long touching = 0, sliding = 0;
+    for (const Pair& p : world.contacts.pairs) touching += p.touching, sliding += p.sliding;
+    return touching ? static_cast<double>(sliding) / static_cast<double>(touching) : 0.0;
+  }
+};
+
+const char* to_string_phase(bool prepared) { return prepared ? "cyclic" : "preparation"; }
+
+Simulation::Simulation() : impl_(std::make_unique<Impl>()) {}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+TimeScales Simulation::time_scales(const Scene& scene) {
+  return scales_for(scene, initial_packing(scene.particles).r);
+}
+
+static void configure_world(World& w, const Scene& sc, const TimeScales& ts) {
+  ContactLaw& law = w.law;
+  law.k_n = sc.contact.k_n;
+  law.k_t = sc.contact.k_n * sc.contact.kt_over_kn;
+  law.mu = sc.contact.mu;
+  law.mu_wall = sc.contact.mu_wall;
+  auto rate = [&](double inv_t) { return inv_t > 0.0 ? 1.0 / (inv_t * ts.t_s) : 0.0; };
+  law.gamma_n = rate(sc.contact.inv_gamma_n);
+  law.gamma_t = rate(sc.contact.inv_gamma_t);
+  law.gamma_b = rate(sc.contact.inv_gamma_b);
+  law.law = sc.contact.tangential;
+  w.contacts.set_skin(sc.integration.skin * sc.particles.radius_mean);
+  w.threads = sc.integration.threads;
+}
+
+Simulation::Simulation(const Scene& scene) : scene_(scene), impl_(std::make_unique<Impl>()) {
+  validate(scene_);
+  Packing k = initial_packing(scene_.particles);
+  scales_ = scales_for(scene_, k.r);
+  Impl& m = *impl_;
+  World& w = m.world;
+  m.density = scene_.particles.density;
+  const std::size_t n = k.r.size();
+  w.disks.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double mass = m.density * M_PI * k.r[i] * k.r[i];
+    w.disks.r[i] = k.r[i];
+    w.disks.inv_m[i] = 1.0 / mass;
+    w.disks.inv_I[i] = 2.0 / (mass * k.r[i] * k.r[i]);
+    w.disks.x[i] = k.x[i];
+    w.disks.y[i] = k.y[i];
+  }
+  m.r_mean = std::accumulate(k.r.begin(), k.r.end(), 0.0) / static_cast<double>(n);
+  w.walls.L[0] = k.w;
+  w.walls.L[1] = k.h;
+  // Wall mass: mass_rows rows of mean disks along the expected final box edge;
+  // damping: damping_ratio of critical against a stiffness k_n (docs/model.md).
+  const double m_mean = mean_mass(k.r, m.density);
+  double area = 0.0;
+  for (double r : k.r) area += M_PI * r * r;
+  const double edge = std::sqrt(area / 0.84);
+  for (int a = 0; a < 2; ++a) {
+    w.walls.mass[a] = scene_.walls.mass_rows * edge / (2.0 * scene_.particles.radius_mean) * m_mean;
+    w.walls.damping[a] = 2.0 * scene_.walls.damping_ratio * std::sqrt(scene_.contact.k_n * w.walls.mass[a]);
+  }
+  configure_world(w, scene_, scales_);
+  w.ledger = scene_.output.energy;
+}
+
+bool Simulation::prepared() const { return impl_->prepared; }
+
+static void check_state(const World& w, const char* phase) {
+  const Disks& d = w.disks;
+  const double span = 10.0 * std::max(w.walls.L[0], w.walls.L[1]);
+  for (int a = 0; a < 2; ++a) {
+    if (!std::isfinite(w.walls.L[a]) || w.walls.L[a] <= 0.0 || w.walls.L[a] > 1e3 * span) {
+      char msg[300];
+      std::snprintf(msg, sizeof msg,
+                    "%s: the %s wall blew up at step %lld (position %g m, velocity %g m/s); "
+                    "reduce integration.dt_fraction or increase walls.mass_rows",
+                    phase, a == 0 ? "right" : "top", static_cast<long long>(w.steps), w.walls.L[a], w.walls.v[a]);
+      throw RunError(msg);
+    }
+  }
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const bool finite = std::isfinite(d.x[i]) && std::isfinite(d.y[i]) && std::isfinite(d.vx[i]) &&
+                        std::isfinite(d.vy[i]) && std::isfinite(d.w[i]);
+    const bool inside = d.x[i] > -span && d.x[i] < span && d.y[i] > -span && d.y[i] < span;
+    if (!finite || !inside) {
+      char msg[400];
+      std::snprintf(msg, sizeof msg,
+                    "%s: disk %zu (radius %g m) %s at step %lld: position (%g, %g) m, velocity (%g, %g) m/s, "
+                    "omega %g 1/s; reduce integration.dt_fraction (now dt = %g s)",
+                    phase, i, d.r[i], finite ? "left the box" : "has a non-finite state",
+                    static_cast<long long>(w.steps), d.x[i], d.y[i], d.vx[i], d.vy[i], d.w[i], w.law.dt);
+      throw RunError(msg);
+    }
+  }
+}
+
+void Simulation::prepare(const std::function<bool(double)>& progress) {
+  Impl& m = *impl_;
+  if (m.prepared) return;
+  World& w = m.world;
+  const double ts = scales_.t_s;
+  const double p0 = scene_.loading.p0 * scene_.contact.k_n;
+  w.drag = scene_.prep.global_damping / ts;
+  w.ledger = false;
+  w.start(scene_.integration.integrator, scales_.dt);
+  const long long check_every = std::max(1LL, static_cast<long long>(std::llround(ts / scales_.dt)));
+  const double ke_scale = static_cast<double>(w.disks.size()) * p0 * m.r_mean * m.r_mean;
+  double rest_since = -1.0;
+  const double t_begin = w.time;
+  for (long long s = 0;; ++s) {
+    const double t = (w.time - t_begin) / ts;
+    const double ramp = std::min(1.0, t / scene_.prep.p0_ramp);
+    w.walls.sigma[0] = w.walls.sigma[1] = p0 * ramp;
+    w.step();
+    if (s % check_every) continue;
+    check_state(w, "preparation");
+    const double tn = (w.time - t_begin) / ts;
+    const bool quiet = w.kinetic_energy() < scene_.prep.rest_ke * ke_scale;
+    const bool loaded = ramp >= 1.0 && std::fabs(m.wall_stress(0) / p0 - 1.0) < scene_.prep.rest_stress &&
+                        std::fabs(m.wall_stress(1) / p0 - 1.0) < scene_.prep.rest_stress;
+    if (quiet && loaded) {
+      if (rest_since < 0) rest_since = tn;
+      if (tn - rest_since >= scene_.prep.rest_hold) break;
+    } else {
+      rest_since = -1.0;
+    }
+    if (progress && !progress(tn)) throw RunError("preparation aborted");
+    if (tn > scene_.prep.max_time) {
+      char msg[400];
+      std::snprintf(msg, sizeof msg,
+                    "preparation did not reach rest within prep.max_time = %g t_s (kinetic energy %.3g of the "
+                    "threshold, wall stresses %.4f and %.4f P0); raise prep.max_time or prep.global_damping",
+                    scene_.prep.max_time, w.kinetic_energy() / (scene_.prep.rest_ke * ke_scale),
+                    m.wall_stress(0) / p0, m.wall_stress(1) / p0);
+      throw RunError(msg);
+    }
+  }
+  // At rest: the reference box of the strains, and the cyclic phase's clock.
+  w.drag = 0.0;
+  w.ledger = scene_.output.energy;
+  w.energy = {};
+  w.time = 0.0;
+  w.walls.sigma[0] = w.walls.sigma[1] = p0;
+  w.start(scene_.integration.integrator, scales_.dt);
+  m.L0[0] = w.walls.L[0];
+  m.L0[1] = w.walls.L[1];
+  m.prepared = true;
+  m.cycle = 0;
+  m.cycle_step = 0;
+}
+
+static void begin_cycle(Simulation::Impl& m, const Scene& sc) {
+  World& w = m.world;
+  m.samples.clear();
+  const double p0 = sc.loading.p0 * sc.contact.k_n;
+  m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
+  if (w.ledger) {
+    m.e_kin0 = w.kinetic_energy();
+    m.e_el0 = w.elastic_energy();
+    m.acc0 = w.energy;
+  }
+  if (sc.output.fields) {
+    m.x_start = w.disks.x;
+    m.y_start = w.disks.y;
+  }
+  if (sc.output.contact_displacements) {
+    m.embedded.clear();
+    const Disks& d = w.disks;
+    for (const Pair& p : w.contacts.pairs) {
+      if (!p.touching) continue;
+      const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
+      const double dist = std::sqrt(dx * dx + dy * dy);
+      const Lens g = lens(d.r[p.i], d.r[p.j], dist);
+      const double nx = dist > 0 ? dx / dist : 1.0, ny = dist > 0 ? dy / dist : 0.0;
+      const double cx = d.x[p.i] - g.a_i * nx, cy = d.y[p.i] - g.a_i * ny;
+      // Body-frame coordinates of the contact point in each disk.
+      auto body = [&](int k, double& bx, double& by) {
+        const double c = std::cos(d.phi[k]), s = std::sin(d.phi[k]);
+        const double rx = cx - d.x[k], ry = cy - d.y[k];
+        bx = c * rx + s * ry;
+        by = -s * rx + c * ry;
+      };
+      Simulation::Impl::Embedded e{p.i, p.j, cx, cy, 0, 0, 0, 0};
+      body(p.i, e.pix, e.piy);
+      body(p.j, e.pjx, e.pjy);
+      m.embedded.push_back(e);
+    }
+  }
+}
+
+static void end_cycle_fields(Simulation::Impl& m, const Scene& sc) {
+  const Disks& d = m.world.disks;
+  if (sc.output.fields) {
+    m.field_dx.resize(d.size());
+    m.field_dy.resize(d.size());
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      m.field_dx[i] = d.x[i] - m.x_start[i];
+      m.field_dy[i] = d.y[i] - m.y_start[i];
+    }
+  }
+  if (sc.output.contact_displacements) {
+    m.contact_disp.clear();
+    const auto& pairs = m.world.contacts.pairs;
+    for (const auto& e : m.embedded) {
+      auto it = std::lower_bound(pairs.begin(), pairs.end(), e, [](const Pair& p, const Simulation::Impl::Embedded& q) {
+        return p.i < q.i || (p.i == q.i && p.j < q.j);
+      });
+      if (it == pairs.end() || it->i != e.i || it->j != e.j || !it->touching) continue;
+      const double dx = d.x[e.i] - d.x[e.j], dy = d.y[e.i] - d.y[e.j];
+      const double dist = std::sqrt(dx * dx + dy * dy);
+      const Lens g = lens(d.r[e.i], d.r[e.j], dist);
+      const double nx = dist > 0 ? dx / dist : 1.0, ny = dist > 0 ? dy / dist : 0.0;
+      const double cx = d.x[e.i] - g.a_i * nx, cy = d.y[e.i] - g.a_i * ny;
+      auto world_point = [&](int k, double bx, double by, double& px, double& py) {
+        const double c = std::cos(d.phi[k]), s = std::sin(d.phi[k]);
+        px = d.x[k] + c * bx - s * by;
+        py = d.y[k] + s * bx + c * by;
+      };
+      EmbeddedContactDisplacement out;
+      out.i = e.i;
+      out.j = e.j;
+      out.cx = e.cx;
+      out.cy = e.cy;
+      double px, py;
+      // s = s_0 - s_rb: the embedded point's displacement minus the contact point's.
+      world_point(e.i, e.pix, e.piy, px, py);
+      out.six = px - cx;
+      out.siy = py - cy;
+      world_point(e.j, e.pjx, e.pjy, px, py);
+      out.sjx = px - cx;
+      out.sjy = py - cy;
+      m.contact_disp.push_back(out);
+    }
+  }
+}
+
+bool Simulation::step() {
+  Impl& m = *impl_;
+  if (!m.prepared) throw std::logic_error("Simulation::step() before prepare()");
+  World& w = m.world;
+  const long long spc = scales_.steps_per_cycle;
+  if (m.cycle_step == 0) begin_cycle(m, scene_);
+  const double p0 = scene_.loading.p0 * scene_.contact.k_n;
+  // Loads at the end of the step: both integrators evaluate forces there.
+  const long long k = m.cycle_step + 1;
+  const double phase = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(spc);
+  w.walls.sigma[0] = p0;
+  w.walls.sigma[1] = p0 * (1.0 + 0.5 * scene_.loading.delta_sigma * (1.0 - std::cos(phase)));
+  w.step();
+  w.time = (static_cast<double>(m.cycle) * static_cast<double>(spc) + static_cast<double>(k)) * scales_.dt;
+  m.cycle_step = k;
+
+  const long long every = spc / scene_.analysis.samples_per_cycle;
+  if (k % every == 0) {
+    check_state(w, "cyclic loading");
+    m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
+  }
+  if (m.sink && k % (spc / scene_.output.series_per_cycle) == 0) m.sink(sample());
+  if (2 * k == spc) {
+    m.eps_peak[0] = m.eps(0);
+    m.eps_peak[1] = m.eps(1);
+  }
+  if (k < spc) return false;
+
+  CycleInput in;
+  in.samples = std::move(m.samples);
+  in.eps1_peak = m.eps_peak[0];
+  in.eps2_peak = m.eps_peak[1];
+  in.eps1_end = m.eps(0);
+  in.eps2_end = m.eps(1);
+  in.gamma0 = m.records.empty() ? 0.0 : m.records.back().gamma_p;
+  in.delta_sigma = scene_.loading.delta_sigma;
+  CycleRecord rec;
+  rec.cycle = m.cycle + 1;
+  rec.t = w.time;
+  analyse_cycle(in, rec);
+  double area = 0.0;
+  long long touching = 0;
+  for (double r : w.disks.r) area += M_PI * r * r;
+  for (const Pair& p : w.contacts.pairs) touching += p.touching;
+  rec.phi = area / (w.walls.L[0] * w.walls.L[1]);
+  rec.z = 2.0 * static_cast<double>(touching) / static_cast<double>(w.disks.size());
+  if (w.ledger) {
+    rec.work = w.energy.boundary_work - m.acc0.boundary_work;
+    rec.d_kinetic = w.kinetic_energy() - m.e_kin0;
+    rec.d_elastic = w.elastic_energy() - m.e_el0;
+    rec.friction = w.energy.friction - m.acc0.friction;
+    rec.viscous = (w.energy.viscous - m.acc0.viscous) + (w.energy.drag - m.acc0.drag);
+    rec.imbalance = rec.work - rec.d_kinetic - rec.d_elastic - rec.friction - rec.viscous;
+  }
+  end_cycle_fields(m, scene_);
+  m.records.push_back(rec);
+  ++m.cycle;
+  m.cycle_step = 0;
+  return true;
+}
+
+void Simulation::run_cycle() {
+  while (!step()) {
+  }
+}
+
+int Simulation::cycle() const { return impl_->cycle; }
+long long Simulation::step_in_cycle() const { return impl_->cycle_step; }
+double Simulation::time() const { return impl_->world.time; }
+const std::vector<CycleRecord>& Simulation::cycles() const { return impl_->records; }
+Regime Simulation::regime() const { return classify(impl_->records, scene_.analysis); }
+void Simulation::set_series_sink(std::function<void(const SeriesSample&)> sink) { impl_->sink = std::move(sink); }
+const std::vector<EmbeddedContactDisplacement>& Simulation::contact_displacements() const {
+  return impl_->contact_disp;
+}
+std::int64_t Simulation::total_steps() const { return impl_->world.steps; }
+std::int64_t Simulation::contact_rebuilds() const { return impl_->world.contacts.builds; }
+int Simulation::threads() const { return impl_->world.threads; }
+void Simulation::set_threads(int t) {
+  scene_.integration.threads = t;
+  impl_->world.threads = t;
+}
+
+SeriesSample Simulation::sample() const {
+  const Impl& m = *impl_;
+  const World& w = m.world;
+  const double p0 = scene_.loading.p0 * scene_.contact.k_n;
+  SeriesSample s;
+  s.t = w.time;
+  s.sigma1 = w.walls.sigma[0];
+  s.sigma2 = w.walls.sigma[1];
+  s.sigma1_wall = m.wall_stress(0);
+  s.sigma2_wall = m.wall_stress(1);
+  if (m.prepared) {
+    s.eps1 = m.eps(0);
+    s.eps2 = m.eps(1);
+  }
+  s.gamma = s.eps2 - s.eps1;
+  s.q = (s.sigma2 - s.sigma1) / p0;
+  s.sliding = m.sliding_fraction();
+  s.kinetic = w.kinetic_energy();
+  return s;
+}
+
+Snapshot Simulation::snapshot(bool with_contacts) const {
+  const Impl& m = *impl_;
+  const World& w = m.world;
+  const Disks& d = w.disks;
+  Snapshot s;
+  s.time = w.time;
+  s.time_s = scales_.t_s;
+  s.cycle = m.cycle;
+  s.phase = m.prepared ? 1 : 0;
+  s.box_w = w.walls.L[0];
+  s.box_h = w.walls.L[1];
+  s.sigma1 = w.walls.sigma[0];
+  s.sigma2 = w.walls.sigma[1];
+  s.x = d.x, s.y = d.y, s.r = d.r, s.phi = d.phi, s.vx = d.vx, s.vy = d.vy, s.omega = d.w;
+  s.z.assign(d.size(), 0);
+  s.dx = m.field_dx;
+  s.dy = m.field_dy;
+  for (const Pair& p : w.contacts.pairs) {
+    if (!p.touching) continue;
+    ++s.z[p.i];
+    ++s.z[p.j];
+    if (!with_contacts) continue;
+    const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    const Lens g = lens(d.r[p.i], d.r[p.j], dist);
+    SnapshotContact c;
+    c.i = p.i;
+    c.j = p.j;
+    c.fn = p.fn;
+    c.ft = p.ft;
+    c.nx = dist > 0 ? dx / dist : 1.0;
+    c.ny = dist > 0 ? dy / dist : 0.0;
+    c.cx = d.x[p.i] - g.a_i * c.nx;
+    c.cy = d.y[p.i] - g.a_i * c.ny;
+    c.sliding = p.sliding;
+    s.contacts.push_back(c);
+  }
+  if (with_contacts) {
+    for (const WallContact& wc : w.contacts.walls) {
+      if (!wc.touching) continue;
+      SnapshotContact c;
+      c.i = wc.disk;
+      c.j = -1 - wc.wall;
+      c.fn = wc.fn;
+      c.ft = wc.ft;
+      const double nxs[4] = {1, 0, -1, 0}, nys[4] = {0, 1, 0, -1};
+      c.nx = nxs[wc.wall];
+      c.ny = nys[wc.wall];
+      c.cx = d.x[wc.disk] - d.r[wc.disk] * c.nx;
+      c.cy = d.y[wc.disk] - d.r[wc.disk] * c.ny;
+      c.sliding = wc.sliding;
+      s.contacts.push_back(c);
+    }
+  }
+  return s;
+}
+
+void Simulation::update_scene(const Scene& next) {
+  validate(next);
+  const ParticleParams &a = scene_.particles, &b = next.particles;
+  if (a.count != b.count || a.radius_mean != b.radius_mean || a.radius_sd != b.radius_sd ||
+      a.radius_min != b.radius_min || a.radius_max != b.radius_max || a.seed != b.seed || a.density != b.density ||
+      a.packing != b.packing)
+    throw std::invalid_argument("particle parameters change the sample: they apply to a new sample only");
+  Impl& m = *impl_;
+  World& w = m.world;
+  const TimeScales ts = scales_for(next, w.disks.r);
+  const bool restart_integrator = ts.dt != scales_.dt || next.integration.integrator != scene_.integration.integrator ||
+                                  next.contact.mu != scene_.contact.mu;
+  const bool new_period = ts.steps_per_cycle != scales_.steps_per_cycle;
+  scene_ = next;
+  scales_ = ts;
+  configure_world(w, scene_, scales_);
+  for (int k = 0; k < 2; ++k)
+    w.walls.damping[k] = 2.0 * scene_.walls.damping_ratio * std::sqrt(scene_.contact.k_n * w.walls.mass[k]);
+  if (m.prepared) w.ledger = scene_.output.energy;
+  if (restart_integrator) w.start(scene_.integration.integrator, scales_.dt);
+  if (new_period) m.cycle_step = 0;  // the cycle restarts with the new period
+}
+
+std::uint64_t Simulation::state_hash() const {
+  const World& w = impl_->world;
+  const Disks& d = w.disks;
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto* v : {&d.x, &d.y, &d.phi, &d.vx, &d.vy, &d.w}) h = fnv1a(v->data(), v->size() * sizeof(double), h);
+  h = fnv1a(w.walls.L, sizeof w.walls.L, h);
+  h = fnv1a(w.walls.v, sizeof w.walls.v, h);
+  for (const Pair& p : w.contacts.pairs) {
+    h = fnv1a(&p.i, sizeof p.i, h);
+    h = fnv1a(&p.j, sizeof p.j, h);
+    h = fnv1a(&p.xi, sizeof p.xi, h);
+  }
+  h = fnv1a(&w.steps, sizeof w.steps, h);
+  return h;
+}
+
+// ---------------------------------------------------------------- checkpoints
+
+void Simulation::save_checkpoint(const std::string& path, const std::map<std::string, std::int64_t>& meta) const {
+  const Impl& m = *impl_;
+  const World& w = m.world;
+  BinaryWriter b;
+  b.buf.append(kMagic, 8);
+  b.put(kCheckpointFormat);
+  b.put_str(RATCHET_VERSION);
+  b.put_str(scene_to_json(scene_));
+  const Disks& d = w.disks;
+  for (const auto* v : {&d.r, &d.inv_m, &d.inv_I, &d.x, &d.y, &d.phi, &d.vx, &d.vy, &d.w}) b.put_vec(*v);
+  b.put(w.walls);
+  b.put_vec(w.contacts.pairs);
+  b.put_vec(w.contacts.walls);
+  b.put_vec(w.contacts.ref_x);
+  b.put_vec(w.contacts.ref_y);
+  b.put(w.contacts.ref_L[0]);
+  b.put(w.contacts.ref_L[1]);
+  b.put(w.contacts.builds);
+  b.put_vec(w.contacts.incident_start);
+  b.put_vec(w.contacts.incident);
+  b.put(static_cast<std::int32_t>(w.integrator_kind()));
+  b.put(w.law.dt);
+  b.put_vec(w.integrator().save());
+  b.put(w.drag);
+  b.put(w.energy);
+  b.put(w.time);
+  b.put(w.steps);
+  b.put(static_cast<std::uint8_t>(m.prepared));
+  b.put(m.L0[0]);
+  b.put(m.L0[1]);
+  b.put(m.cycle);
+  b.put(m.cycle_step);
+  b.put_vec(m.records);
+  b.put_vec(m.samples);
+  b.put(m.eps_peak[0]);
+  b.put(m.eps_peak[1]);
+  b.put(m.e_kin0);
+  b.put(m.e_el0);
+  b.put(m.acc0);
+  b.put_vec(m.x_start);
+  b.put_vec(m.y_start);
+  b.put_vec(m.field_dx);
+  b.put_vec(m.field_dy);
+  b.put_vec(m.embedded);
+  b.put_vec(m.contact_disp);
+  b.put<std::uint64_t>(meta.size());
+  for (const auto& [k, v] : meta) {
+    b.put_str(k);
+    b.put(v);
+  }
+  b.put(fnv1a(b.buf.data(), b.buf.size()));
+
+  // Atomic: a crash leaves the previous checkpoint intact.
+  const std::string tmp = path + ".tmp";
+  {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw std::runtime_error("cannot write checkpoint '" + tmp + "': " + std::strerror(errno));
+    const bool ok = std::fwrite(b.buf.data(), 1, b.buf.size(), f) == b.buf.size() && std::fflush(f) == 0;
+    const int err = errno;
+    std::fclose(f);
+    if (!ok) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write checkpoint '" + tmp + "': " + std::strerror(err));
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot move checkpoint into place at '" + path + "': " + std::strerror(errno));
+}
+
+Simulation Simulation::load_checkpoint(const std::string& path, std::map<std::string, std::int64_t>* meta) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot open checkpoint '" + path + "': " + std::strerror(errno));
+  std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string what = "checkpoint '" + path + "'";
+  if (data.size() < 8 + 4 + 8 || !std::equal(kMagic, kMagic + 8, data.data()))
+    throw std::runtime_error(what + " is not a Ratchet checkpoint");
+  std::uint64_t stored;
+  std::memcpy(&stored, data.data() + data.size() - 8, 8);
+  if (fnv1a(data.data(), data.size() - 8) != stored)
+    throw std::runtime_error(what + " is truncated or corrupted (checksum mismatch); use an earlier checkpoint");
+  BinaryReader b(data, what);
+  for (int k = 0; k < 8; ++k) b.get<char>();
+  const auto format = b.get<std::uint32_t>();
+  const std::string version = b.get_str();
+  if (format != kCheckpointFormat || version != RATCHET_VERSION)
+    throw std::runtime_error(what + " was written by Ratchet " + version + " (format " + std::to_string(format) +
+                             "); this is Ratchet " RATCHET_VERSION " (format " + std::to_string(kCheckpointFormat) +
+                             "): resume it with the version that wrote it");
+  Simulation s;
+  s.scene_ = parse_scene(b.get_str(), what);
+  Impl& m = *s.impl_;
+  World& w = m.world;
+  Disks& d = w.disks;
+  for (auto* v : {&d.r, &d.inv_m, &d.inv_I, &d.x, &d.y, &d.phi, &d.vx, &d.vy, &d.w}) *v = b.get_vec<double>();
+  const std::size_t n = d.r.size();
+  for (auto* v : {&d.inv_m, &d.inv_I, &d.x, &d.y, &d.phi, &d.vx, &d.vy, &d.w})
+    if (v->size() != n) b.fail("disk arrays of different lengths");
+  if (n == 0 || static_cast<int>(n) != s.scene_.particles.count) b.fail("disk count does not match its scene");
+  d.fx.assign(n, 0.0);
+  d.fy.assign(n, 0.0);
+  d.tq.assign(n, 0.0);
+  w.walls = b.get<Walls>();
+  w.contacts.pairs = b.get_vec<Pair>();
+  w.contacts.walls = b.get_vec<WallContact>();
+  for (const Pair& p : w.contacts.pairs)
+    if (p.i < 0 || p.j <= p.i || p.j >= static_cast<int>(n)) b.fail("a contact names a disk that does not exist");
+  for (const WallContact& c : w.contacts.walls)
+    if (c.disk < 0 || c.disk >= static_cast<int>(n) || c.wall < 0 || c.wall > 3) b.fail("a wall contact is invalid");
+  w.contacts.ref_x = b.get_vec<double>();
+  w.contacts.ref_y = b.get_vec<double>();
+  w.contacts.ref_L[0] = b.get<double>();
+  w.contacts.ref_L[1] = b.get<double>();
+  w.contacts.builds = b.get<std::int64_t>();
+  w.contacts.incident_start = b.get_vec<int>();
+  w.contacts.incident = b.get_vec<int>();
+  if (w.contacts.incident_start.size() != n + 1 || w.contacts.incident.size() != 2 * w.contacts.pairs.size() ||
+      w.contacts.ref_x.size() != n || w.contacts.ref_y.size() != n)
+    b.fail("contact list arrays are inconsistent");
+  for (int v : w.contacts.incident)
+    if (v < 0 || v >= static_cast<int>(w.contacts.pairs.size())) b.fail("contact index out of range");
+  for (std::size_t i = 0; i < n; ++i)
+    if (w.contacts.incident_start[i] > w.contacts.incident_start[i + 1] || w.contacts.incident_start[0] != 0 ||
+        w.contacts.incident_start[n] != static_cast<int>(w.contacts.incident.size()))
+      b.fail("contact index ranges are inconsistent");
+  const auto kind = static_cast<Integrator>(b.get<std::int32_t>());
+  if (kind != Integrator::gear5 && kind != Integrator::verlet) b.fail("unknown integrator");
+  const double dt = b.get<double>();
+  const std::vector<double> blob = b.get_vec<double>();
+  w.drag = b.get<double>();
+  w.energy = b.get<EnergyAccumulators>();
+  w.time = b.get<double>();
+  w.steps = b.get<std::int64_t>();
+  m.prepared = b.get<std::uint8_t>() != 0;
+  m.L0[0] = b.get<double>();
+  m.L0[1] = b.get<double>();
+  m.cycle = b.get<int>();
+  m.cycle_step = b.get<long long>();
+  m.records = b.get_vec<CycleRecord>();
+  m.samples = b.get_vec<CycleSample>();
+  m.eps_peak[0] = b.get<double>();
+  m.eps_peak[1] = b.get<double>();
+  m.e_kin0 = b.get<double>();
+  m.e_el0 = b.get<double>();
+  m.acc0 = b.get<EnergyAccumulators>();
+  m.x_start = b.get_vec<double>();
+  m.y_start = b.get_vec<double>();
+  m.field_dx = b.get_vec<double>();
+  m.field_dy = b.get_vec<double>();
+  m.embedded = b.get_vec<Impl::Embedded>();
+  m.contact_disp = b.get_vec<EmbeddedContactDisplacement>();
+  const auto nmeta = b.get<std::uint64_t>();
+  if (nmeta > 1000) b.fail("implausible metadata");
+  for (std::uint64_t k = 0; k < nmeta; ++k) {
+    std::string key = b.get_str();
+    const auto v = b.get<std::int64_t>();
+    if (meta) (*meta)[key] = v;
+  }
+  if (b.pos() != data.size() - 8) b.fail("unexpected data after the end");
+
+  m.density = s.scene_.particles.density;
+  m.r_mean = std::accumulate(d.r.begin(), d.r.end(), 0.0) / static_cast<double>(n);
+  s.scales_ = scales_for(s.scene_, d.r);
+  if (s.scales_.dt != dt) b.fail("its time step does not match its scene (written by another build?)");
+  configure_world(w, s.scene_, s.scales_);
+  w.ledger = m.prepared && s.scene_.output.energy;
+  // Recreate the integrator without touching the state, then restore its own.
+  w.start(kind, dt, /*prime=*/false);
+  w.integrator().load(blob);
+  return s;
+}
+
+}  // namespace ratchet

@@ -1,0 +1,280 @@
+#include "world.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ratchet {
+
+void World::start(Integrator kind, double dt, bool prime) {
+  kind_ = kind;
+  law.dt = dt;
+  const bool velocity_forces = law.gamma_n > 0 || law.gamma_t > 0 || law.gamma_b > 0 || drag > 0 ||
+                               walls.damping[0] > 0 || walls.damping[1] > 0;
+  integrator_ = make_integrator(kind, dt, rotations(), velocity_forces);
+  integrator_->reset(disks, walls);
+  if (!prime) return;
+  if (contacts.stale(disks, walls)) contacts.rebuild(disks, walls);
+  // Forces for the initial accelerations, leaving the contact history and the
+  // ledger as they were: priming is not a step.
+  const std::vector<Pair> pairs = contacts.pairs;
+  const std::vector<WallContact> wall_contacts = contacts.walls;
+  const EnergyAccumulators e = energy;
+  compute_forces();
+  integrator_->prime(disks, walls);
+  contacts.pairs = pairs;
+  contacts.walls = wall_contacts;
+  energy = e;
+}
+
+void World::step() {
+  const double L_before[2] = {walls.L[0], walls.L[1]};
+  integrator_->predict(disks, walls);
+  if (contacts.stale(disks, walls)) contacts.rebuild(disks, walls);
+  compute_forces();
+  integrator_->correct(disks, walls);
+  if (ledger) {
+    for (int m = 0; m < 2; ++m) {
+      // The load pushes inward: its work is -sigma L_other dL (loads at the step's end).
+      energy.boundary_work -= walls.load(m) * (walls.L[m] - L_before[m]);
+      energy.viscous += walls.damping[m] * walls.v[m] * walls.v[m] * law.dt;
+    }
+  }
+  time += law.dt;
+  ++steps;
+}
+
+void World::compute_forces() {
+  const bool fr = law.friction();
+  if (ledger) {
+    if (!fr) pair_forces<false, true, TangentialLaw::classic>();
+    else if (law.law == TangentialLaw::classic) pair_forces<true, true, TangentialLaw::classic>();
+    else pair_forces<true, true, TangentialLaw::objective>();
+  } else {
+    if (!fr) pair_forces<false, false, TangentialLaw::classic>();
+    else if (law.law == TangentialLaw::classic) pair_forces<true, false, TangentialLaw::classic>();
+    else pair_forces<true, false, TangentialLaw::objective>();
+  }
+  gather();
+  if (ledger) wall_forces<true>();
+  else wall_forces<false>();
+}
+
+template <bool Friction, bool Ledger, TangentialLaw Law>
+void World::pair_forces() {
+  const int np = static_cast<int>(contacts.pairs.size());
+  pair_out_.resize(np);
+  if (Ledger) pair_diss_.assign(2 * static_cast<std::size_t>(np), 0.0);
+  Pair* pairs = contacts.pairs.data();
+  const double* x = disks.x.data();
+  const double* y = disks.y.data();
+  const double* r = disks.r.data();
+  const double* vx = disks.vx.data();
+  const double* vy = disks.vy.data();
+  const double* w = disks.w.data();
+  const double* im = disks.inv_m.data();
+  const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = law.dt;
+  PairOut* out = pair_out_.data();
+  double* diss = pair_diss_.data();
+
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (int k = 0; k < np; ++k) {
+    Pair& p = pairs[k];
+    const int i = p.i, j = p.j;
+    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    const double d2 = dx * dx + dy * dy;
+    const double rs = r[i] + r[j];
+    if (d2 >= rs * rs) {
+      p.touching = p.sliding = 0;
+      p.xi = p.fn = p.ft = 0.0;
+      out[k] = {0.0, 0.0, 0.0, 0.0};
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    double nx = 1.0, ny = 0.0;
+    if (d > 0.0) {
+      nx = dx / d;
+      ny = dy / d;
+    }
+    const Lens g = lens(r[i], r[j], d);
+    const double fn_e = kn * g.area / rs;
+    const double meff = 1.0 / (im[i] + im[j]);
+    const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j];
+    const double vn = vrx * nx + vry * ny;
+    const double fn = fn_e - meff * gn * vn;
+    double fx = fn * nx, fy = fn * ny, ti = 0.0, tj = 0.0, ft = 0.0;
+    if constexpr (Friction) {
+      const double tx = -ny, ty = nx;
+      // Branch lengths and the centre-line arm: see docs/model.md, "tangential variants".
+      double bi, bj, s;
+      if constexpr (Law == TangentialLaw::classic) {
+        bi = g.a_i;
+        bj = g.a_j;
+        s = 1.0;
+      } else {
+        bi = r[i];
+        bj = r[j];
+        s = g.inside ? 1.0 : std::min(rs / d, 2.0);
+      }
+      const double vt = s * (vrx * tx + vry * ty) - bi * w[i] - bj * w[j];
+      if (p.touching) {
+        if constexpr (Law == TangentialLaw::classic) p.xi *= nx * p.nx + ny * p.ny;
+      } else {
+        p.xi = 0.0;
+      }
+      bool sliding;
+      double slip;
+      const double ft_e = tangential_update(p.xi, vt, dt, kt, mu * fn_e, sliding, slip);
+      ft = ft_e - meff * gt * vt;
+      p.sliding = sliding;
+      p.nx = nx;
+      p.ny = ny;
+      fx += s * ft * tx;
+      fy += s * ft * ty;
+      ti = -bi * ft;
+      tj = -bj * ft;
+      if constexpr (Ledger) {
+        diss[2 * k] += meff * gt * vt * vt * dt;
+        diss[2 * k + 1] = std::fabs(ft_e * slip);
+      }
+    }
+    if constexpr (Ledger) diss[2 * k] += meff * gn * vn * vn * dt;
+    p.touching = 1;
+    p.fn = fn;
+    p.ft = ft;
+    out[k] = {fx, fy, ti, tj};
+  }
+  if constexpr (Ledger) {
+    for (int k = 0; k < np; ++k) {  // serial: the same sum for any thread count
+      energy.viscous += diss[2 * k];
+      energy.friction += diss[2 * k + 1];
+    }
+  }
+}
+
+void World::gather() {
+  const int n = static_cast<int>(disks.size());
+  const Pair* pairs = contacts.pairs.data();
+  const PairOut* out = pair_out_.data();
+  const int* start = contacts.incident_start.data();
+  const int* inc = contacts.incident.data();
+  double* fx = disks.fx.data();
+  double* fy = disks.fy.data();
+  double* tq = disks.tq.data();
+  // Per disk, contributions in ascending pair order: identical sums for any
+  // thread count.
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (int a = 0; a < n; ++a) {
+    double sx = 0.0, sy = 0.0, st = 0.0;
+    for (int q = start[a]; q < start[a + 1]; ++q) {
+      const int k = inc[q];
+      if (pairs[k].i == a) {
+        sx += out[k].fx;
+        sy += out[k].fy;
+        st += out[k].ti;
+      } else {
+        sx -= out[k].fx;
+        sy -= out[k].fy;
+        st += out[k].tj;
+      }
+    }
+    fx[a] = sx;
+    fy[a] = sy;
+    tq[a] = st;
+  }
+  if (drag > 0.0) {
+    for (int a = 0; a < n; ++a) {
+      const double m = 1.0 / disks.inv_m[a], I = 1.0 / disks.inv_I[a];
+      fx[a] -= drag * m * disks.vx[a];
+      fy[a] -= drag * m * disks.vy[a];
+      tq[a] -= drag * I * disks.w[a];
+      if (ledger)
+        energy.drag += drag * (m * (disks.vx[a] * disks.vx[a] + disks.vy[a] * disks.vy[a]) +
+                               I * disks.w[a] * disks.w[a]) * law.dt;
+    }
+  }
+}
+
+template <bool Ledger>
+void World::wall_forces() {
+  walls.f_disks[0] = walls.f_disks[1] = 0.0;
+  const bool fr = law.wall_friction();
+  for (WallContact& c : contacts.walls) {
+    const int i = c.disk;
+    double nx = 0, ny = 0, delta = 0, wvx = 0, wvy = 0;
+    switch (c.wall) {
+      case kLeft: nx = 1; delta = disks.r[i] - disks.x[i]; break;
+      case kBottom: ny = 1; delta = disks.r[i] - disks.y[i]; break;
+      case kRight: nx = -1; delta = disks.x[i] + disks.r[i] - walls.L[0]; wvx = walls.v[0]; break;
+      default: ny = -1; delta = disks.y[i] + disks.r[i] - walls.L[1]; wvy = walls.v[1]; break;
+    }
+    if (delta <= 0.0) {
+      c.touching = c.sliding = 0;
+      c.xi = c.fn = c.ft = 0.0;
+      continue;
+    }
+    const double m = 1.0 / disks.inv_m[i];
+    const double vrx = disks.vx[i] - wvx, vry = disks.vy[i] - wvy;
+    const double vn = vrx * nx + vry * ny;
+    const double fn_e = law.k_n * delta;
+    const double fn = fn_e - law.gamma_b * m * vn;
+    double fx = fn * nx, fy = fn * ny, ft = 0.0;
+    if (Ledger) energy.viscous += law.gamma_b * m * vn * vn * law.dt;
+    if (fr) {
+      const double tx = -ny, ty = nx;
+      const double b = law.law == TangentialLaw::classic ? disks.r[i] - delta : disks.r[i];
+      const double vt = vrx * tx + vry * ty - b * disks.w[i];
+      if (!c.touching) c.xi = 0.0;
+      bool sliding;
+      double slip;
+      const double ft_e = tangential_update(c.xi, vt, law.dt, law.k_t, law.mu_wall * fn_e, sliding, slip);
+      ft = ft_e - law.gamma_t * m * vt;
+      c.sliding = sliding;
+      fx += ft * tx;
+      fy += ft * ty;
+      disks.tq[i] -= b * ft;
+      if (Ledger) energy.viscous += law.gamma_t * m * vt * vt * law.dt, energy.friction += std::fabs(ft_e * slip);
+    }
+    c.touching = 1;
+    c.fn = fn;
+    c.ft = ft;
+    disks.fx[i] += fx;
+    disks.fy[i] += fy;
+    if (c.wall == kRight) walls.f_disks[0] -= fx;
+    if (c.wall == kTop) walls.f_disks[1] -= fy;
+  }
+}
+
+double World::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < disks.size(); ++i)
+    e += 0.5 * (disks.vx[i] * disks.vx[i] + disks.vy[i] * disks.vy[i]) / disks.inv_m[i] +
+         0.5 * disks.w[i] * disks.w[i] / disks.inv_I[i];
+  for (int m = 0; m < 2; ++m) e += 0.5 * walls.mass[m] * walls.v[m] * walls.v[m];
+  return e;
+}
+
+double World::elastic_energy() const {
+  double e = 0.0;
+  for (const Pair& p : contacts.pairs) {
+    if (!p.touching) continue;
+    const double dx = disks.x[p.i] - disks.x[p.j], dy = disks.y[p.i] - disks.y[p.j];
+    e += normal_elastic_energy(disks.r[p.i], disks.r[p.j], std::sqrt(dx * dx + dy * dy), law.k_n);
+    e += 0.5 * law.k_t * p.xi * p.xi;
+  }
+  for (const WallContact& c : contacts.walls) {
+    if (!c.touching) continue;
+    const int i = c.disk;
+    double delta = 0.0;
+    switch (c.wall) {
+      case kLeft: delta = disks.r[i] - disks.x[i]; break;
+      case kBottom: delta = disks.r[i] - disks.y[i]; break;
+      case kRight: delta = disks.x[i] + disks.r[i] - walls.L[0]; break;
+      default: delta = disks.y[i] + disks.r[i] - walls.L[1]; break;
+    }
+    if (delta > 0) e += 0.5 * law.k_n * delta * delta;
+    e += 0.5 * law.k_t * c.xi * c.xi;
+  }
+  return e;
+}
+
+}  // namespace ratchet
