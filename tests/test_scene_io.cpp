@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include <unistd.h>
 
 #include "ratchet/scene_io.h"
@@ -74,16 +76,40 @@ Scene modified_scene() {
   Scene s;
   s.name = "modified-scene_1.0";
   s.description = "quotes \" and unicode \xc2\xb5 and\nnewlines";
-  s.particles = {1234, 0.1 + 0.2, 1.0 / 3.0, 0.25, 3.0, 2500.0, std::numeric_limits<std::uint64_t>::max(), 0.123456789012345678,
-                 "packings/p.txt"};
-  s.contact = {1e-300 + 1e6, 0.5, 0.3, 0.05, 0.0, 1e300, 123.456, TangentialLaw::objective};
-  s.walls = {0.7, 0.0};
-  s.prep = {1.5, 0.01, 1e-12, 5e-4, 10.0, 1e7};
-  s.loading = {1e-4, 0.35, 1e5, 0};
-  s.integration = {Integrator::verlet, 0.999999999999999, 0.05, 2};
-  s.output = {7, 0, false, true, true, 3};
-  s.analysis = {16, 1e-3, 0.1};
+  auto& p = s.particles;
+  p.count = 1234, p.radius_mean = 0.1 + 0.2, p.radius_sd = 1.0 / 3.0, p.radius_min = 0.25, p.radius_max = 3.0;
+  p.density = 2500.0, p.seed = std::numeric_limits<std::uint64_t>::max(), p.initial_solid_fraction = 0.123456789012345678;
+  p.packing = "packings/p.txt";
+  auto& c = s.contact;
+  c.k_n = 1e6 + 1e-9, c.kt_over_kn = 0.5, c.mu = 0.3, c.mu_wall = 0.05;
+  c.inv_gamma_n = 0.0, c.inv_gamma_t = 1e300, c.inv_gamma_b = 123.456, c.tangential = TangentialLaw::objective;
+  s.walls.mass_rows = 0.7, s.walls.damping_ratio = 0.0;
+  auto& pr = s.prep;
+  pr.p0_ramp = 1.5, pr.global_damping = 0.01, pr.rest_ke = 1e-12, pr.rest_stress = 5e-4, pr.rest_hold = 10.0;
+  pr.max_time = 1e7;
+  s.loading.p0 = 1e-4, s.loading.delta_sigma = 0.35, s.loading.t0 = 1e5, s.loading.cycles = 0;
+  auto& i = s.integration;
+  i.integrator = Integrator::verlet, i.dt_fraction = 0.999999999999999, i.dt = 1.25e-7, i.skin = 0.05, i.threads = 2;
+  auto& o = s.output;
+  o.series_per_cycle = 7, o.checkpoint_every = 0, o.energy = false, o.fields = true, o.contact_displacements = true;
+  o.vtk_every = 3;
+  s.analysis.samples_per_cycle = 16, s.analysis.shakedown_ratio = 1e-3, s.analysis.collapse_strain = 0.1;
   return s;
+}
+
+// The number of members of an aggregate, by trying ever longer brace lists
+// of a value convertible to anything.
+struct AnyField {
+  template <class T>
+  operator T() const;
+};
+template <class T, class... Fields>
+constexpr std::size_t field_count() {
+  if constexpr (requires { T{Fields{}..., AnyField{}}; }) {
+    return field_count<T, Fields..., AnyField>();
+  } else {
+    return sizeof...(Fields);
+  }
 }
 
 }  // namespace
@@ -117,6 +143,7 @@ TEST(SceneIo, ModifiedSceneRoundTrip) {
   EXPECT_EQ(back.integration.integrator, Integrator::verlet);
   EXPECT_EQ(back.description, original.description);
   EXPECT_TRUE(back.output.fields);
+  EXPECT_EQ(back.integration.dt, 1.25e-7);
 }
 
 TEST(SceneIo, MissingKeysKeepDefaultsAndCommentsAreAllowed) {
@@ -132,6 +159,21 @@ TEST(SceneIo, MissingKeysKeepDefaultsAndCommentsAreAllowed) {
   EXPECT_EQ(s.loading.cycles, Scene{}.loading.cycles);
   EXPECT_EQ(s.particles.count, 1000);  // an integral float is a fine count
   EXPECT_EQ(s.contact.mu, Scene{}.contact.mu);
+}
+
+// Guards the key table against members added to scene.h and forgotten in
+// scene_io.cpp (then also add the range to validate and the key to docs/scenes.md).
+TEST(SceneIo, EveryMemberHasAKey) {
+  const auto doc = nlohmann::json::parse(ratchet::scene_to_json(Scene{}));
+  EXPECT_EQ(doc.size(), field_count<Scene>());
+  EXPECT_EQ(doc["particles"].size(), field_count<ratchet::ParticleParams>());
+  EXPECT_EQ(doc["contact"].size(), field_count<ratchet::ContactParams>());
+  EXPECT_EQ(doc["walls"].size(), field_count<ratchet::WallParams>());
+  EXPECT_EQ(doc["prep"].size(), field_count<ratchet::PrepParams>());
+  EXPECT_EQ(doc["loading"].size(), field_count<ratchet::LoadingParams>());
+  EXPECT_EQ(doc["integration"].size(), field_count<ratchet::IntegrationParams>());
+  EXPECT_EQ(doc["output"].size(), field_count<ratchet::OutputParams>());
+  EXPECT_EQ(doc["analysis"].size(), field_count<ratchet::AnalysisParams>());
 }
 
 TEST(SceneIo, EnumNames) {
@@ -265,6 +307,7 @@ TEST(SceneIo, EveryRangeIsChecked) {
       {R"({"loading": {"cycles": -1}})", "loading.cycles = -1"},
       {R"({"loading": {"cycles": 10000001}})", "loading.cycles = 10000001"},
       {R"({"integration": {"dt_fraction": 0}})", "integration.dt_fraction = 0"},
+      {R"({"integration": {"dt": -1e-7}})", "integration.dt = -1e-07"},
       {R"({"integration": {"skin": 0}})", "integration.skin = 0"},
       {R"({"integration": {"skin": 5.5}})", "integration.skin = 5.5"},
       {R"({"integration": {"threads": 0}})", "integration.threads = 0"},

@@ -256,7 +256,7 @@ const std::vector<Section>& sections() {
         RATCHET_FIELD(loading, LoadingParams, t0), RATCHET_FIELD(loading, LoadingParams, cycles)}},
       {"integration",
        {RATCHET_FIELD(integration, IntegrationParams, integrator),
-        RATCHET_FIELD(integration, IntegrationParams, dt_fraction),
+        RATCHET_FIELD(integration, IntegrationParams, dt_fraction), RATCHET_FIELD(integration, IntegrationParams, dt),
         RATCHET_FIELD(integration, IntegrationParams, skin), RATCHET_FIELD(integration, IntegrationParams, threads)}},
       {"output",
        {RATCHET_FIELD(output, OutputParams, series_per_cycle), RATCHET_FIELD(output, OutputParams, checkpoint_every),
@@ -469,6 +469,7 @@ void check_integration(const Ranges& r, const IntegrationParams& i) {
   r.open_closed("integration.dt_fraction", i.dt_fraction, 0.0, 1.0,
                 "a fraction of the integrator's stability bound, which the engine computes; above 1 the "
                 "time step would exceed it");
+  r.non_negative("integration.dt", i.dt, "in s; 0 = use dt_fraction; the engine refuses a dt above the bound");
   r.open_closed("integration.skin", i.skin, 0.0, 5.0, "in mean radii");
   r.closed("integration.threads", i.threads, 1, 256);
 }
