@@ -306,7 +306,18 @@ void Simulation::prepare(const std::function<bool(double)>& progress) {
       throw RunError(msg);
     }
   }
-  // At rest: the reference box of the strains, and the cyclic phase's clock.
+  begin_loading();
+}
+
+void Simulation::skip_preparation() {
+  if (!impl_->prepared) begin_loading();
+}
+
+void Simulation::begin_loading() {
+  Impl& m = *impl_;
+  World& w = m.world;
+  const double p0 = scene_.loading.p0 * scene_.contact.k_n;
+  // The reference box of the strains, and the cyclic phase's clock.
   w.drag = 0.0;
   w.ledger = scene_.output.energy;
   w.energy = {};

@@ -55,6 +55,9 @@ class Simulation {
   // gets the elapsed preparation time in t_s; returning false aborts.
   void prepare(const std::function<bool(double)>& progress = {});
   bool prepared() const;
+  // Starts cyclic loading from the packing as it is (no compression): for
+  // benchmarks and hand-built verification scenes.
+  void skip_preparation();
   // One time step of cyclic loading (requires prepare()). Returns true when
   // the step finished a cycle; the new record is then cycles().back().
   bool step();
@@ -93,6 +96,7 @@ class Simulation {
 
  private:
   Simulation();
+  void begin_loading();
   Scene scene_;
   TimeScales scales_;
   std::unique_ptr<Impl> impl_;

@@ -1,0 +1,253 @@
+// ratchet: the command-line program. run, resume, prepare, bench.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "ratchet/scene_io.h"
+#include "ratchet/simulation.h"
+#include "run_output.h"
+
+namespace fs = std::filesystem;
+using namespace ratchet;
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+void on_signal(int) { g_interrupted = true; }
+
+// A scene argument is a file, or the name of a shipped scene.
+std::string resolve_scene(const std::string& arg) {
+  if (fs::exists(arg)) return arg;
+  const fs::path shipped = fs::path(RATCHET_ASSETS_DIR) / "scenes" / (arg + ".json");
+  if (fs::exists(shipped)) return shipped.string();
+  std::string names;
+  if (fs::is_directory(fs::path(RATCHET_ASSETS_DIR) / "scenes"))
+    for (const auto& e : fs::directory_iterator(fs::path(RATCHET_ASSETS_DIR) / "scenes"))
+      if (e.path().extension() == ".json") names += " " + e.path().stem().string();
+  throw SceneError("no scene file '" + arg + "' and no shipped scene of that name (shipped:" + names + ")");
+}
+
+Scene scene_from_args(const std::string& arg, const std::vector<std::string>& sets) {
+  Scene s = load_scene(resolve_scene(arg));
+  for (const auto& a : sets) apply_override(s, a);
+  return s;
+}
+
+class Progress {
+ public:
+  explicit Progress(bool quiet) : tty_(!quiet && isatty(STDERR_FILENO)), quiet_(quiet) {}
+  void prep(double t_ts) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(tty_ ? 200 : 10000)) return;
+    last_ = now;
+    std::fprintf(stderr, tty_ ? "\r\033[Kpreparing: %.0f t_s of isotropic compression" : "preparing: %.0f t_s\n", t_ts);
+  }
+  void cycle(const Simulation& s, int target, double steps_per_s, bool force) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    const double frac = static_cast<double>(s.step_in_cycle()) / static_cast<double>(s.scales().steps_per_cycle);
+    const double done = s.cycle() + frac;
+    const double left_steps = (target - done) * static_cast<double>(s.scales().steps_per_cycle);
+    const double eta = steps_per_s > 0 ? left_steps / steps_per_s : 0.0;
+    const int width = 30;
+    const int fill = target > 0 ? static_cast<int>(width * done / target) : width;
+    std::string bar(static_cast<std::size_t>(std::clamp(fill, 0, width)), '#');
+    bar.resize(width, '.');
+    const double gp = s.cycles().empty() ? 0.0 : s.cycles().back().gamma_p;
+    if (tty_)
+      std::fprintf(stderr, "\r\033[K[%s] cycle %d/%d  t = %.4g s  %.3g steps/s  ETA %s  gamma_P = %.3e", bar.c_str(),
+                   s.cycle(), target, s.time(), steps_per_s, format_duration(eta).c_str(), gp);
+    else if (force)
+      std::fprintf(stderr, "cycle %d/%d  t = %.6g s  %.4g steps/s  ETA %s  gamma_P = %.6e\n", s.cycle(), target,
+                   s.time(), steps_per_s, format_duration(eta).c_str(), gp);
+  }
+  void done() {
+    if (tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool tty_, quiet_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+// Runs cycles until `target` completed cycles, with outputs, checkpoints and
+// the interrupt handling shared by run and resume.
+int drive(Simulation& sim, RunOutput& out, int target, bool quiet) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  Progress progress(quiet);
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::int64_t steps_start = sim.total_steps();
+  auto rate = [&] {
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return secs > 0 ? static_cast<double>(sim.total_steps() - steps_start) / secs : 0.0;
+  };
+  sim.set_series_sink([&](const SeriesSample& s) { out.series(s); });
+  const int ck = sim.scene().output.checkpoint_every;
+  const int vtk = sim.scene().output.vtk_every;
+  int status = 0;
+  try {
+    while (sim.cycle() < target) {
+      if (g_interrupted) {
+        status = 130;
+        break;
+      }
+      if (sim.step()) {
+        out.cycle(sim.cycles().back());
+        if (vtk > 0 && sim.cycle() % vtk == 0) out.vtk(sim);
+        if (ck > 0 && sim.cycle() % ck == 0) out.checkpoint(sim);
+        progress.cycle(sim, target, rate(), true);
+      } else if ((sim.step_in_cycle() & 1023) == 0) {
+        progress.cycle(sim, target, rate(), false);
+      }
+    }
+  } catch (const RunError& e) {
+    progress.done();
+    std::fprintf(stderr, "error: %s\n", e.what());
+    out.summary(sim, rate(), std::string("failed: ") + e.what());
+    std::fprintf(stderr, "outputs so far are intact in %s (last checkpoint: %s)\n", out.dir().c_str(),
+                 out.checkpoint_path().c_str());
+    return 3;
+  }
+  progress.done();
+  // Only at cycle boundaries: a checkpoint mid-cycle would resume from there.
+  if (sim.step_in_cycle() == 0) out.checkpoint(sim);
+  out.summary(sim, rate(), status == 130 ? "interrupted" : "finished");
+  const Regime r = sim.regime();
+  std::fprintf(stderr, "%s after %d cycles: regime %s (d gamma/dN = %.3e +- %.1e)\nresults in %s\n",
+               status == 130 ? "interrupted" : "done", sim.cycle(), r.name.c_str(), r.rate, r.rate_error,
+               out.dir().c_str());
+  if (status == 130 && sim.step_in_cycle() != 0)
+    std::fprintf(stderr, "the unfinished cycle %d will be recomputed by: ratchet resume %s\n", sim.cycle() + 1,
+                 out.dir().c_str());
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Ratchet: granular ratcheting of a polydisperse disk packing under cyclic biaxial loading"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", RATCHET_VERSION);
+
+  std::string scene_arg, out_dir, packing_out, bench_packing;
+  std::vector<std::string> sets;
+  int cycles = -1, threads = 0, vtk_every = -1, bench_steps = 2000, bench_repeats = 3;
+  bool quiet = false, force = false;
+
+  auto* run = app.add_subcommand("run", "prepare a sample and load it cyclically");
+  run->add_option("scene", scene_arg, "scene file or shipped scene name (ratcheting, shakedown, collapse, two_disks)")
+      ->required();
+  run->add_option("--cycles", cycles, "loading cycles (overrides loading.cycles)")->check(CLI::NonNegativeNumber);
+  run->add_option("--out", out_dir, "output directory (default out/<scene name>)");
+  run->add_option("--set", sets, "override a scene key: section.key=value")->take_all();
+  run->add_option("--threads", threads, "threads for the force loop")->check(CLI::Range(1, 256));
+  run->add_option("--vtk-every", vtk_every, "write VTK files every K cycles")->check(CLI::NonNegativeNumber);
+  run->add_flag("--quiet", quiet, "no progress display");
+  run->add_flag("--force", force, "overwrite an existing run in the output directory");
+
+  auto* resume = app.add_subcommand("resume", "continue a run from its last checkpoint, bit-exactly");
+  resume->add_option("dir", out_dir, "the run's output directory")->required();
+  resume->add_option("--cycles", cycles, "more cycles to run (default: up to loading.cycles)")
+      ->check(CLI::NonNegativeNumber);
+  resume->add_option("--threads", threads, "threads for the force loop")->check(CLI::Range(1, 256));
+  resume->add_flag("--quiet", quiet, "no progress display");
+
+  auto* prepare = app.add_subcommand("prepare", "compress a sample to rest and save it as a packing file");
+  prepare->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
+  prepare->add_option("--set", sets, "override a scene key")->take_all();
+  prepare->add_option("--out", packing_out, "packing file to write (x y r text)")->required();
+  prepare->add_flag("--quiet", quiet, "no progress display");
+
+  auto* bench = app.add_subcommand("bench", "time the engine: particle-steps per second");
+  bench->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
+  bench->add_option("--packing", bench_packing, "x y r packing to time (e.g. from shared/anchors/lammps/run.sh)");
+  bench->add_option("--set", sets, "override a scene key")->take_all();
+  bench->add_option("--steps", bench_steps, "steps per repeat")->check(CLI::PositiveNumber);
+  bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(CLI::PositiveNumber);
+  bench->add_option("--threads", threads, "threads")->check(CLI::Range(1, 256));
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (run->parsed()) {
+      Scene scene = scene_from_args(scene_arg, sets);
+      if (cycles >= 0) scene.loading.cycles = cycles;
+      if (threads > 0) scene.integration.threads = threads;
+      if (vtk_every >= 0) scene.output.vtk_every = vtk_every;
+      validate(scene);
+      if (out_dir.empty()) out_dir = "out/" + scene.name;
+      Simulation sim(scene);
+      RunOutput out = RunOutput::create(out_dir, sim, force);
+      Progress progress(quiet);
+      std::fprintf(stderr, "%s: %d disks, %s, %s tangential law, dt = %.4g s (%.3g of the bound), t_s = %.4g s, "
+                   "%lld steps per cycle\n", scene.name.c_str(), scene.particles.count,
+                   to_string(scene.integration.integrator), to_string(scene.contact.tangential), sim.scales().dt,
+                   sim.scales().dt / sim.scales().dt_bound, sim.scales().t_s, sim.scales().steps_per_cycle);
+      sim.prepare([&](double t) {
+        progress.prep(t);
+        return !g_interrupted.load();
+      });
+      progress.done();
+      out.prepared(sim);
+      return drive(sim, out, scene.loading.cycles, quiet);
+    }
+    if (resume->parsed()) {
+      std::map<std::string, std::int64_t> meta;
+      RunOutput out = RunOutput::reopen(out_dir);
+      Simulation sim = Simulation::load_checkpoint(out.checkpoint_path(), &meta);
+      out.truncate_to(meta);
+      if (threads > 0) sim.set_threads(threads);
+      const int target = cycles >= 0 ? sim.cycle() + cycles : sim.scene().loading.cycles;
+      std::fprintf(stderr, "resuming %s at cycle %d, up to cycle %d\n", out_dir.c_str(), sim.cycle(), target);
+      return drive(sim, out, target, quiet);
+    }
+    if (prepare->parsed()) {
+      Scene scene = scene_from_args(scene_arg, sets);
+      Simulation sim(scene);
+      Progress progress(quiet);
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.prepare([&](double t) {
+        progress.prep(t);
+        return !g_interrupted.load();
+      });
+      progress.done();
+      write_packing(packing_out, sim.snapshot(false));
+      const Snapshot s = sim.snapshot(false);
+      double area = 0;
+      for (double r : s.r) area += M_PI * r * r;
+      std::fprintf(stderr, "wrote %s: %zu disks at rest at P0 = %g k_n, solid fraction %.4f, in %.1f s\n",
+                   packing_out.c_str(), s.r.size(), scene.loading.p0, area / (s.box_w * s.box_h),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      return 0;
+    }
+    if (bench->parsed()) {
+      Scene scene = scene_from_args(scene_arg, sets);
+      if (!bench_packing.empty()) {
+        scene.particles.packing = bench_packing;
+        scene.particles.count = static_cast<int>(read_packing(bench_packing).r.size());
+      }
+      if (threads > 0) scene.integration.threads = threads;
+      return run_bench(scene, bench_steps, bench_repeats);
+    }
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

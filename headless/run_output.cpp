@@ -1,0 +1,261 @@
+#include "run_output.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "ratchet/scene_io.h"
+#include "ratchet/vtk.h"
+
+namespace fs = std::filesystem;
+
+namespace ratchet {
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+[[noreturn]] void io_fail(const std::string& what, const std::string& path) {
+  throw std::runtime_error("cannot " + what + " '" + path + "': " + std::strerror(errno) +
+                           " (check the directory exists, is writable and the disk is not full)");
+}
+
+void write_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) io_fail("write", tmp);
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0;
+  std::fclose(f);
+  if (!ok) {
+    std::remove(tmp.c_str());
+    io_fail("write", tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) io_fail("move into place", path);
+}
+
+constexpr const char* kSeriesHeader = "t,sigma1,sigma2,sigma1_wall,sigma2_wall,eps1,eps2,gamma,q,sliding,kinetic\n";
+constexpr const char* kCyclesHeader =
+    "cycle,t,gamma_p,rate,eps1,eps2,eps1_r,eps2_r,gamma_r,m_r,zeta,a_h,b_l,b_u,sliding_mean,sliding_peak,phi,z,"
+    "work,d_kinetic,d_elastic,friction,viscous,imbalance\n";
+
+std::int64_t file_size(std::FILE* f) {
+  const long p = std::ftell(f);
+  return p;
+}
+
+// The mean of a field over the second half of the cycles (the steady state).
+template <class F>
+double late_mean(const std::vector<CycleRecord>& c, F f) {
+  if (c.empty()) return 0.0;
+  const std::size_t first = c.size() / 2;
+  double s = 0.0;
+  for (std::size_t k = first; k < c.size(); ++k) s += f(c[k]);
+  return s / static_cast<double>(c.size() - first);
+}
+
+}  // namespace
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char b[64];
+  if (s < 60) std::snprintf(b, sizeof b, "%.0fs", s);
+  else if (s < 3600) std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  else std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s) / 3600, (static_cast<int>(s) % 3600) / 60);
+  return b;
+}
+
+RunOutput::RunOutput(RunOutput&& o) noexcept
+    : dir_(std::move(o.dir_)), series_(o.series_), cycles_(o.cycles_), wall_start_(o.wall_start_) {
+  o.series_ = o.cycles_ = nullptr;
+}
+
+RunOutput::~RunOutput() {
+  if (series_) std::fclose(series_);
+  if (cycles_) std::fclose(cycles_);
+}
+
+RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool force) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output directory '" + dir + "': " + ec.message());
+  for (const char* f : {"checkpoint.bin", "cycles.csv", "series.csv", "summary.json"}) {
+    if (!fs::exists(fs::path(dir) / f)) continue;
+    if (!force)
+      throw std::invalid_argument("'" + dir + "' holds a run already (" + f +
+                                  "): continue it with `ratchet resume " + dir +
+                                  "`, choose another --out, or pass --force to overwrite it");
+    fs::remove(fs::path(dir) / f);
+  }
+  RunOutput o;
+  o.dir_ = dir;
+  o.wall_start_ = now_s();
+  write_atomic(dir + "/scene.json", scene_to_json(sim.scene()));
+  o.series_ = std::fopen((dir + "/series.csv").c_str(), "w");
+  if (!o.series_) io_fail("write", dir + "/series.csv");
+  o.cycles_ = std::fopen((dir + "/cycles.csv").c_str(), "w");
+  if (!o.cycles_) io_fail("write", dir + "/cycles.csv");
+  std::fputs(kSeriesHeader, o.series_);
+  std::fputs(kCyclesHeader, o.cycles_);
+  o.flush();
+  return o;
+}
+
+RunOutput RunOutput::reopen(const std::string& dir) {
+  if (!fs::exists(fs::path(dir) / "checkpoint.bin"))
+    throw std::invalid_argument("'" + dir + "' has no checkpoint.bin: it is not a run directory (start one with "
+                                "`ratchet run SCENE --out " + dir + "`)");
+  RunOutput o;
+  o.dir_ = dir;
+  o.wall_start_ = now_s();
+  return o;
+}
+
+void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta) {
+  // Cut the CSV files back to what they held when the checkpoint was taken:
+  // rows written after it are recomputed, bit for bit.
+  for (const char* name : {"series.csv", "cycles.csv"}) {
+    const auto it = meta.find(std::string(name) + ".bytes");
+    if (it == meta.end()) throw std::runtime_error("checkpoint has no size for " + std::string(name));
+    const fs::path p = fs::path(dir_) / name;
+    std::error_code ec;
+    const auto size = fs::file_size(p, ec);
+    if (ec || size < static_cast<std::uintmax_t>(it->second))
+      throw std::runtime_error("'" + p.string() + "' is shorter than when the checkpoint was written: it was " +
+                               "changed or damaged; start the run again");
+    fs::resize_file(p, static_cast<std::uintmax_t>(it->second), ec);
+    if (ec) throw std::runtime_error("cannot truncate '" + p.string() + "': " + ec.message());
+  }
+  open_appending();
+}
+
+void RunOutput::open_appending() {
+  series_ = std::fopen((dir_ + "/series.csv").c_str(), "a");
+  if (!series_) io_fail("append to", dir_ + "/series.csv");
+  cycles_ = std::fopen((dir_ + "/cycles.csv").c_str(), "a");
+  if (!cycles_) io_fail("append to", dir_ + "/cycles.csv");
+}
+
+void RunOutput::flush() {
+  if (std::fflush(series_) != 0) io_fail("write", dir_ + "/series.csv");
+  if (std::fflush(cycles_) != 0) io_fail("write", dir_ + "/cycles.csv");
+}
+
+void RunOutput::prepared(const Simulation& sim) { checkpoint(sim); }
+
+void RunOutput::series(const SeriesSample& s) {
+  std::fprintf(series_, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.t, s.sigma1,
+               s.sigma2, s.sigma1_wall, s.sigma2_wall, s.eps1, s.eps2, s.gamma, s.q, s.sliding, s.kinetic);
+}
+
+void RunOutput::cycle(const CycleRecord& c) {
+  std::fprintf(cycles_,
+               "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+               c.cycle, c.t, c.gamma_p, c.rate, c.eps1, c.eps2, c.eps1_r, c.eps2_r, c.gamma_r, c.m_r, c.zeta, c.a_h,
+               c.b_l, c.b_u, c.sliding_mean, c.sliding_peak, c.phi, c.z, c.work, c.d_kinetic, c.d_elastic,
+               c.friction, c.viscous, c.imbalance);
+  flush();
+}
+
+void RunOutput::checkpoint(const Simulation& sim) {
+  flush();
+  std::map<std::string, std::int64_t> meta;
+  meta["series.csv.bytes"] = file_size(series_);
+  meta["cycles.csv.bytes"] = file_size(cycles_);
+  sim.save_checkpoint(checkpoint_path(), meta);
+}
+
+void RunOutput::vtk(const Simulation& sim) {
+  const fs::path d = fs::path(dir_) / "vtk";
+  fs::create_directories(d);
+  char name[64];
+  const Snapshot s = sim.snapshot(true);
+  std::snprintf(name, sizeof name, "disks_%06d.vtp", sim.cycle());
+  write_vtk_disks(s, (d / name).string());
+  std::snprintf(name, sizeof name, "contacts_%06d.vtp", sim.cycle());
+  write_vtk_contacts(s, (d / name).string());
+}
+
+void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::string& status) {
+  using nlohmann::json;
+  const Regime r = sim.regime();
+  const auto& c = sim.cycles();
+  json j;
+  j["version"] = RATCHET_VERSION;
+  j["status"] = status;
+  j["scene"] = json::parse(scene_to_json(sim.scene()));
+  j["sign_convention"] =
+      "compression positive: eps_i = (L_i0 - L_i)/L_i0, gamma = eps2 - eps1 (grows under the vertical load); "
+      "stresses compressive positive; q and delta_sigma in units of P0; M_R in units of P0";
+  j["integrator"] = to_string(sim.scene().integration.integrator);
+  j["tangential"] = to_string(sim.scene().contact.tangential);
+  j["cycles"] = sim.cycle();
+  j["regime"] = {{"name", r.name}, {"rate", r.rate}, {"rate_error", r.rate_error}, {"gamma_r", r.gamma_r},
+                 {"reason", r.reason}, {"rule", "docs/model.md#regime"}};
+  j["fitted_strain_rate"] = r.rate;
+  j["late_means"] = {
+      {"note", "means over the second half of the cycles"},
+      {"m_r", late_mean(c, [](const CycleRecord& x) { return x.m_r; })},
+      {"zeta", late_mean(c, [](const CycleRecord& x) { return x.zeta; })},
+      {"b_l", late_mean(c, [](const CycleRecord& x) { return x.b_l; })},
+      {"b_u", late_mean(c, [](const CycleRecord& x) { return x.b_u; })},
+      {"a_h", late_mean(c, [](const CycleRecord& x) { return x.a_h; })},
+      {"sliding_mean", late_mean(c, [](const CycleRecord& x) { return x.sliding_mean; })},
+      {"phi", late_mean(c, [](const CycleRecord& x) { return x.phi; })},
+      {"z", late_mean(c, [](const CycleRecord& x) { return x.z; })},
+      {"energy_imbalance_over_dissipation",
+       late_mean(c, [](const CycleRecord& x) {
+         const double dis = x.friction + x.viscous;
+         return dis > 0 ? x.imbalance / dis : 0.0;
+       })}};
+  j["m_r"] = j["late_means"]["m_r"];
+  j["zeta"] = j["late_means"]["zeta"];
+  j["b_l"] = j["late_means"]["b_l"];
+  j["b_u"] = j["late_means"]["b_u"];
+  const TimeScales& ts = sim.scales();
+  j["time"] = {{"t_s", ts.t_s}, {"dt", ts.dt}, {"dt_bound", ts.dt_bound}, {"dt_over_bound", ts.dt / ts.dt_bound},
+               {"steps_per_cycle", ts.steps_per_cycle}, {"omega_max", ts.omega_max}};
+  const double wall = now_s() - wall_start_;
+  j["steps"] = sim.total_steps();
+  j["contact_rebuilds"] = sim.contact_rebuilds();
+  j["wall_clock_s"] = wall;
+  j["steps_per_s"] = steps_per_s;
+  j["particle_steps_per_s"] = steps_per_s * sim.scene().particles.count;
+  j["threads"] = sim.threads();
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim.state_hash()));
+  j["state_hash"] = hash;
+  j["files"] = {"scene.json", "series.csv", "cycles.csv", "checkpoint.bin"};
+  write_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
+}
+
+int run_bench(const Scene& scene, int steps, int repeats) {
+  Simulation sim(scene);
+  sim.skip_preparation();
+  for (int k = 0; k < std::min(steps, 200); ++k) sim.step();  // warm-up
+  std::vector<double> rates;
+  for (int rep = 0; rep < repeats; ++rep) {
+    const double t0 = now_s();
+    for (int k = 0; k < steps; ++k) sim.step();
+    const double dt = now_s() - t0;
+    rates.push_back(steps / dt);
+    std::printf("ratchet N=%d integrator=%s threads=%d repeat=%d steps/s=%.1f particle-steps/s=%.4g\n",
+                scene.particles.count, to_string(scene.integration.integrator), sim.threads(), rep + 1, steps / dt,
+                steps / dt * scene.particles.count);
+  }
+  std::sort(rates.begin(), rates.end());
+  const double med = rates[rates.size() / 2];
+  std::printf("MEDIAN ratchet N=%d integrator=%s threads=%d steps/s=%.1f particle-steps/s=%.4g\n",
+              scene.particles.count, to_string(scene.integration.integrator), sim.threads(), med,
+              med * scene.particles.count);
+  return 0;
+}
+
+}  // namespace ratchet

@@ -1,0 +1,47 @@
+// The files of a run directory: scene.json, series.csv, cycles.csv,
+// summary.json, checkpoint.bin, and on request vtk/ and fields/. Rows are
+// flushed at each cycle's end; the checkpoint records how long the CSV files
+// were, so that resume cuts them back to exactly that and appends.
+#pragma once
+
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "ratchet/simulation.h"
+
+namespace ratchet {
+
+class RunOutput {
+ public:
+  static RunOutput create(const std::string& dir, const Simulation& sim, bool force);
+  static RunOutput reopen(const std::string& dir);
+  RunOutput(RunOutput&&) noexcept;
+  ~RunOutput();
+
+  void prepared(const Simulation& sim);          // checkpoint at cycle 0
+  void series(const SeriesSample& s);
+  void cycle(const CycleRecord& c);
+  void checkpoint(const Simulation& sim);
+  void vtk(const Simulation& sim);
+  void fields(const Simulation& sim);
+  void summary(const Simulation& sim, double steps_per_s, const std::string& status);
+  void truncate_to(const std::map<std::string, std::int64_t>& meta);
+
+  const std::string& dir() const { return dir_; }
+  std::string checkpoint_path() const { return dir_ + "/checkpoint.bin"; }
+
+ private:
+  RunOutput() = default;
+  void open_appending();
+  void flush();
+  std::string dir_;
+  std::FILE* series_ = nullptr;
+  std::FILE* cycles_ = nullptr;
+  double wall_start_ = 0.0;
+};
+
+std::string format_duration(double seconds);
+int run_bench(const Scene& scene, int steps, int repeats);
+
+}  // namespace ratchet
