@@ -24,6 +24,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(GTest REQUIRED)
 
 add_subdirectory(engine)
+add_subdirectory(viewer)  # before headless: ratchet snapshot links the renderer
 add_subdirectory(headless)
 
 enable_testing()

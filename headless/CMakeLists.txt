@@ -1,3 +1,16 @@
 add_executable(ratchet main.cpp run_output.cpp)
 target_link_libraries(ratchet PRIVATE ratchet_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(ratchet PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+# ratchet snapshot: OSMesa context (libOSMesa opened at run time), offscreen
+# composition of the views with the viewer's renderer, PNG output.
+if(RATCHET_BUILD_GL)
+  add_library(ratchet_headless_render STATIC osmesa_context.cpp snapshot_render.cpp snapshot_cmd.cpp)
+  target_include_directories(ratchet_headless_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  # Only the headers of OSMesa (GL/osmesa.h): the library itself is dlopen()ed.
+  target_link_libraries(ratchet_headless_render PUBLIC ratchet_draw ratchet_imgui_gl PRIVATE ratchet_engine
+                        PkgConfig::STB CLI11::CLI11 ${CMAKE_DL_LIBS})
+  target_compile_definitions(ratchet_headless_render PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  add_executable(ratchet-snapshot snapshot_tool.cpp)
+  target_link_libraries(ratchet-snapshot PRIVATE ratchet_headless_render)
+endif()

@@ -1,0 +1,262 @@
+#include "snapshot_cmd.h"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "osmesa_context.h"
+#include "ratchet/scene_io.h"
+#include "ratchet/simulation.h"
+
+namespace fs = std::filesystem;
+
+namespace ratchet {
+
+namespace {
+
+bool looks_like_json(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char c = 0;
+  while (f.get(c))
+    if (!std::isspace(static_cast<unsigned char>(c))) return c == '{' || c == '/';
+  return false;
+}
+
+// A series.csv written by `ratchet run`: columns found by their header names.
+std::vector<SeriesSample> read_series_csv(const std::string& path, double t_max) {
+  std::vector<SeriesSample> out;
+  std::ifstream f(path);
+  std::string line;
+  if (!f || !std::getline(f, line)) return out;
+  std::vector<std::string> cols;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cols.push_back(c);
+  }
+  auto field = [](SeriesSample& s, const std::string& name) -> double* {
+    if (name == "t") return &s.t;
+    if (name == "sigma1") return &s.sigma1;
+    if (name == "sigma2") return &s.sigma2;
+    if (name == "sigma1_wall") return &s.sigma1_wall;
+    if (name == "sigma2_wall") return &s.sigma2_wall;
+    if (name == "eps1") return &s.eps1;
+    if (name == "eps2") return &s.eps2;
+    if (name == "gamma") return &s.gamma;
+    if (name == "q") return &s.q;
+    if (name == "sliding") return &s.sliding;
+    if (name == "kinetic") return &s.kinetic;
+    return nullptr;
+  };
+  const double tol = 1e-9 * std::max(std::abs(t_max), 1e-30);
+  while (std::getline(f, line)) {
+    if (line.empty()) continue;
+    SeriesSample s;
+    std::size_t a = 0;
+    for (std::size_t k = 0; k < cols.size() && a <= line.size(); ++k) {
+      const std::size_t e = std::min(line.find(',', a), line.size());
+      if (double* v = field(s, cols[k])) *v = std::strtod(line.c_str() + a, nullptr);
+      a = e + 1;
+    }
+    if (s.t > t_max + tol) break;  // rows past the checkpoint belong to a later state
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string shipped_scene(const std::string& name) {
+  const fs::path p = fs::path(RATCHET_ASSETS_DIR) / "scenes" / (name + ".json");
+  if (fs::exists(p)) return p.string();
+  std::string names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(RATCHET_ASSETS_DIR) / "scenes", ec))
+    if (e.path().extension() == ".json") names += " " + e.path().stem().string();
+  throw SceneError("no scene, checkpoint or run directory '" + name + "' and no shipped scene of that name (shipped:" +
+                   (names.empty() ? std::string(" none") : names) + ")");
+}
+
+class Progress {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet) {}
+  void say(const char* what, double v) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(2)) return;
+    last_ = now;
+    std::fprintf(stderr, what, v);
+  }
+
+ private:
+  bool quiet_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+void run_cycles(Simulation& sim, int cycles, std::vector<SeriesSample>& series, bool quiet) {
+  sim.set_series_sink([&](const SeriesSample& s) { series.push_back(s); });
+  Progress progress(quiet);
+  const int target = sim.cycle() + cycles;
+  while (sim.cycle() < target) {
+    sim.run_cycle();
+    progress.say("snapshot: cycle %.0f done\n", sim.cycle());
+  }
+  sim.set_series_sink({});
+}
+
+}  // namespace
+
+void parse_size(const std::string& s, int& w, int& h) {
+  long a = 0, b = 0;
+  char x = 0, rest = 0;
+  const int n = std::sscanf(s.c_str(), "%ld%c%ld%c", &a, &x, &b, &rest);
+  if (n == 1) b = a;
+  else if (!(n == 3 && (x == 'x' || x == 'X')))
+    throw std::invalid_argument("--size '" + s + "': expected WxH (e.g. 1024x768) or N for NxN");
+  const long lo = OsmesaContext::kMinSide, hi = OsmesaContext::kMaxSide;
+  if (a < lo || b < lo || a > hi || b > hi)
+    throw std::invalid_argument("--size " + std::to_string(a) + "x" + std::to_string(b) +
+                                ": each side must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
+                                " pixels");
+  w = static_cast<int>(a);
+  h = static_cast<int>(b);
+}
+
+ViewData load_view_data(const SnapshotOptions& o, bool need_fields) {
+  std::string path = o.input;
+  if (fs::is_directory(path)) {
+    path = (fs::path(path) / "checkpoint.bin").string();
+    if (!fs::exists(path)) throw std::runtime_error("'" + o.input + "' is a directory without a checkpoint.bin");
+  }
+  if (!fs::exists(path)) path = shipped_scene(path);
+  ViewData d;
+  if (looks_like_json(path)) {
+    Scene scene = load_scene(path);
+    for (const auto& a : o.sets) apply_override(scene, a);
+    if (need_fields) scene.output.fields = true;  // the vortex view needs the per-cycle displacements
+    validate(scene);
+    Simulation sim(scene);
+    if (!o.quiet)
+      std::fprintf(stderr, "snapshot: preparing %s (%d disks) at P0, then %d cycle(s)\n", scene.name.c_str(),
+                   scene.particles.count, o.cycles);
+    Progress progress(o.quiet);
+    sim.prepare([&](double t) {
+      progress.say("snapshot: %.0f t_s of isotropic compression\n", t);
+      return true;
+    });
+    run_cycles(sim, o.cycles, d.series, o.quiet);
+    d.snapshot = sim.snapshot(true);
+    d.cycles = sim.cycles();
+    d.period = sim.scene().loading.t0 * sim.scales().t_s;
+    d.title = sim.scene().name;
+    return d;
+  }
+  Simulation sim = Simulation::load_checkpoint(path);
+  const fs::path csv = fs::path(path).parent_path() / "series.csv";
+  if (fs::exists(csv)) d.series = read_series_csv(csv.string(), sim.time());
+  if (!o.sets.empty() || (need_fields && o.cycles > 0 && !sim.scene().output.fields)) {
+    Scene scene = sim.scene();
+    for (const auto& a : o.sets) apply_override(scene, a);
+    if (need_fields && o.cycles > 0) scene.output.fields = true;
+    sim.update_scene(scene);
+  }
+  run_cycles(sim, o.cycles, d.series, o.quiet);
+  d.snapshot = sim.snapshot(true);
+  d.cycles = sim.cycles();
+  d.period = sim.scene().loading.t0 * sim.scales().t_s;
+  d.title = sim.scene().name;
+  return d;
+}
+
+CLI::App* add_snapshot_command(CLI::App& app, SnapshotOptions& o) {
+  auto* s = app.add_subcommand("snapshot", "render a picture of a scene, checkpoint or run directory (no display)");
+  s->add_option("input", o.input, "scene file or shipped name (prepared, then --cycles), checkpoint file, or run dir")
+      ->required();
+  s->add_option("--cycles", o.cycles, "loading cycles to run first (default 0)")->check(CLI::NonNegativeNumber);
+  s->add_option("--view", o.view, "disks | contacts | vortex | loop | dashboard (default disks)");
+  s->add_option("--color", o.color, "disk colour: radius | rotation | coordination | displacement | uniform");
+  s->add_option("--size", o.size, "image size WxH in pixels (default 1024x1024)");
+  s->add_option("--magnification", o.magnification, "vortex arrow length / displacement (default: automatic)")
+      ->check(CLI::NonNegativeNumber);
+  s->add_option("--set", o.sets, "override a scene key: section.key=value")->take_all();
+  s->add_option("--out", o.out, "PNG file to write")->required();
+  s->add_flag("--quiet", o.quiet, "no progress messages");
+  return s;
+}
+
+int run_snapshot(const SnapshotOptions& o) {
+  SnapshotView view;
+  if (!parse_view(o.view, view)) {
+    std::fprintf(stderr, "error: --view '%s': expected one of disks, contacts, vortex, loop, dashboard\n",
+                 o.view.c_str());
+    return 2;
+  }
+  draw::DrawParams params = default_params(view);
+  if (!o.color.empty() && !draw::parse_color_field(o.color, params.color)) {
+    std::fprintf(stderr, "error: --color '%s': expected radius, rotation, coordination, displacement or uniform\n",
+                 o.color.c_str());
+    return 2;
+  }
+  params.vortex_magnification = o.magnification;
+  int w = 0, h = 0;
+  try {
+    parse_size(o.size, w, h);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    // Everything that can fail cheaply fails before a long preparation.
+    check_writable(o.out);
+    { OsmesaContext probe(OsmesaContext::kMinSide, OsmesaContext::kMinSide); }
+    const bool need_fields = view == SnapshotView::vortex || params.color == draw::ColorField::displacement;
+    const ViewData data = load_view_data(o, need_fields);
+    const auto t0 = std::chrono::steady_clock::now();
+    const RenderedImage img = render_offscreen(data, view, w, h, params);
+    write_png(o.out, img.width, img.height, img.rgb);
+    if (!o.quiet)
+      std::fprintf(stderr, "wrote %s (%dx%d, %s view, cycle %d, %zu disks, %.2f s on %s)\n", o.out.c_str(), w, h,
+                   to_string(view), data.snapshot.cycle, data.snapshot.x.size(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                   img.gl_renderer.c_str());
+    if (need_fields && data.snapshot.dx.empty())
+      std::fprintf(stderr,
+                   "note: the input has no per-cycle displacement field; run with --set output.fields=true, or give "
+                   "--cycles 1 or more\n");
+    return 0;
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const RunError& e) {
+    std::fprintf(stderr, "error: the run failed: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
+int snapshot_main(int argc, char** argv) {
+  CLI::App app{"ratchet snapshot"};
+  SnapshotOptions o;
+  CLI::App* s = add_snapshot_command(app, o);
+  // Parse "snapshot <args...>" through the subcommand so that help and
+  // messages are the same as when wired into the main program.
+  std::vector<std::string> args;
+  args.reserve(static_cast<std::size_t>(argc));
+  for (int k = argc - 1; k >= 1; --k) args.emplace_back(argv[k]);
+  args.emplace_back("snapshot");
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  (void)s;
+  return run_snapshot(o);
+}
+
+}  // namespace ratchet

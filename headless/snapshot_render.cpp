@@ -1,0 +1,240 @@
+#include "snapshot_render.h"
+
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+#include <stb_image_write.h>  // declarations only: the implementation is compiled into libstb.so
+
+#include <cerrno>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "osmesa_context.h"
+#include "ratchet/draw/overlay.h"
+
+namespace ratchet {
+
+namespace fs = std::filesystem;
+
+const char* to_string(SnapshotView v) {
+  switch (v) {
+    case SnapshotView::disks: return "disks";
+    case SnapshotView::contacts: return "contacts";
+    case SnapshotView::vortex: return "vortex";
+    case SnapshotView::loop: return "loop";
+    case SnapshotView::dashboard: return "dashboard";
+  }
+  return "?";
+}
+
+bool parse_view(const std::string& s, SnapshotView& out) {
+  for (SnapshotView v : {SnapshotView::disks, SnapshotView::contacts, SnapshotView::vortex, SnapshotView::loop,
+                         SnapshotView::dashboard})
+    if (s == to_string(v)) {
+      out = v;
+      return true;
+    }
+  return false;
+}
+
+draw::DrawParams default_params(SnapshotView v) {
+  draw::DrawParams p;
+  switch (v) {
+    case SnapshotView::disks: break;
+    case SnapshotView::contacts:
+    case SnapshotView::dashboard:
+      p.contacts = true;
+      p.color = draw::ColorField::coordination;
+      break;
+    case SnapshotView::vortex:
+      p.vortex = true;
+      p.color = draw::ColorField::displacement;
+      break;
+    case SnapshotView::loop: p.disks = false; break;
+  }
+  return p;
+}
+
+const draw::plot::Frame* RenderedImage::plot(const std::string& name) const {
+  for (const auto& [n, f] : plots)
+    if (n == name) return &f;
+  return nullptr;
+}
+
+namespace {
+
+// ImGui with no window system (trap 6: no input queue in 1.86, so the state is
+// set directly; the mouse is parked off-screen so nothing hovers).
+class HeadlessImGui {
+ public:
+  HeadlessImGui(int w, int h) {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;
+    io.LogFilename = nullptr;
+    io.DisplaySize = ImVec2(static_cast<float>(w), static_cast<float>(h));
+    io.DisplayFramebufferScale = ImVec2(1, 1);
+    io.DeltaTime = 1.0f / 60.0f;
+    io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);
+    ImGui::StyleColorsLight();
+    if (!ImGui_ImplOpenGL3_Init("#version 330 core")) {
+      ImGui::DestroyContext();
+      throw std::runtime_error("the ImGui OpenGL3 backend does not start on this context");
+    }
+  }
+  ~HeadlessImGui() {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui::DestroyContext();
+  }
+  void new_frame() {
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui::NewFrame();
+  }
+  void render() {
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  }
+};
+
+// A scene view in the rectangle [x0,y0]-[x1,y1]: a caption strip on top
+// (wrapped when narrow), the box fitted below it, the legends in a strip at the
+// bottom (side by side, or stacked when narrow).
+void scene_panel(draw::Renderer& renderer, const ViewData& d, const draw::DrawParams& p, float x0, float y0, float x1,
+                 float y1, int fb_w, int fb_h, RenderedImage& img) {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const float fs = ImGui::GetFontSize();
+  std::string caption = d.title.empty() ? "" : d.title + "   ";
+  caption = draw::wrap_fields(caption + draw::snapshot_caption(d.snapshot), x1 - x0 - 16);
+  const float cap_h = ImGui::CalcTextSize(caption.c_str()).y + 10;
+  const bool legend = p.disks && p.color != draw::ColorField::uniform;
+  const bool lines = p.contacts || p.vortex;
+  const bool stacked = legend && lines && x1 - x0 < 700;
+  const float color_h = 3 * fs + 20, lines_h = (p.contacts ? 2 : 0) * (fs + 4) + (p.vortex ? 1 : 0) * (fs + 4) + 6;
+  const float leg_h = stacked ? color_h + lines_h + 12 : (legend || lines) ? std::max(legend ? color_h : 0, lines ? lines_h : 0) + 8 : 0.0f;
+  img.scene_view = draw::ViewTransform::fit(d.snapshot.box_w, d.snapshot.box_h, x0, y0 + cap_h, x1 - x0,
+                                            y1 - y0 - cap_h - leg_h, 10.0);
+  draw::DrawParams q = p;
+  q.clear = false;  // the frame was cleared once, with the same background
+  img.result = renderer.draw(d.snapshot, q, img.scene_view, fb_w, fb_h);
+  img.has_scene = true;
+  img.params = p;
+  draw::draw_text_box(dl, ImVec2(x0 + 4, y0 + 3), caption);
+  float ly = y1 - leg_h + 4;
+  float lx = x0 + 6;
+  if (legend) {
+    const float w = std::min(300.0f, 0.45f * (x1 - x0));
+    draw::draw_color_legend(dl, ImVec2(lx, ly), w, img.result.scale);
+    if (stacked) ly += color_h + 6;
+    else lx += w + 10;
+  }
+  if (lines) draw::draw_line_legend(dl, ImVec2(lx, ly), p, img.result);
+}
+
+void plot_panel(const std::string& name, const draw::plot::Axes& axes, const std::vector<draw::plot::Series>& series,
+                ImVec2 p0, ImVec2 p1, RenderedImage& img) {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  img.plots.emplace_back(name, draw::plot::draw_plot(dl, p0, p1, axes, series));
+}
+
+}  // namespace
+
+RenderedImage render_offscreen(const ViewData& d, SnapshotView view, int w, int h, const draw::DrawParams& p) {
+  OsmesaContext gl(w, h);
+  RenderedImage img;
+  img.width = w;
+  img.height = h;
+  img.gl_renderer = draw::gl_renderer_string();
+  {
+    draw::Renderer renderer;
+    HeadlessImGui imgui(w, h);
+    imgui.new_frame();
+    draw::clear_framebuffer(p.background, w, h);
+    const float W = static_cast<float>(w), H = static_cast<float>(h);
+    namespace pl = draw::plot;
+    switch (view) {
+      case SnapshotView::disks:
+      case SnapshotView::contacts:
+      case SnapshotView::vortex: scene_panel(renderer, d, p, 0, 0, W, H, w, h, img); break;
+      case SnapshotView::loop:
+        plot_panel("loop", pl::loop_axes(), pl::loop_series(d.series, d.cycles, d.period), ImVec2(0, 0), ImVec2(W, H),
+                   img);
+        break;
+      case SnapshotView::dashboard: {
+        // The scene on the left, four plots on the right (M_R and zeta share a cell).
+        const float split = std::floor(W * 0.5f);
+        scene_panel(renderer, d, p, 0, 0, split, H, w, h, img);
+        const float cx = std::floor(split + 0.5f * (W - split)), cy = std::floor(0.5f * H), cz = std::floor(0.75f * H);
+        plot_panel("loop", pl::loop_axes(), pl::loop_series(d.series, d.cycles, d.period), ImVec2(split, 0),
+                   ImVec2(cx, cy), img);
+        plot_panel("gamma_p", pl::gamma_p_axes(), pl::gamma_p_series(d.cycles), ImVec2(cx, 0), ImVec2(W, cy), img);
+        plot_panel("sliding", pl::sliding_axes(d.period), pl::sliding_series(d.series, d.period), ImVec2(split, cy),
+                   ImVec2(cx, H), img);
+        plot_panel("m_r", pl::m_r_axes(), pl::m_r_series(d.cycles), ImVec2(cx, cy), ImVec2(W, cz), img);
+        plot_panel("zeta", pl::zeta_axes(), pl::zeta_series(d.cycles), ImVec2(cx, cz), ImVec2(W, H), img);
+        // Hairlines between the panels.
+        ImDrawList* dl = ImGui::GetBackgroundDrawList();
+        const ImU32 sep = IM_COL32(170, 170, 170, 255);
+        dl->AddLine(ImVec2(split + 0.5f, 0), ImVec2(split + 0.5f, H), sep);
+        dl->AddLine(ImVec2(cx + 0.5f, 0), ImVec2(cx + 0.5f, H), sep);
+        dl->AddLine(ImVec2(split, cy + 0.5f), ImVec2(W, cy + 0.5f), sep);
+        break;
+      }
+    }
+    imgui.render();
+    img.rgb = gl.read_rgb();
+  }
+  return img;
+}
+
+void check_writable(const std::string& path) {
+  if (path.empty()) throw std::runtime_error("no output file given (--out FILE.png)");
+  const fs::path p(path);
+  std::error_code ec;
+  if (fs::is_directory(p, ec))
+    throw std::runtime_error("cannot write '" + path + "': it is a directory; give a file name such as " +
+                             (p / "snapshot.png").string());
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error("cannot write '" + path + "': the directory '" + dir.string() + "' does not exist");
+  const std::string probe = path + ".tmp";
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  std::fclose(f);
+  std::remove(probe.c_str());
+}
+
+void write_png(const std::string& path, int w, int h, const std::vector<std::uint8_t>& rgb) {
+  if (rgb.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3)
+    throw std::runtime_error("write_png: the pixel buffer does not match " + std::to_string(w) + "x" +
+                             std::to_string(h));
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  struct Sink {
+    std::FILE* f;
+    bool ok = true;
+  } sink{f};
+  auto put = [](void* ctx, void* data, int size) {
+    auto* s = static_cast<Sink*>(ctx);
+    s->ok = s->ok && std::fwrite(data, 1, static_cast<std::size_t>(size), s->f) == static_cast<std::size_t>(size);
+  };
+  const int enc = stbi_write_png_to_func(put, &sink, w, h, 3, rgb.data(), w * 3);
+  const bool ok = enc != 0 && sink.ok && std::fflush(f) == 0;
+  const int err = errno;
+  std::fclose(f);
+  if (!ok) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "': " + (enc ? std::strerror(err) : "PNG encoding failed"));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot move '" + tmp + "' to '" + path + "': " + std::strerror(e));
+  }
+}
+
+}  // namespace ratchet

@@ -1,0 +1,67 @@
+// Offscreen pictures of a run: the scene views (disks, force chains, vortex
+// field), the stress-strain loop, and a dashboard of everything, rendered by
+// the one renderer (ratchet_draw) and ImGui on an OSMesa context, as RGB8.
+// `ratchet snapshot` and the image tests use this; no display is involved.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ratchet/draw/draw_params.h"
+#include "ratchet/draw/plots.h"
+#include "ratchet/draw/renderer.h"
+#include "ratchet/draw/view.h"
+#include "ratchet/records.h"
+#include "ratchet/snapshot.h"
+
+namespace ratchet {
+
+enum class SnapshotView { disks, contacts, vortex, loop, dashboard };
+const char* to_string(SnapshotView v);
+bool parse_view(const std::string& s, SnapshotView& out);
+
+// Everything a picture shows: the state and the run's history up to it.
+struct ViewData {
+  Snapshot snapshot;
+  std::vector<SeriesSample> series;
+  std::vector<CycleRecord> cycles;
+  double period = 0.0;  // loading period T0 = t0 * t_s, s (0: unknown)
+  std::string title;    // the scene's name
+};
+
+// The parameters a view starts from: disks coloured by radius; contacts:
+// force chains over pale disks; vortex: arrows over pale disks coloured by
+// displacement magnitude; dashboard: force chains beside the plots.
+draw::DrawParams default_params(SnapshotView v);
+
+struct RenderedImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // rows top-down
+  // Where things were drawn, so that callers and tests can find them.
+  bool has_scene = false;
+  draw::ViewTransform scene_view;
+  draw::DrawParams params;
+  draw::DrawResult result;
+  std::vector<std::pair<std::string, draw::plot::Frame>> plots;  // "loop", "gamma_p", "sliding", "m_r", "zeta"
+  std::string gl_renderer;
+  const draw::plot::Frame* plot(const std::string& name) const;
+};
+
+// Renders one picture (creates and destroys an OSMesa context and an ImGui
+// context on this thread). Throws OsmesaUnavailable, std::invalid_argument
+// (size) or std::runtime_error.
+RenderedImage render_offscreen(const ViewData& data, SnapshotView view, int width, int height,
+                               const draw::DrawParams& params);
+inline RenderedImage render_offscreen(const ViewData& data, SnapshotView view, int width, int height) {
+  return render_offscreen(data, view, width, height, default_params(view));
+}
+
+// Throws std::runtime_error naming the path and the reason unless a file
+// can be created at `path` (checked before any long computation).
+void check_writable(const std::string& path);
+// PNG through stb (its implementation lives in libstb.so); written to a
+// temporary file and renamed, so a failure leaves no half picture.
+void write_png(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
+
+}  // namespace ratchet

@@ -1,0 +1,1 @@
+# Image tests of the renderer: filled in below.

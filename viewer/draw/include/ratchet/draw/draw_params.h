@@ -1,0 +1,48 @@
+// What to draw and how: a plain struct with usable defaults. The renderer
+// reads it per frame; the viewer's panels and `ratchet snapshot` fill it.
+#pragma once
+
+#include "ratchet/draw/colormap.h"
+
+namespace ratchet::draw {
+
+struct DrawParams {
+  Rgba background{1.0f, 1.0f, 1.0f, 1.0f};
+  bool clear = true;  // clear the viewport with `background` first
+
+  // Disks.
+  bool disks = true;
+  ColorField color = ColorField::radius;
+  Rgba uniform_color{0.72f, 0.76f, 0.84f, 1.0f};
+  float outline_px = 1.0f;        // darker rim, so touching disks stay apart
+  bool rotation_marker = true;    // a spoke at angle phi (starts off-centre: the centre keeps the fill colour)
+  // Under the contact or vortex layers the disks are drawn pale, so that the
+  // lines carry the picture.
+  float pale_under_overlays = 0.65f;  // 0: unchanged, 1: white
+  double quantile = 0.98;        // colour ranges of unbounded fields end at this quantile
+
+  // Contacts (force chains): a segment between the centres of the two disks
+  // (to the contact point for a wall), width growing with the normal force.
+  bool contacts = false;
+  bool wall_contacts = true;
+  float force_width_min_px = 0.75f;
+  float force_width_max_px = 7.0f;
+  double force_ref = 0.0;         // N drawn at the maximum width; 0: the largest f_n of the snapshot
+  Rgba contact_color{0.22f, 0.22f, 0.24f, 1.0f};
+  Rgba sliding_color{0.90f, 0.08f, 0.06f, 1.0f};  // |f_t| = mu f_n: red, unmistakable against grey
+
+  // Vortex view: per-cycle displacement arrows at disk centres after removing
+  // the affine (uniform box deformation) part of the field.
+  bool vortex = false;
+  double vortex_magnification = 0.0;  // arrow length / displacement; 0: automatic (see geometry.h)
+  double vortex_clip = 0.98;          // arrows longer than this quantile of lengths are clipped to it
+  float arrow_width_px = 1.4f;
+  Rgba arrow_color{0.05f, 0.15f, 0.55f, 1.0f};
+
+  // Walls: the four sides of the box.
+  bool walls = true;
+  float wall_width_px = 3.0f;
+  Rgba wall_color{0.10f, 0.10f, 0.10f, 1.0f};
+};
+
+}  // namespace ratchet::draw

@@ -1,0 +1,247 @@
+#include "ratchet/draw/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace ratchet::draw {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+namespace {
+
+double mean_radius(const Snapshot& s) {
+  if (s.r.empty()) return 0.0;
+  return std::accumulate(s.r.begin(), s.r.end(), 0.0) / static_cast<double>(s.r.size());
+}
+
+bool has_displacement(const Snapshot& s) { return !s.dx.empty() && s.dx.size() == s.x.size() && s.dy.size() == s.x.size(); }
+
+Rgba pale(Rgba c, float amount) {
+  c.r += (1.0f - c.r) * amount;
+  c.g += (1.0f - c.g) * amount;
+  c.b += (1.0f - c.b) * amount;
+  return c;
+}
+
+}  // namespace
+
+ColorScale color_scale(const Snapshot& s, const DrawParams& p) {
+  ColorScale c;
+  c.field = p.color;
+  c.valid = true;
+  switch (p.color) {
+    case ColorField::uniform:
+      c.label = "";
+      break;
+    case ColorField::radius: {
+      c.map = ColorMap::viridis;
+      if (!s.r.empty()) {
+        const auto [lo, hi] = std::minmax_element(s.r.begin(), s.r.end());
+        c.lo = *lo * 1e3;
+        c.hi = *hi * 1e3;
+      }
+      c.label = "radius / mm";
+      break;
+    }
+    case ColorField::rotation: {
+      // Signed, symmetric about no rotation; the range ends at a quantile so
+      // that one spinning rattler does not wash out the rest.
+      c.map = ColorMap::diverging;
+      std::vector<double> a(s.phi.size());
+      std::transform(s.phi.begin(), s.phi.end(), a.begin(), [](double v) { return std::abs(v); });
+      const double m = std::max(quantile(a, p.quantile), 1e-12);
+      c.lo = -m;
+      c.hi = m;
+      c.label = "rotation phi / rad";
+      break;
+    }
+    case ColorField::coordination: {
+      c.map = ColorMap::discrete;
+      c.lo = 0;
+      c.hi = s.z.empty() ? 6 : std::max(6, *std::max_element(s.z.begin(), s.z.end()));
+      c.label = "contacts per disk";
+      break;
+    }
+    case ColorField::displacement: {
+      c.map = ColorMap::viridis;
+      if (!has_displacement(s)) {
+        c.valid = false;
+        c.label = "no displacement field (output.fields = false)";
+        break;
+      }
+      const double rm = std::max(mean_radius(s), 1e-300);
+      std::vector<double> m(s.dx.size());
+      for (std::size_t i = 0; i < m.size(); ++i) m[i] = std::hypot(s.dx[i], s.dy[i]) / rm;
+      c.lo = 0.0;
+      c.hi = std::max(quantile(m, p.quantile), 1e-12);
+      c.label = "|d| per cycle / mean radius";
+      break;
+    }
+  }
+  return c;
+}
+
+std::vector<DiskInstance> disk_instances(const Snapshot& s, const DrawParams& p, const ColorScale& scale) {
+  const std::size_t n = std::min({s.x.size(), s.y.size(), s.r.size()});
+  std::vector<DiskInstance> out(n);
+  const float paleness = (p.contacts || p.vortex) ? p.pale_under_overlays : 0.0f;
+  const double rm = std::max(mean_radius(s), 1e-300);
+  for (std::size_t i = 0; i < n; ++i) {
+    Rgba c = p.uniform_color;
+    if (scale.valid) {
+      switch (scale.field) {
+        case ColorField::uniform: break;
+        case ColorField::radius: c = scale.color_of(s.r[i] * 1e3); break;
+        case ColorField::rotation: c = scale.color_of(i < s.phi.size() ? s.phi[i] : 0.0); break;
+        case ColorField::coordination: c = scale.color_of(i < s.z.size() ? s.z[i] : 0); break;
+        case ColorField::displacement: c = scale.color_of(std::hypot(s.dx[i], s.dy[i]) / rm); break;
+      }
+    }
+    out[i] = {static_cast<float>(s.x[i]), static_cast<float>(s.y[i]), static_cast<float>(s.r[i]),
+              static_cast<float>(i < s.phi.size() ? s.phi[i] : 0.0), to_rgba8(pale(c, paleness))};
+  }
+  return out;
+}
+
+double force_reference(const Snapshot& s, const DrawParams& p) {
+  if (p.force_ref > 0) return p.force_ref;
+  double m = 0.0;
+  for (const auto& c : s.contacts) m = std::max(m, c.fn);
+  return m > 0 ? m : 1.0;
+}
+
+float contact_width_px(double fn, double fref, const DrawParams& p) {
+  const double t = std::clamp(fn / fref, 0.0, 1.0);
+  return p.force_width_min_px + static_cast<float>(t) * (p.force_width_max_px - p.force_width_min_px);
+}
+
+std::vector<SegmentInstance> contact_segments(const Snapshot& s, const DrawParams& p) {
+  std::vector<SegmentInstance> normal, sliding;
+  normal.reserve(s.contacts.size());
+  const double fref = force_reference(s, p);
+  const Rgba8 grey = to_rgba8(p.contact_color), red = to_rgba8(p.sliding_color);
+  const int n = static_cast<int>(s.x.size());
+  for (const auto& c : s.contacts) {
+    if (c.i < 0 || c.i >= n || c.j >= n) continue;
+    SegmentInstance g{};
+    g.x0 = static_cast<float>(s.x[c.i]);
+    g.y0 = static_cast<float>(s.y[c.i]);
+    if (c.j >= 0) {
+      g.x1 = static_cast<float>(s.x[c.j]);
+      g.y1 = static_cast<float>(s.y[c.j]);
+    } else {
+      if (!p.wall_contacts) continue;
+      g.x1 = static_cast<float>(c.cx);
+      g.y1 = static_cast<float>(c.cy);
+    }
+    g.width_px = contact_width_px(c.fn, fref, p);
+    g.color = c.sliding ? red : grey;
+    (c.sliding ? sliding : normal).push_back(g);
+  }
+  normal.insert(normal.end(), sliding.begin(), sliding.end());
+  return normal;
+}
+
+std::vector<SegmentInstance> wall_segments(const Snapshot& s, const DrawParams& p) {
+  const auto w = static_cast<float>(s.box_w), h = static_cast<float>(s.box_h);
+  const Rgba8 c = to_rgba8(p.wall_color);
+  const float lw = p.wall_width_px;
+  return {{0, 0, w, 0, lw, c}, {w, 0, w, h, lw, c}, {w, h, 0, h, lw, c}, {0, h, 0, 0, lw, c}};
+}
+
+VortexField vortex_field(const Snapshot& s, const DrawParams& p) {
+  VortexField f;
+  if (!has_displacement(s) || s.x.size() < 3) return f;
+  const std::size_t n = s.x.size();
+  // Least squares for u = a + b (x - xm) + c (y - ym): centred coordinates keep
+  // the 3x3 normal equations well conditioned.
+  const double xm = std::accumulate(s.x.begin(), s.x.end(), 0.0) / static_cast<double>(n);
+  const double ym = std::accumulate(s.y.begin(), s.y.end(), 0.0) / static_cast<double>(n);
+  double sxx = 0, sxy = 0, syy = 0, su[2] = {0, 0}, sxu[2] = {0, 0}, syu[2] = {0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double X = s.x[i] - xm, Y = s.y[i] - ym;
+    const double u[2] = {s.dx[i], s.dy[i]};
+    sxx += X * X;
+    sxy += X * Y;
+    syy += Y * Y;
+    for (int k = 0; k < 2; ++k) {
+      su[k] += u[k];
+      sxu[k] += X * u[k];
+      syu[k] += Y * u[k];
+    }
+  }
+  // Centred: the constant decouples; solve the 2x2 for the gradients.
+  const double det = sxx * syy - sxy * sxy;
+  double grad[2][2] = {{0, 0}, {0, 0}};
+  if (std::abs(det) > 0) {
+    for (int k = 0; k < 2; ++k) {
+      grad[k][0] = (syy * sxu[k] - sxy * syu[k]) / det;
+      grad[k][1] = (sxx * syu[k] - sxy * sxu[k]) / det;
+    }
+  }
+  const double mean[2] = {su[0] / static_cast<double>(n), su[1] / static_cast<double>(n)};
+  for (int k = 0; k < 2; ++k) {
+    f.affine[3 * k + 1] = grad[k][0];
+    f.affine[3 * k + 2] = grad[k][1];
+    f.affine[3 * k + 0] = mean[k] - grad[k][0] * xm - grad[k][1] * ym;
+  }
+  f.ux.resize(n);
+  f.uy.resize(n);
+  std::vector<double> len(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.ux[i] = s.dx[i] - (f.affine[0] + f.affine[1] * s.x[i] + f.affine[2] * s.y[i]);
+    f.uy[i] = s.dy[i] - (f.affine[3] + f.affine[4] * s.x[i] + f.affine[5] * s.y[i]);
+    len[i] = std::hypot(f.ux[i], f.uy[i]);
+  }
+  f.clip_length = quantile(len, p.vortex_clip);
+  for (double l : len) f.clipped += l > f.clip_length;
+  const double rm = mean_radius(s);
+  f.magnification = p.vortex_magnification > 0 ? p.vortex_magnification
+                    : f.clip_length > 0       ? 2.0 * rm / f.clip_length
+                                              : 1.0;
+  f.valid = true;
+  return f;
+}
+
+std::vector<SegmentInstance> vortex_arrows(const Snapshot& s, const VortexField& f, const DrawParams& p,
+                                           double px_per_m) {
+  std::vector<SegmentInstance> out;
+  if (!f.valid) return out;
+  out.reserve(3 * f.ux.size());
+  const Rgba8 c = to_rgba8(p.arrow_color);
+  const double cosh = std::cos(0.45), sinh = std::sin(0.45);  // heads open at about 26 degrees
+  for (std::size_t i = 0; i < f.ux.size(); ++i) {
+    double ux = f.ux[i], uy = f.uy[i];
+    const double l = std::hypot(ux, uy);
+    if (l <= 0) continue;
+    if (f.clip_length > 0 && l > f.clip_length) {  // clipped outliers keep their direction
+      ux *= f.clip_length / l;
+      uy *= f.clip_length / l;
+    }
+    // The arrow is centred on the disk so that the field lines read continuously.
+    const double ax = ux * f.magnification, ay = uy * f.magnification;
+    const double x0 = s.x[i] - 0.5 * ax, y0 = s.y[i] - 0.5 * ay, x1 = s.x[i] + 0.5 * ax, y1 = s.y[i] + 0.5 * ay;
+    const double lw = std::hypot(ax, ay);
+    out.push_back({static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1), static_cast<float>(y1),
+                   p.arrow_width_px, c});
+    // Head strokes: 30 % of the arrow, at most 8 px, at least 2.5 px.
+    const double head_px = std::clamp(0.3 * lw * px_per_m, 2.5, 8.0);
+    if (lw * px_per_m < 2.0) continue;  // a dot; a head would be noise
+    const double hl = head_px / px_per_m;
+    const double bx = -ax / lw * hl, by = -ay / lw * hl;
+    for (double sgn : {1.0, -1.0}) {
+      const double hx = bx * cosh - sgn * by * sinh, hy = sgn * bx * sinh + by * cosh;
+      out.push_back({static_cast<float>(x1), static_cast<float>(y1), static_cast<float>(x1 + hx),
+                     static_cast<float>(y1 + hy), p.arrow_width_px, c});
+    }
+  }
+  return out;
+}
+
+}  // namespace ratchet::draw

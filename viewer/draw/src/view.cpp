@@ -1,0 +1,29 @@
+#include <algorithm>
+
+#include "ratchet/draw/view.h"
+
+namespace ratchet::draw {
+
+ViewTransform ViewTransform::fit(double box_w, double box_h, double vx, double vy, double vw, double vh,
+                                 double margin_px) {
+  ViewTransform t;
+  t.vx = vx;
+  t.vy = vy;
+  t.vw = std::max(vw, 1.0);
+  t.vh = std::max(vh, 1.0);
+  t.cx = 0.5 * box_w;
+  t.cy = 0.5 * box_h;
+  const double aw = std::max(t.vw - 2 * margin_px, 1.0), ah = std::max(t.vh - 2 * margin_px, 1.0);
+  t.scale = (box_w > 0 && box_h > 0) ? std::min(aw / box_w, ah / box_h) : 1.0;
+  return t;
+}
+
+void ViewTransform::zoom_at(double px, double py, double factor) {
+  const Vec2d w = to_world(px, py);
+  scale *= factor;
+  const Vec2d w2 = to_world(px, py);
+  cx += w.x - w2.x;
+  cy += w.y - w2.y;
+}
+
+}  // namespace ratchet::draw
