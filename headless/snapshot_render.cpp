@@ -4,6 +4,7 @@
 #include <imgui_impl_opengl3.h>
 #include <stb_image_write.h>  // declarations only: the implementation is compiled into libstb.so
 
+#include <algorithm>
 #include <cerrno>
 #include <cfloat>
 #include <cmath>
@@ -49,9 +50,9 @@ draw::DrawParams default_params(SnapshotView v) {
       p.contacts = true;
       p.color = draw::ColorField::coordination;
       break;
-    case SnapshotView::vortex:
+    case SnapshotView::vortex:  // plain pale disks: the arrows carry the picture
       p.vortex = true;
-      p.color = draw::ColorField::displacement;
+      p.color = draw::ColorField::uniform;
       break;
     case SnapshotView::loop: p.disks = false; break;
   }
@@ -102,19 +103,24 @@ class HeadlessImGui {
 
 // A scene view in the rectangle [x0,y0]-[x1,y1]: a caption strip on top
 // (wrapped when narrow), the box fitted below it, the legends in a strip at the
-// bottom (side by side, or stacked when narrow).
+// bottom (side by side when they fit, else stacked).
 void scene_panel(draw::Renderer& renderer, const ViewData& d, const draw::DrawParams& p, float x0, float y0, float x1,
                  float y1, int fb_w, int fb_h, RenderedImage& img) {
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
-  const float fs = ImGui::GetFontSize();
   std::string caption = d.title.empty() ? "" : d.title + "   ";
   caption = draw::wrap_fields(caption + draw::snapshot_caption(d.snapshot), x1 - x0 - 16);
   const float cap_h = ImGui::CalcTextSize(caption.c_str()).y + 10;
+  // The legends' sizes before drawing: they depend on the force scale and
+  // the vortex magnification, both cheap to compute here.
+  draw::DrawResult pre;
+  pre.force_ref = draw::force_reference(d.snapshot, p);
+  if (p.vortex) pre.vortex = draw::vortex_field(d.snapshot, p);
   const bool legend = p.disks && p.color != draw::ColorField::uniform;
-  const bool lines = p.contacts || p.vortex;
-  const bool stacked = legend && lines && x1 - x0 < 700;
-  const float color_h = 3 * fs + 20, lines_h = (p.contacts ? 2 : 0) * (fs + 4) + (p.vortex ? 1 : 0) * (fs + 4) + 6;
-  const float leg_h = stacked ? color_h + lines_h + 12 : (legend || lines) ? std::max(legend ? color_h : 0, lines ? lines_h : 0) + 8 : 0.0f;
+  const float color_w = legend ? std::clamp(0.4f * (x1 - x0), 160.0f, 300.0f) : 0.0f;
+  const float color_h = legend ? draw::color_legend_height() : 0.0f;
+  const ImVec2 lines = draw::line_legend_size(p, pre);
+  const bool stacked = legend && lines.x > 0 && 6 + color_w + 10 + lines.x > x1 - x0 - 6;
+  const float leg_h = (legend || lines.x > 0) ? (stacked ? color_h + 6 + lines.y : std::max(color_h, lines.y)) + 8 : 0;
   img.scene_view = draw::ViewTransform::fit(d.snapshot.box_w, d.snapshot.box_h, x0, y0 + cap_h, x1 - x0,
                                             y1 - y0 - cap_h - leg_h, 10.0);
   draw::DrawParams q = p;
@@ -123,15 +129,13 @@ void scene_panel(draw::Renderer& renderer, const ViewData& d, const draw::DrawPa
   img.has_scene = true;
   img.params = p;
   draw::draw_text_box(dl, ImVec2(x0 + 4, y0 + 3), caption);
-  float ly = y1 - leg_h + 4;
-  float lx = x0 + 6;
+  float ly = y1 - leg_h + 4, lx = x0 + 6;
   if (legend) {
-    const float w = std::min(300.0f, 0.45f * (x1 - x0));
-    draw::draw_color_legend(dl, ImVec2(lx, ly), w, img.result.scale);
+    draw::draw_color_legend(dl, ImVec2(lx, ly), color_w, img.result.scale);
     if (stacked) ly += color_h + 6;
-    else lx += w + 10;
+    else lx += color_w + 10;
   }
-  if (lines) draw::draw_line_legend(dl, ImVec2(lx, ly), p, img.result);
+  if (lines.x > 0) draw::draw_line_legend(dl, ImVec2(lx, ly), p, img.result);
 }
 
 void plot_panel(const std::string& name, const draw::plot::Axes& axes, const std::vector<draw::plot::Series>& series,

@@ -31,8 +31,8 @@ struct ViewData {
 };
 
 // The parameters a view starts from: disks coloured by radius; contacts:
-// force chains over pale disks; vortex: arrows over pale disks coloured by
-// displacement magnitude; dashboard: force chains beside the plots.
+// force chains over pale disks coloured by contact number; vortex: arrows over
+// plain pale disks; dashboard: force chains beside the plots.
 draw::DrawParams default_params(SnapshotView v);
 
 struct RenderedImage {

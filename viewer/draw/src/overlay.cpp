@@ -56,7 +56,7 @@ float draw_color_legend(ImDrawList* dl, ImVec2 pos, float w, const ColorScale& s
   if (s.field == ColorField::uniform) return 0.0f;
   const float fs = ImGui::GetFontSize();
   const ImU32 text = IM_COL32(20, 20, 20, 255);
-  const float h = 3 * fs + 20;
+  const float h = color_legend_height();
   dl->AddRectFilled(pos, ImVec2(pos.x + w, pos.y + h), IM_COL32(255, 255, 255, 215), 3.0f);
   dl->AddText(ImVec2(pos.x + 6, pos.y + 3), text, s.label.c_str());
   if (!s.valid) return fs + 8;
@@ -87,35 +87,54 @@ float draw_color_legend(ImDrawList* dl, ImVec2 pos, float w, const ColorScale& s
   return h;
 }
 
-float draw_line_legend(ImDrawList* dl, ImVec2 pos, const DrawParams& p, const DrawResult& r) {
+namespace {
+
+std::vector<std::pair<ImU32, std::string>> line_legend_rows(const DrawParams& p, const DrawResult& r) {
   std::vector<std::pair<ImU32, std::string>> rows;
   char b[160];
   if (p.contacts) {
-    std::snprintf(b, sizeof b, "contact, width ~ f_n (full: %.3g N)", r.force_ref);
+    std::snprintf(b, sizeof b, "contact, width ~ f_n <= %.3g N", r.force_ref);
     rows.emplace_back(to_imgui(p.contact_color), b);
-    rows.emplace_back(to_imgui(p.sliding_color), "sliding contact |f_t| = mu f_n");
+    rows.emplace_back(to_imgui(p.sliding_color), "sliding: |f_t| = mu f_n");
   }
   if (p.vortex) {
-    if (r.vortex.valid)
-      std::snprintf(b, sizeof b, "non-affine displacement per cycle x%.3g (%d clipped)", r.vortex.magnification,
-                    r.vortex.clipped);
-    else
-      std::snprintf(b, sizeof b, "no displacement field: run with output.fields = true");
-    rows.emplace_back(to_imgui(p.arrow_color), b);
+    if (r.vortex.valid) {
+      rows.emplace_back(to_imgui(p.arrow_color), "non-affine displacement");
+      std::snprintf(b, sizeof b, "per cycle x%.3g, %d clipped", r.vortex.magnification, r.vortex.clipped);
+      rows.emplace_back(0, b);
+    } else {
+      rows.emplace_back(to_imgui(p.arrow_color), "no displacement field:");
+      rows.emplace_back(0, "run with output.fields = true");
+    }
   }
-  if (rows.empty()) return 0.0f;
-  const float fs = ImGui::GetFontSize();
+  return rows;
+}
+
+}  // namespace
+
+float color_legend_height() { return 3 * ImGui::GetFontSize() + 20; }
+
+ImVec2 line_legend_size(const DrawParams& p, const DrawResult& r) {
+  const auto rows = line_legend_rows(p, r);
+  if (rows.empty()) return ImVec2(0, 0);
   float w = 0;
   for (const auto& row : rows) w = std::max(w, ImGui::CalcTextSize(row.second.c_str()).x);
-  const float h = static_cast<float>(rows.size()) * (fs + 4) + 6;
-  dl->AddRectFilled(pos, ImVec2(pos.x + w + 44, pos.y + h), IM_COL32(255, 255, 255, 215), 3.0f);
+  return ImVec2(w + 44, static_cast<float>(rows.size()) * (ImGui::GetFontSize() + 4) + 6);
+}
+
+ImVec2 draw_line_legend(ImDrawList* dl, ImVec2 pos, const DrawParams& p, const DrawResult& r) {
+  const auto rows = line_legend_rows(p, r);
+  const ImVec2 size = line_legend_size(p, r);
+  if (rows.empty()) return size;
+  const float fs = ImGui::GetFontSize();
+  dl->AddRectFilled(pos, ImVec2(pos.x + size.x, pos.y + size.y), IM_COL32(255, 255, 255, 215), 3.0f);
   float y = pos.y + 3;
   for (const auto& [col, text] : rows) {
-    dl->AddLine(ImVec2(pos.x + 6, y + 0.5f * fs), ImVec2(pos.x + 32, y + 0.5f * fs), col, 3.0f);
+    if (col != 0) dl->AddLine(ImVec2(pos.x + 6, y + 0.5f * fs), ImVec2(pos.x + 32, y + 0.5f * fs), col, 3.0f);
     dl->AddText(ImVec2(pos.x + 38, y), IM_COL32(20, 20, 20, 255), text.c_str());
     y += fs + 4;
   }
-  return h;
+  return size;
 }
 
 }  // namespace ratchet::draw

@@ -35,7 +35,7 @@ struct DrawParams {
   // the affine (uniform box deformation) part of the field.
   bool vortex = false;
   double vortex_magnification = 0.0;  // arrow length / displacement; 0: automatic (see geometry.h)
-  double vortex_clip = 0.98;          // arrows longer than this quantile of lengths are clipped to it
+  double vortex_clip = 0.90;          // arrows longer than this quantile of lengths are clipped to it
   float arrow_width_px = 1.4f;
   Rgba arrow_color{0.05f, 0.15f, 0.55f, 1.0f};
 

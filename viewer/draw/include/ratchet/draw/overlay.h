@@ -29,7 +29,10 @@ ImVec2 draw_text_box(ImDrawList* dl, ImVec2 pos, const std::string& text, ImU32 
 float draw_color_legend(ImDrawList* dl, ImVec2 pos, float w, const ColorScale& scale);
 
 // The legend of the line layers that `p` enables (force chains, sliding,
-// arrows and their magnification); returns its height.
-float draw_line_legend(ImDrawList* dl, ImVec2 pos, const DrawParams& p, const DrawResult& r);
+// arrows and their magnification): its size, and drawing it.
+ImVec2 line_legend_size(const DrawParams& p, const DrawResult& r);
+ImVec2 draw_line_legend(ImDrawList* dl, ImVec2 pos, const DrawParams& p, const DrawResult& r);
+// Width and height of the colour legend draw_color_legend draws.
+float color_legend_height();
 
 }  // namespace ratchet::draw

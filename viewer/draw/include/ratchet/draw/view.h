@@ -15,8 +15,8 @@ struct ViewTransform {
   double vx = 0.0, vy = 0.0;  // viewport origin in framebuffer pixels (top-left)
   double vw = 1.0, vh = 1.0;  // viewport size in pixels
 
-  // The whole box [0,w]x[0,h] centred in the viewport with `margin_px` free
-  // on the tighter side.
+  // The whole box [0,w]x[0,h] centred in the viewport (rounded to whole
+  // pixels) with `margin_px` free on the tighter side.
   static ViewTransform fit(double box_w, double box_h, double vx, double vy, double vw, double vh,
                            double margin_px = 12.0);
 
