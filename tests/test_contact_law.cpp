@@ -1,0 +1,102 @@
+// The lens area against an independent computation (2D quadrature of the
+// indicator of the intersection), and the geometric edge cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "contact_law.h"
+
+using namespace ratchet;
+
+namespace {
+// Area of the intersection by integrating the chord length of disk j inside
+// disk i along x: independent of the segment formula. Adaptive Simpson.
+double chord_in_both(double ri, double rj, double d, double x) {
+  // Disk i centred at 0, disk j at (d, 0): both are symmetric in y.
+  const double hi2 = ri * ri - x * x, hj2 = rj * rj - (x - d) * (x - d);
+  if (hi2 <= 0 || hj2 <= 0) return 0.0;
+  return 2.0 * std::min(std::sqrt(hi2), std::sqrt(hj2));
+}
+// Each piece [u, v] has square-root endpoints: x = (u+v)/2 - (v-u)/2 cos(theta)
+// makes the integrand smooth, and composite Simpson in theta converges fast.
+double piece(double ri, double rj, double d, double u, double v) {
+  const int n = 4000;
+  const double h = M_PI / n;
+  double s = 0.0;
+  for (int k = 0; k <= n; ++k) {
+    const double th = k * h;
+    const double x = 0.5 * (u + v) - 0.5 * (v - u) * std::cos(th);
+    const double f = chord_in_both(ri, rj, d, x) * 0.5 * (v - u) * std::sin(th);
+    s += f * (k == 0 || k == n ? 1.0 : (k % 2 ? 4.0 : 2.0));
+  }
+  return s * h / 3.0;
+}
+double quadrature_area(double ri, double rj, double d) {
+  const double a = std::max(-ri, d - rj), b = std::min(ri, d + rj);
+  if (b <= a) return 0.0;
+  // Split at the radical line where min() switches circles (a kink).
+  const double xr = std::clamp((d * d + ri * ri - rj * rj) / (2 * d), a, b);
+  return piece(ri, rj, d, a, xr) + piece(ri, rj, d, xr, b);
+}
+}  // namespace
+
+TEST(LensArea, MatchesQuadratureOverRandomGeometries) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ur(0.005, 0.015), uf(0.0, 1.0);
+  for (int k = 0; k < 400; ++k) {
+    const double ri = ur(rng), rj = ur(rng);
+    // Overlap depths from touching to nearly concentric.
+    const double lo = std::fabs(ri - rj), hi = ri + rj;
+    const double d = lo + (hi - lo) * std::pow(uf(rng), 0.3);
+    const double exact = lens_area(ri, rj, d), quad = quadrature_area(ri, rj, d);
+    // The quadrature converges to ~1e-12 relative; the formula must match it.
+    EXPECT_NEAR(exact, quad, 1e-10 * quad + 1e-20) << "ri=" << ri << " rj=" << rj << " d=" << d;
+  }
+}
+
+TEST(LensArea, SmallOverlapSeriesLimit) {
+  // For tiny overlaps delta the lens is two parabolic segments:
+  // A = (4/3) sqrt(2 R_eff) delta^{3/2} (1 + O(delta/R)), R_eff = ri rj / (ri + rj).
+  const double ri = 0.01, rj = 0.007;
+  for (double nominal : {1e-12, 1e-10, 1e-8, 1e-6}) {
+    const double d = ri + rj - nominal;
+    const double delta = (ri + rj) - d;  // exact (Sterbenz): the overlap the formula sees
+    const double reff = ri * rj / (ri + rj);
+    const double approx = 4.0 / 3.0 * std::sqrt(2 * reff) * std::pow(delta, 1.5);
+    EXPECT_NEAR(lens_area(ri, rj, d) / approx, 1.0, 2.0 * delta / reff + 1e-12) << delta;
+  }
+}
+
+TEST(LensArea, EdgeCasesAreFiniteAndExact) {
+  const double ri = 0.01, rj = 0.006;
+  EXPECT_EQ(lens_area(ri, rj, ri + rj), 0.0);                        // touching
+  EXPECT_EQ(lens_area(ri, rj, ri + rj + 1e-9), 0.0);                 // apart
+  EXPECT_DOUBLE_EQ(lens_area(ri, rj, ri - rj), M_PI * rj * rj);      // internally tangent
+  EXPECT_DOUBLE_EQ(lens_area(ri, rj, 0.5 * (ri - rj)), M_PI * rj * rj);  // inside
+  EXPECT_DOUBLE_EQ(lens_area(ri, rj, 0.0), M_PI * rj * rj);          // concentric
+  EXPECT_DOUBLE_EQ(lens_area(ri, ri, 0.0), M_PI * ri * ri);          // equal and concentric
+  // Continuous at the inside transition and at half overlap of equal disks.
+  EXPECT_NEAR(lens_area(ri, rj, ri - rj + 1e-12), M_PI * rj * rj, 1e-9 * M_PI * rj * rj);
+  EXPECT_NEAR(lens_area(ri, ri, ri), 2 * ri * ri * (M_PI / 3 - std::sqrt(3.0) / 4), 1e-18);
+  for (double d : {0.0, 1e-300, 1e-20, 1e-9, ri - rj, ri, ri + rj - 1e-15}) {
+    const Lens g = lens(ri, rj, d);
+    EXPECT_TRUE(std::isfinite(g.area) && std::isfinite(g.a_i) && std::isfinite(g.a_j)) << d;
+  }
+  // Branch lengths of the classic law add up to the centre distance.
+  const Lens g = lens(ri, rj, 0.014);
+  EXPECT_NEAR(g.a_i + g.a_j, 0.014, 1e-18);
+  EXPECT_GT(g.a_i, g.a_j);  // the chord is nearer the smaller disk's centre
+}
+
+TEST(LensArea, ElasticEnergyIsTheIntegralOfTheForce) {
+  // dU/dd = -k_n A(d) / L_c: a centred difference of the quadrature energy.
+  const double ri = 0.01, rj = 0.008, kn = 2e6;
+  for (double d : {0.0179, 0.017, 0.012, 0.0015}) {
+    const double h = 1e-7;
+    const double dU = (normal_elastic_energy(ri, rj, d + h, kn) - normal_elastic_energy(ri, rj, d - h, kn)) / (2 * h);
+    const double f = kn * lens_area(ri, rj, d) / (ri + rj);
+    EXPECT_NEAR(-dU / f, 1.0, 1e-6) << d;
+  }
+  EXPECT_EQ(normal_elastic_energy(ri, rj, ri + rj, kn), 0.0);
+}
