@@ -6,6 +6,10 @@ if(NOT RATCHET_BUILD_GL)
   return()
 endif()
 
+# add_test() in a directory needs testing enabled there; this directory is
+# processed before the top level's enable_testing() (headless needs our targets).
+enable_testing()
+
 find_package(PkgConfig REQUIRED)
 # libimgui-dev ships pkg-config only (STACK.md). Its libimgui.a was built with
 # the stock imconfig.h: we define nothing IMGUI_* anywhere (trap 1).
@@ -15,8 +19,4 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)
 
 add_subdirectory(draw)
 add_subdirectory(app)
-
-# add_test() in a directory needs testing enabled there; this directory is
-# processed before the top level's enable_testing() (headless needs our targets).
-enable_testing()
 add_subdirectory(${PROJECT_SOURCE_DIR}/tests/images ${CMAKE_BINARY_DIR}/tests/images)

@@ -39,7 +39,9 @@ add_library(ratchet_draw STATIC
   src/geometry.cpp
   src/renderer.cpp
   src/plots.cpp
+  src/png.cpp
+  src/series_csv.cpp
   src/overlay.cpp
   src/view.cpp)
 target_include_directories(ratchet_draw PUBLIC include)
-target_link_libraries(ratchet_draw PUBLIC ratchet_engine ratchet_gl PkgConfig::IMGUI)
+target_link_libraries(ratchet_draw PUBLIC ratchet_engine ratchet_gl PkgConfig::IMGUI PRIVATE PkgConfig::STB)

@@ -1,0 +1,77 @@
+// The viewer's UI, run on the UI thread only (ImGui's context is global,
+// STACK.md trap 8): panels (parameters, run control, presets, view, plots,
+// status), the scene view with pan and zoom, screenshots. It reads frames
+// from the engine thread and sends it commands; it never touches the
+// Simulation.
+#pragma once
+
+#include <future>
+#include <string>
+#include <vector>
+
+#include "engine_thread.h"
+#include "ratchet/draw/draw_params.h"
+#include "ratchet/draw/renderer.h"
+#include "ratchet/draw/view.h"
+
+namespace ratchet::viewer {
+
+struct AppOptions {
+  std::string input;       // scene file or name, checkpoint, run directory; empty: the default scene
+  int frames = 0;          // scripted mode: frames to render once a snapshot is shown, then exit
+  std::string screenshot;  // scripted mode: PNG written after the last frame
+  bool run = false;        // start running (a checkpoint otherwise opens paused)
+  bool paused = false;     // a new sample stays paused after its preparation
+  int width = 1600, height = 960;
+};
+
+class App {
+ public:
+  App(EngineThread& engine, const AppOptions& options);
+  ~App();  // waits for screenshots still being encoded
+
+  // Takes the newest frame from the engine (if any) and refreshes the plot data.
+  void update_from_engine();
+  // One UI frame: panels, and the scene drawn with `renderer` into the
+  // framebuffer (fb_w x fb_h, `fb_scale` framebuffer pixels per window pixel).
+  // Between ImGui::NewFrame and ImGui::Render; GL must be current.
+  void frame(draw::Renderer& renderer, int fb_w, int fb_h, float fb_scale);
+  // The path of a screenshot requested this frame ("" if none); the caller
+  // reads the framebuffer after ImGui has drawn and hands it to save_screenshot.
+  std::string take_screenshot_request();
+  void save_screenshot(const std::string& path, int w, int h, std::vector<std::uint8_t> rgb_bottom_up, bool wait);
+  bool has_snapshot() const { return engine_.frame().has_snapshot; }
+
+ private:
+  void controls_panel(float x, float y, float w, float h);
+  void plots_panel(float x, float y, float w, float h);
+  void status_bar(float x, float y, float w, float h);
+  void scene_view(draw::Renderer& renderer, float x, float y, float w, float h, int fb_w, int fb_h, float fb_scale);
+  void send_scene();
+  void load_input(const std::string& input);
+  void note(const std::string& m);
+
+  EngineThread& engine_;
+  AppOptions options_;
+  Scene edit_;                   // the parameters as being edited
+  std::uint64_t edit_run_ = ~0ull;
+  std::uint64_t series_run_ = ~0ull;
+  std::vector<SeriesSample> series_;  // the UI's flat copy of the history, appended to
+  draw::DrawParams params_;
+  draw::ViewTransform view_;
+  bool auto_fit_ = true;
+  std::vector<std::string> presets_;
+  int preset_ = 0;
+  std::string checkpoint_path_ = "viewer-checkpoint.bin";
+  std::string screenshot_request_;
+  double speed_ = 10000.0;       // steps/s when not unlimited
+  bool unlimited_ = true;
+  std::string message_;
+  std::uint64_t engine_message_seq_ = 0;
+  double fps_ = 0.0;
+  double fps_t0_ = 0.0;
+  int fps_frames_ = 0;
+  std::vector<std::future<std::string>> pending_png_;
+};
+
+}  // namespace ratchet::viewer

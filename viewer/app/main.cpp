@@ -1,0 +1,143 @@
+// ratchet-viewer [SCENE|CHECKPOINT|RUN_DIR]: the desktop program. A GLFW
+// window with a GL 3.3 core context, Dear ImGui panels, the engine in its own
+// thread (engine_thread.h), the scene drawn by the one renderer.
+//
+// Scripted mode for tests (under xvfb-run -a): --frames N renders N frames
+// once the first snapshot is on screen, --screenshot FILE then writes the
+// window's picture, and the program exits (non-zero if it never got a
+// snapshot within --timeout seconds or could not write the file).
+#include <glad/gl.h>  // before GLFW; GLFW_INCLUDE_NONE keeps the system GL header out
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <CLI/CLI.hpp>
+#include <cfloat>
+#include <chrono>
+#include <cstdio>
+
+#include "app.h"
+#include "ratchet/draw/gl_loader.h"
+#include "ratchet/draw/png.h"
+#include "ratchet/draw/renderer.h"
+
+using namespace ratchet;
+
+namespace {
+void glfw_error(int code, const char* what) { std::fprintf(stderr, "GLFW error %d: %s\n", code, what); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"ratchet-viewer: watch and steer a Ratchet run"};
+  viewer::AppOptions o;
+  double timeout = 120.0;
+  cli.add_option("input", o.input, "scene file or shipped name, checkpoint, or run directory (default: the default scene)");
+  cli.add_option("--frames", o.frames, "scripted: frames to render once a snapshot is shown, then exit")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--screenshot", o.screenshot, "scripted: PNG written after the last frame");
+  cli.add_option("--timeout", timeout, "scripted: seconds to wait for the first snapshot")->check(CLI::PositiveNumber);
+  cli.add_flag("--run", o.run, "start running (checkpoints otherwise open paused)");
+  cli.add_flag("--paused", o.paused, "stay paused after preparing a new sample");
+  cli.add_option("--width", o.width, "window width")->check(CLI::Range(320, 8192));
+  cli.add_option("--height", o.height, "window height")->check(CLI::Range(240, 8192));
+  CLI11_PARSE(cli, argc, argv);
+  const bool scripted = o.frames > 0;
+  if (!o.screenshot.empty()) {
+    try {
+      draw::check_writable(o.screenshot);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 1;
+    }
+  }
+
+  glfwSetErrorCallback(glfw_error);
+  if (!glfwInit()) {
+    std::fprintf(stderr, "error: GLFW cannot start (no display? run under `xvfb-run -a`, or use `ratchet snapshot`)\n");
+    return 1;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(o.width, o.height, "Ratchet viewer", nullptr, nullptr);
+  if (!window) {
+    std::fprintf(stderr, "error: no OpenGL 3.3 core window\n");
+    glfwTerminate();
+    return 1;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(scripted ? 0 : 1);
+  // Every GL call of ours and of the ImGui backend goes through glad, fed by
+  // GLFW's loader (STACK.md traps 2 and 3).
+  if (draw::load_gl(reinterpret_cast<draw::GetProcAddress>(&glfwGetProcAddress)) < 33) {
+    std::fprintf(stderr, "error: the context does not provide OpenGL 3.3 core\n");
+    return 1;
+  }
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // a fixed layout: nothing to remember
+  ImGui::StyleColorsLight();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  int status = 0;
+  {
+    draw::Renderer renderer;
+    viewer::EngineThread engine;
+    viewer::App app(engine, o);
+    int shown = 0;
+    const auto start = std::chrono::steady_clock::now();
+    while (!glfwWindowShouldClose(window)) {
+      glfwPollEvents();
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      // Scripted: the Xvfb pointer sits mid-screen and would raise tooltips (trap 5).
+      if (scripted) io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);
+      ImGui::NewFrame();
+      app.update_from_engine();
+      int fb_w = 0, fb_h = 0;
+      glfwGetFramebufferSize(window, &fb_w, &fb_h);
+      const float fb_scale = io.DisplaySize.x > 0 ? static_cast<float>(fb_w) / io.DisplaySize.x : 1.0f;
+      draw::clear_framebuffer(draw::DrawParams{}.background, fb_w, fb_h);
+      app.frame(renderer, fb_w, fb_h, fb_scale);
+      ImGui::Render();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+      std::string shot = app.take_screenshot_request();
+      const bool last = scripted && app.has_snapshot() && ++shown >= o.frames;
+      if (last && !o.screenshot.empty()) shot = o.screenshot;
+      if (!shot.empty()) {
+        std::vector<std::uint8_t> px(static_cast<std::size_t>(fb_w) * static_cast<std::size_t>(fb_h) * 3);
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadBuffer(GL_BACK);
+        glReadPixels(0, 0, fb_w, fb_h, GL_RGB, GL_UNSIGNED_BYTE, px.data());
+        app.save_screenshot(shot, fb_w, fb_h, std::move(px), /*wait=*/last);
+        if (last) std::fprintf(stderr, "ratchet-viewer: wrote %s (%dx%d) after %d frames\n", shot.c_str(), fb_w, fb_h, shown);
+      }
+      glfwSwapBuffers(window);
+      if (last) break;
+      if (scripted && !app.has_snapshot() &&
+          std::chrono::steady_clock::now() - start > std::chrono::duration<double>(timeout)) {
+        std::fprintf(stderr, "error: no snapshot within %.0f s\n", timeout);
+        status = 1;
+        break;
+      }
+    }
+    if (scripted && !o.screenshot.empty() && status == 0) {
+      std::FILE* f = std::fopen(o.screenshot.c_str(), "rb");
+      if (!f) status = 1;
+      else std::fclose(f);
+    }
+  }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return status;
+}
