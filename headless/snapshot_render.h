@@ -10,6 +10,7 @@
 
 #include "ratchet/draw/draw_params.h"
 #include "ratchet/draw/plots.h"
+#include "ratchet/draw/png.h"
 #include "ratchet/draw/renderer.h"
 #include "ratchet/draw/view.h"
 #include "ratchet/records.h"
@@ -57,11 +58,8 @@ inline RenderedImage render_offscreen(const ViewData& data, SnapshotView view, i
   return render_offscreen(data, view, width, height, default_params(view));
 }
 
-// Throws std::runtime_error naming the path and the reason unless a file
-// can be created at `path` (checked before any long computation).
-void check_writable(const std::string& path);
-// PNG through stb (its implementation lives in libstb.so); written to a
-// temporary file and renamed, so a failure leaves no half picture.
-void write_png(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
+// PNG output lives with the renderer (the viewer's screenshots use it too).
+using draw::check_writable;
+using draw::write_png;
 
 }  // namespace ratchet

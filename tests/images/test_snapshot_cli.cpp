@@ -29,7 +29,12 @@ Result run(const std::string& env, const std::string& args) {
   return r;
 }
 
-std::string input() { return "'" + golden_dir() + "/input'"; }
+// Quoted for the shell (built with append: operator+ on a literal trips a false -Wrestrict of GCC 12).
+std::string input() {
+  std::string s = "'";
+  s.append(golden_dir()).append("/input'");
+  return s;
+}
 
 TEST(SnapshotCli, WritesTheGoldenPictureWithoutADisplay) {
   const std::string out = out_dir() + "/cli_disks.png";
