@@ -102,6 +102,21 @@ TEST(EngineThread, PreparationCanBeAbandoned) {
       << e.frame().message;
 }
 
+TEST(EngineThread, SpeedLimitHoldsTheStepRate) {
+  EngineThread e;
+  e.send({Command::load_checkpoint, {}, kInput, 0.0});
+  ASSERT_TRUE(wait_for(e, [](const Frame& f) { return f.state == EngineState::paused; }));
+  const std::int64_t s0 = e.frame().total_steps;
+  e.send({Command::set_speed, {}, {}, 2000.0});
+  e.send({Command::run, {}, {}, 0.0});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  e.send({Command::pause, {}, {}, 0.0});
+  ASSERT_TRUE(wait_for(e, [](const Frame& f) { return f.state == EngineState::paused; }));
+  const std::int64_t n = e.frame().total_steps - s0;
+  EXPECT_GT(n, 1000);  // 2000 steps/s for ~1 s (generous bounds: a loaded CI machine)
+  EXPECT_LT(n, 3000);
+}
+
 TEST(EngineThread, ErrorsAreReportedNotThrown) {
   EngineThread e;
   e.send({Command::load_checkpoint, {}, "/nonexistent/checkpoint.bin", 0.0});
