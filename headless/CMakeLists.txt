@@ -11,6 +11,8 @@ if(RATCHET_BUILD_GL)
   target_link_libraries(ratchet_headless_render PUBLIC ratchet_draw ratchet_imgui_gl PRIVATE ratchet_engine
                         PkgConfig::STB CLI11::CLI11 ${CMAKE_DL_LIBS})
   target_compile_definitions(ratchet_headless_render PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  target_link_libraries(ratchet PRIVATE ratchet_headless_render)
+  target_compile_definitions(ratchet PRIVATE RATCHET_HAVE_SNAPSHOT)
   add_executable(ratchet-snapshot snapshot_tool.cpp)
   target_link_libraries(ratchet-snapshot PRIVATE ratchet_headless_render)
 endif()

@@ -12,6 +12,9 @@
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 #include "run_output.h"
+#ifdef RATCHET_HAVE_SNAPSHOT
+#include "snapshot_cmd.h"
+#endif
 
 namespace fs = std::filesystem;
 using namespace ratchet;
@@ -176,7 +179,15 @@ int main(int argc, char** argv) {
   bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(CLI::PositiveNumber);
   bench->add_option("--threads", threads, "threads")->check(CLI::Range(1, 256));
 
+#ifdef RATCHET_HAVE_SNAPSHOT
+  SnapshotOptions snap_opts;
+  CLI::App* snap = add_snapshot_command(app, snap_opts);
+#endif
+
   CLI11_PARSE(app, argc, argv);
+#ifdef RATCHET_HAVE_SNAPSHOT
+  if (snap->parsed()) return run_snapshot(snap_opts);
+#endif
 
   try {
     if (run->parsed()) {
