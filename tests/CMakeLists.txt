@@ -7,4 +7,4 @@ target_compile_definitions(ratchet_tests PRIVATE
   RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RATCHET_CLI="$<TARGET_FILE:ratchet>")
 add_dependencies(ratchet_tests ratchet)
-gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS engine)
