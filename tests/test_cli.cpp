@@ -1,0 +1,98 @@
+// The ratchet command line end to end: bit-exact resume, bad input, outputs.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+int run(const std::string& args, std::string* output = nullptr) {
+  const std::string log = ::testing::TempDir() + "/ratchet_cli.log";
+  const int rc = std::system((std::string(RATCHET_CLI) + " " + args + " > " + log + " 2>&1").c_str());
+  if (output) *output = slurp(log);
+  return WEXITSTATUS(rc);
+}
+fs::path scene_file(const std::string& body) {
+  const fs::path p = fs::path(::testing::TempDir()) / "ratchet_cli_scene.json";
+  std::ofstream(p) << body;
+  return p;
+}
+const char* kTiny =
+    R"({"name": "tiny", "particles": {"count": 60}, "loading": {"t0": 300, "cycles": 4},
+        "analysis": {"samples_per_cycle": 60}, "output": {"series_per_cycle": 20, "checkpoint_every": 1}})";
+}  // namespace
+
+TEST(Cli, ResumeIsBitExact) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_resume";
+  fs::remove_all(tmp);
+  const fs::path scene = scene_file(kTiny);
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --out " + (tmp / "full").string()));
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --cycles 2 --out " + (tmp / "split").string()));
+  ASSERT_EQ(0, run("resume " + (tmp / "split").string() + " --quiet --cycles 2"));
+  const std::string full = slurp(tmp / "full" / "cycles.csv"), split = slurp(tmp / "split" / "cycles.csv");
+  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 5);  // header + 4 cycles
+  EXPECT_EQ(full, split);
+  EXPECT_EQ(slurp(tmp / "full" / "series.csv"), slurp(tmp / "split" / "series.csv"));
+  const std::string summary = slurp(tmp / "full" / "summary.json");
+  for (const char* key : {"\"regime\"", "\"state_hash\"", "\"m_r\"", "\"zeta\"", "\"b_l\"", "\"b_u\"", "\"steps_per_s\"",
+                          "\"version\"", "\"k_n\"", "\"fitted_strain_rate\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+}
+
+TEST(Cli, ExistingRunIsNotOverwritten) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_exists";
+  fs::remove_all(tmp);
+  const fs::path scene = scene_file(kTiny);
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --cycles 1 --out " + tmp.string()));
+  const std::string before = slurp(tmp / "cycles.csv");
+  std::string out;
+  EXPECT_EQ(2, run("run " + scene.string() + " --quiet --cycles 1 --out " + tmp.string(), &out));
+  EXPECT_NE(out.find("ratchet resume"), std::string::npos) << out;
+  EXPECT_EQ(before, slurp(tmp / "cycles.csv"));
+}
+
+TEST(Cli, BadScenesFailClearlyAndWriteNothing) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_bad";
+  struct Case {
+    const char* body;
+    const char* message;
+  } cases[] = {
+      {R"({"particles": {"count": 60, "radius_mean": -0.01}})", "particles.radius_mean"},
+      {R"({"loading": {"delta_sgma": 0.3}})", "delta_sigma"},
+      {R"({"particles": {"count": "many"}})", "particles.count"},
+      {R"({"particles": {)", "JSON"},
+      {R"({"integration": {"dt": 1.0}})", "stability bound"},
+  };
+  for (const auto& c : cases) {
+    fs::remove_all(tmp);
+    std::string out;
+    EXPECT_EQ(2, run("run " + scene_file(c.body).string() + " --quiet --out " + tmp.string(), &out)) << c.body;
+    EXPECT_NE(out.find(c.message), std::string::npos) << c.body << "\n" << out;
+    EXPECT_FALSE(fs::exists(tmp / "cycles.csv")) << c.body;
+  }
+  std::string out;
+  EXPECT_EQ(2, run("run no_such_scene --quiet", &out));
+  EXPECT_NE(out.find("shipped"), std::string::npos) << out;
+  EXPECT_EQ(2, run("run two_disks --quiet --set loading.cycles=-1", &out));
+  EXPECT_NE(out.find("loading.cycles"), std::string::npos) << out;
+}
+
+TEST(Cli, TruncatedCheckpointIsRefused) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_trunc";
+  fs::remove_all(tmp);
+  ASSERT_EQ(0, run("run " + scene_file(kTiny).string() + " --quiet --cycles 1 --out " + tmp.string()));
+  const auto size = fs::file_size(tmp / "checkpoint.bin");
+  fs::resize_file(tmp / "checkpoint.bin", size / 2);
+  std::string out;
+  EXPECT_NE(0, run("resume " + tmp.string() + " --quiet", &out));
+  EXPECT_NE(out.find("truncated"), std::string::npos) << out;
+}
