@@ -15,14 +15,16 @@ std::string slurp(const fs::path& p) {
   s << f.rdbuf();
   return s.str();
 }
+// Per-test file names: ctest runs these tests in parallel processes.
+std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
 int run(const std::string& args, std::string* output = nullptr) {
-  const std::string log = ::testing::TempDir() + "/ratchet_cli.log";
+  const std::string log = ::testing::TempDir() + "/ratchet_cli_" + test_name() + ".log";
   const int rc = std::system((std::string(RATCHET_CLI) + " " + args + " > " + log + " 2>&1").c_str());
   if (output) *output = slurp(log);
   return WEXITSTATUS(rc);
 }
 fs::path scene_file(const std::string& body) {
-  const fs::path p = fs::path(::testing::TempDir()) / "ratchet_cli_scene.json";
+  const fs::path p = fs::path(::testing::TempDir()) / ("ratchet_cli_" + test_name() + ".json");
   std::ofstream(p) << body;
   return p;
 }
