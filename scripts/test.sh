@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The whole test suite: a Release build with every ctest (physics, CLI, images,
 # viewer under xvfb, the handoff under ThreadSanitizer), then the engine and
-# CLI tests again in a Debug build with AddressSanitizer + UBSan.
+# CLI tests again in an optimised build with AddressSanitizer + UBSan.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 "$ROOT/scripts/setup.sh"
 unset DISPLAY
 (cd "$ROOT/build" && ctest --output-on-failure -j 2 --timeout 900)
-echo "== Debug + ASan/UBSan =="
-BUILD_DIR="$ROOT/build-asan" BUILD_TYPE=Debug CMAKE_ARGS="-DRATCHET_SANITIZE=ON -DRATCHET_BUILD_BENCH=OFF -DRATCHET_BUILD_GL=OFF" \
+echo "== ASan + UBSan (RelWithDebInfo: -O2 -g, so the physics tests run in minutes) =="
+BUILD_DIR="$ROOT/build-asan" BUILD_TYPE=RelWithDebInfo CMAKE_ARGS="-DRATCHET_SANITIZE=ON -DRATCHET_BUILD_BENCH=OFF -DRATCHET_BUILD_GL=OFF" \
   "$ROOT/scripts/setup.sh"
 (cd "$ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j 2 --timeout 1800 -L engine)
