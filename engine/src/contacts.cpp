@@ -32,13 +32,19 @@ void ContactList::rebuild(const Disks& d, const Walls& w) {
   }
   const double cell = 2.0 * rmax + skin_;
   // Cap the grid so that a disk that escaped far cannot make it huge.
-  const int nx = std::clamp(static_cast<int>((xmax - xmin) / cell) + 1, 1, 4096);
-  const int ny = std::clamp(static_cast<int>((ymax - ymin) / cell) + 1, 1, 4096);
+  const int nx = static_cast<int>(std::clamp((xmax - xmin) / cell + 1.0, 1.0, 4096.0));
+  const int ny = static_cast<int>(std::clamp((ymax - ymin) / cell + 1.0, 1.0, 4096.0));
   // Cells of width `cell`: every partner of a disk lies in the 3x3 block
   // around it (clamping at the grid's edge only merges far cells).
+  // Clamped as doubles before the cast: a NaN or huge coordinate (a run
+  // about to fail its state check) must not make the conversion undefined.
+  auto index = [&](double v, double lo, int n_cells) {
+    const double q = (v - lo) / cell;
+    return q >= 0.0 ? static_cast<int>(std::min(q, static_cast<double>(n_cells - 1))) : 0;
+  };
   auto cell_of = [&](int i, int& ix, int& iy) {
-    ix = std::clamp(static_cast<int>((d.x[i] - xmin) / cell), 0, nx - 1);
-    iy = std::clamp(static_cast<int>((d.y[i] - ymin) / cell), 0, ny - 1);
+    ix = index(d.x[i], xmin, nx);
+    iy = index(d.y[i], ymin, ny);
   };
   cell_head_.assign(static_cast<std::size_t>(nx) * ny, -1);
   cell_next_.assign(n, -1);
