@@ -106,6 +106,7 @@ int drive(Simulation& sim, RunOutput& out, int target, bool quiet) {
       }
       if (sim.step()) {
         out.cycle(sim.cycles().back());
+        out.fields(sim);
         if (vtk > 0 && sim.cycle() % vtk == 0) out.vtk(sim);
         if (ck > 0 && sim.cycle() % ck == 0) out.checkpoint(sim);
         progress.cycle(sim, target, rate(), true);

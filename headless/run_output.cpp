@@ -183,6 +183,43 @@ void RunOutput::vtk(const Simulation& sim) {
   write_vtk_contacts(s, (d / name).string());
 }
 
+void RunOutput::fields(const Simulation& sim) {
+  const Scene& sc = sim.scene();
+  if (!sc.output.fields && !sc.output.contact_displacements) return;
+  const fs::path d = fs::path(dir_) / "fields";
+  fs::create_directories(d);
+  char name[64];
+  if (sc.output.fields) {
+    // Displacement of each disk centre over the cycle just finished, at its
+    // end position (the uniform box deformation is not removed here: it is
+    // a view's choice; eps1 and eps2 in cycles.csv give it).
+    const Snapshot s = sim.snapshot(false);
+    std::string text = "i,x,y,r,dx,dy\n";
+    char row[256];
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      std::snprintf(row, sizeof row, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g\n", i, s.x[i], s.y[i], s.r[i],
+                    s.dx.empty() ? 0.0 : s.dx[i], s.dy.empty() ? 0.0 : s.dy[i]);
+      text += row;
+    }
+    std::snprintf(name, sizeof name, "displacement_%06d.csv", sim.cycle());
+    write_atomic((d / name).string(), text);
+  }
+  if (sc.output.contact_displacements) {
+    // The paper's contact picture: per contact alive at both ends of the
+    // cycle, the displacements s_i, s_j of the two embedded material points
+    // relative to the contact point's own motion.
+    std::string text = "i,j,cx,cy,six,siy,sjx,sjy\n";
+    char row[320];
+    for (const auto& c : sim.contact_displacements()) {
+      std::snprintf(row, sizeof row, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", c.i, c.j, c.cx, c.cy, c.six,
+                    c.siy, c.sjx, c.sjy);
+      text += row;
+    }
+    std::snprintf(name, sizeof name, "contacts_%06d.csv", sim.cycle());
+    write_atomic((d / name).string(), text);
+  }
+}
+
 void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::string& status) {
   using nlohmann::json;
   const Regime r = sim.regime();

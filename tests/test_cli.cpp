@@ -98,3 +98,19 @@ TEST(Cli, TruncatedCheckpointIsRefused) {
   EXPECT_NE(0, run("resume " + tmp.string() + " --quiet", &out));
   EXPECT_NE(out.find("truncated"), std::string::npos) << out;
 }
+
+TEST(Cli, FieldsAreWrittenOnlyWhenAsked) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_fields";
+  fs::remove_all(tmp);
+  const fs::path scene = scene_file(kTiny);
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --cycles 1 --out " + (tmp / "off").string()));
+  EXPECT_FALSE(fs::exists(tmp / "off" / "fields"));
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --cycles 1 --out " + (tmp / "on").string() +
+                   " --set output.fields=true --set output.contact_displacements=true"));
+  const std::string disp = slurp(tmp / "on" / "fields" / "displacement_000001.csv");
+  const std::string cont = slurp(tmp / "on" / "fields" / "contacts_000001.csv");
+  EXPECT_EQ(std::count(disp.begin(), disp.end(), '\n'), 61);  // header + 60 disks
+  EXPECT_GT(std::count(cont.begin(), cont.end(), '\n'), 30);  // header + the contacts alive all cycle
+  // The same physics with or without the fields: they are observers only.
+  EXPECT_EQ(slurp(tmp / "off" / "cycles.csv"), slurp(tmp / "on" / "cycles.csv"));
+}
