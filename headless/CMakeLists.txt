@@ -5,7 +5,7 @@ target_compile_definitions(ratchet PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_
 # ratchet snapshot: OSMesa context (libOSMesa opened at run time), offscreen
 # composition of the views with the viewer's renderer, PNG output.
 if(RATCHET_BUILD_GL)
-  add_library(ratchet_headless_render STATIC osmesa_context.cpp snapshot_render.cpp snapshot_cmd.cpp)
+  add_library(ratchet_headless_render STATIC osmesa_context.cpp snapshot_render.cpp snapshot_cmd.cpp run_frames.cpp)
   target_include_directories(ratchet_headless_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   # Only the headers of OSMesa (GL/osmesa.h): the library itself is dlopen()ed.
   target_link_libraries(ratchet_headless_render PUBLIC ratchet_draw ratchet_imgui_gl PRIVATE ratchet_engine

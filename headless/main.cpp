@@ -7,12 +7,15 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <memory>
 
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 #include "run_output.h"
 #ifdef RATCHET_HAVE_SNAPSHOT
+#include "run_frames.h"
 #include "snapshot_cmd.h"
 #endif
 
@@ -82,9 +85,15 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
 };
 
+// Observers of a run beyond its files: the frames of --snapshot-every.
+struct RunHooks {
+  std::function<void(const SeriesSample&)> sample;
+  std::function<void(const Simulation&)> cycle;  // after the cycle's outputs
+};
+
 // Runs cycles until `target` completed cycles, with outputs, checkpoints and
 // the interrupt handling shared by run and resume.
-int drive(Simulation& sim, RunOutput& out, int target, bool quiet) {
+int drive(Simulation& sim, RunOutput& out, int target, bool quiet, const RunHooks& hooks = {}) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   Progress progress(quiet);
@@ -94,7 +103,10 @@ int drive(Simulation& sim, RunOutput& out, int target, bool quiet) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     return secs > 0 ? static_cast<double>(sim.total_steps() - steps_start) / secs : 0.0;
   };
-  sim.set_series_sink([&](const SeriesSample& s) { out.series(s); });
+  sim.set_series_sink([&](const SeriesSample& s) {
+    out.series(s);
+    if (hooks.sample) hooks.sample(s);
+  });
   const int ck = sim.scene().output.checkpoint_every;
   const int vtk = sim.scene().output.vtk_every;
   int status = 0;
@@ -109,6 +121,7 @@ int drive(Simulation& sim, RunOutput& out, int target, bool quiet) {
         out.fields(sim);
         if (vtk > 0 && sim.cycle() % vtk == 0) out.vtk(sim);
         if (ck > 0 && sim.cycle() % ck == 0) out.checkpoint(sim);
+        if (hooks.cycle) hooks.cycle(sim);
         progress.cycle(sim, target, rate(), true);
       } else if ((sim.step_in_cycle() & 1023) == 0) {
         progress.cycle(sim, target, rate(), false);
@@ -147,6 +160,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   int cycles = -1, threads = 0, vtk_every = -1, bench_steps = 2000, bench_repeats = 3;
   bool quiet = false, force = false;
+  int snapshot_every = 0;
+  std::string snapshot_view = "dashboard", snapshot_size = "1024x1024";
+  auto frame_options = [&](CLI::App* c) {
+    c->add_option("--snapshot-every", snapshot_every, "write DIR/frames/<view>_NNNNNN.png every K cycles (OSMesa)")
+        ->check(CLI::NonNegativeNumber);
+    c->add_option("--snapshot-view", snapshot_view, "frames: disks | contacts | vortex | loop | dashboard (default)");
+    c->add_option("--snapshot-size", snapshot_size, "frames: WxH in pixels (default 1024x1024)");
+  };
 
   auto* run = app.add_subcommand("run", "prepare a sample and load it cyclically");
   run->add_option("scene", scene_arg, "scene file or shipped scene name (ratcheting, shakedown, collapse, two_disks)")
@@ -158,6 +179,7 @@ int main(int argc, char** argv) {
   run->add_option("--vtk-every", vtk_every, "write VTK files every K cycles")->check(CLI::NonNegativeNumber);
   run->add_flag("--quiet", quiet, "no progress display");
   run->add_flag("--force", force, "overwrite an existing run in the output directory");
+  frame_options(run);
 
   auto* resume = app.add_subcommand("resume", "continue a run from its last checkpoint, bit-exactly");
   resume->add_option("dir", out_dir, "the run's output directory")->required();
@@ -165,6 +187,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   resume->add_option("--threads", threads, "threads for the force loop")->check(CLI::Range(1, 256));
   resume->add_flag("--quiet", quiet, "no progress display");
+  frame_options(resume);
 
   auto* prepare = app.add_subcommand("prepare", "compress a sample to rest and save it as a packing file");
   prepare->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
@@ -190,6 +213,51 @@ int main(int argc, char** argv) {
   if (snap->parsed()) return run_snapshot(snap_opts);
 #endif
 
+#ifdef RATCHET_HAVE_SNAPSHOT
+  // The frames' renderer is made before anything runs: no OSMesa, a bad view
+  // or size fail now, not after the preparation.
+  std::unique_ptr<RunFrames> frames;
+  auto make_frames = [&](const Scene& scene) {
+    if (snapshot_every > 0) frames = std::make_unique<RunFrames>(RunFramesOptions{snapshot_every, snapshot_view,
+                                                                                  snapshot_size}, scene);
+  };
+  auto frame_hooks = [&](const std::string& dir, bool fresh, double t, bool q) {
+    RunHooks h;
+    if (!frames) return h;
+    frames->begin(dir, fresh, t);
+    if (!q)
+      std::fprintf(stderr, "frames: every %d cycle(s), %s (%dx%d)\n", snapshot_every, frames->pattern().c_str(),
+                   frames->width(), frames->height());
+    h.sample = [&](const SeriesSample& s) {
+      if (frames) frames->sample(s);
+    };
+    h.cycle = [&](const Simulation& sim) {
+      if (!frames) return;
+      try {
+        frames->cycle_end(sim);
+      } catch (const std::exception& e) {  // the run goes on; its frames stop
+        std::fprintf(stderr, "\nerror: frame of cycle %d: %s; no more frames are written\n", sim.cycle(), e.what());
+        frames.reset();
+      }
+    };
+    return h;
+  };
+  auto frames_done = [&](int status) {
+    if (frames && !quiet)
+      std::fprintf(stderr, "%d frame(s) in %s, %.2f s each\n", frames->written(), frames->pattern().c_str(),
+                   frames->written() ? frames->seconds() / frames->written() : 0.0);
+    return status;
+  };
+#else
+  auto make_frames = [&](const Scene&) {
+    if (snapshot_every > 0)
+      throw std::invalid_argument("--snapshot-every: this ratchet was built without the renderer "
+                                  "(RATCHET_BUILD_GL=OFF); use a build with it, or --vtk-every");
+  };
+  auto frame_hooks = [](const std::string&, bool, double, bool) { return RunHooks{}; };
+  auto frames_done = [](int status) { return status; };
+#endif
+
   try {
     if (run->parsed()) {
       Scene scene = scene_from_args(scene_arg, sets);
@@ -198,8 +266,10 @@ int main(int argc, char** argv) {
       if (vtk_every >= 0) scene.output.vtk_every = vtk_every;
       validate(scene);
       if (out_dir.empty()) out_dir = "out/" + scene.name;
+      make_frames(scene);
       Simulation sim(scene);
       RunOutput out = RunOutput::create(out_dir, sim, force);
+      const RunHooks hooks = frame_hooks(out_dir, true, 0.0, quiet);
       Progress progress(quiet);
       std::fprintf(stderr, "%s: %d disks, %s, %s tangential law, dt = %.4g s (%.3g of the bound), t_s = %.4g s, "
                    "%lld steps per cycle\n", scene.name.c_str(), scene.particles.count,
@@ -211,17 +281,19 @@ int main(int argc, char** argv) {
       });
       progress.done();
       out.prepared(sim);
-      return drive(sim, out, scene.loading.cycles, quiet);
+      return frames_done(drive(sim, out, scene.loading.cycles, quiet, hooks));
     }
     if (resume->parsed()) {
       std::map<std::string, std::int64_t> meta;
       RunOutput out = RunOutput::reopen(out_dir);
       Simulation sim = Simulation::load_checkpoint(out.checkpoint_path(), &meta);
+      make_frames(sim.scene());
       out.truncate_to(meta);
+      const RunHooks hooks = frame_hooks(out_dir, false, sim.time(), quiet);
       if (threads > 0) sim.set_threads(threads);
       const int target = cycles >= 0 ? sim.cycle() + cycles : sim.scene().loading.cycles;
       std::fprintf(stderr, "resuming %s at cycle %d, up to cycle %d\n", out_dir.c_str(), sim.cycle(), target);
-      return drive(sim, out, target, quiet);
+      return frames_done(drive(sim, out, target, quiet, hooks));
     }
     if (prepare->parsed()) {
       Scene scene = scene_from_args(scene_arg, sets);

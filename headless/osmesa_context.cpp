@@ -91,6 +91,11 @@ OsmesaContext::OsmesaContext(int width, int height) : impl_(std::make_unique<Imp
   }
 }
 
+void OsmesaContext::make_current() const {
+  if (!api().make_current(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, w_, h_))
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+}
+
 OsmesaContext::~OsmesaContext() {
   if (impl_ && impl_->ctx) api().destroy(impl_->ctx);
 }

@@ -36,6 +36,10 @@ class OsmesaContext {
   OsmesaContext(const OsmesaContext&) = delete;
   OsmesaContext& operator=(const OsmesaContext&) = delete;
 
+  // Makes this context current on the calling thread again (after another
+  // context was made current here).
+  void make_current() const;
+
   int width() const { return w_; }
   int height() const { return h_; }
   int gl_version() const { return gl_version_; }  // major * 10 + minor

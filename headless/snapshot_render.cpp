@@ -72,7 +72,8 @@ class HeadlessImGui {
  public:
   HeadlessImGui(int w, int h) {
     IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
+    ctx_ = ImGui::CreateContext();
+    ImGui::SetCurrentContext(ctx_);  // CreateContext makes it current only when none is
     ImGuiIO& io = ImGui::GetIO();
     io.IniFilename = nullptr;
     io.LogFilename = nullptr;
@@ -87,10 +88,14 @@ class HeadlessImGui {
     }
   }
   ~HeadlessImGui() {
+    ImGui::SetCurrentContext(ctx_);
     ImGui_ImplOpenGL3_Shutdown();
-    ImGui::DestroyContext();
+    ImGui::DestroyContext(ctx_);
   }
+  HeadlessImGui(const HeadlessImGui&) = delete;
+  HeadlessImGui& operator=(const HeadlessImGui&) = delete;
   void new_frame() {
+    ImGui::SetCurrentContext(ctx_);  // another renderer on this thread may have made its own current
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
   }
@@ -98,6 +103,9 @@ class HeadlessImGui {
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
+
+ private:
+  ImGuiContext* ctx_ = nullptr;
 };
 
 // A scene view in the rectangle [x0,y0]-[x1,y1]: a caption strip on top
@@ -145,15 +153,37 @@ void plot_panel(const std::string& name, const draw::plot::Axes& axes, const std
 
 }  // namespace
 
-RenderedImage render_offscreen(const ViewData& d, SnapshotView view, int w, int h, const draw::DrawParams& p) {
-  OsmesaContext gl(w, h);
+struct OffscreenRenderer::Impl {
+  // Destroyed in reverse order: ImGui and the GL objects before the context.
+  OsmesaContext gl;
+  draw::Renderer renderer;
+  HeadlessImGui imgui;
+  std::string gl_renderer;
+  Impl(int w, int h) : gl(w, h), renderer(), imgui(w, h), gl_renderer(draw::gl_renderer_string()) {}
+  // The GL objects are deleted in this context, whichever was made current since.
+  ~Impl() {
+    try {
+      gl.make_current();
+    } catch (...) {
+    }
+  }
+};
+
+OffscreenRenderer::OffscreenRenderer(int w, int h) : impl_(std::make_unique<Impl>(w, h)) {}
+OffscreenRenderer::~OffscreenRenderer() = default;
+int OffscreenRenderer::width() const { return impl_->gl.width(); }
+int OffscreenRenderer::height() const { return impl_->gl.height(); }
+
+RenderedImage OffscreenRenderer::render(const ViewData& d, SnapshotView view, const draw::DrawParams& p) {
+  const int w = impl_->gl.width(), h = impl_->gl.height();
+  draw::Renderer& renderer = impl_->renderer;
   RenderedImage img;
   img.width = w;
   img.height = h;
-  img.gl_renderer = draw::gl_renderer_string();
+  img.gl_renderer = impl_->gl_renderer;
   {
-    draw::Renderer renderer;
-    HeadlessImGui imgui(w, h);
+    impl_->gl.make_current();  // cheap; another context may be current on this thread
+    HeadlessImGui& imgui = impl_->imgui;
     imgui.new_frame();
     draw::clear_framebuffer(p.background, w, h);
     const float W = static_cast<float>(w), H = static_cast<float>(h);
@@ -188,9 +218,14 @@ RenderedImage render_offscreen(const ViewData& d, SnapshotView view, int w, int 
       }
     }
     imgui.render();
-    img.rgb = gl.read_rgb();
+    img.rgb = impl_->gl.read_rgb();
   }
   return img;
+}
+
+RenderedImage render_offscreen(const ViewData& d, SnapshotView view, int w, int h, const draw::DrawParams& p) {
+  OffscreenRenderer r(w, h);
+  return r.render(d, view, p);
 }
 
 }  // namespace ratchet

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,9 +50,30 @@ struct RenderedImage {
   const draw::plot::Frame* plot(const std::string& name) const;
 };
 
-// Renders one picture (creates and destroys an OSMesa context and an ImGui
-// context on this thread). Throws OsmesaUnavailable, std::invalid_argument
-// (size) or std::runtime_error.
+// An OSMesa context, the renderer's GL objects and an ImGui context, created
+// once and reused for many pictures of one size (`ratchet run
+// --snapshot-every`). Everything lives on the constructing thread: ImGui's
+// context is global (STACK.md trap 8), so one OffscreenRenderer at a time.
+// Throws OsmesaUnavailable, std::invalid_argument (size) or std::runtime_error.
+class OffscreenRenderer {
+ public:
+  OffscreenRenderer(int width, int height);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  int width() const;
+  int height() const;
+  // One picture; the same as render_offscreen() of the same data, every time.
+  RenderedImage render(const ViewData& data, SnapshotView view, const draw::DrawParams& params);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Renders one picture (creates and destroys an OffscreenRenderer on this
+// thread). Throws like OffscreenRenderer.
 RenderedImage render_offscreen(const ViewData& data, SnapshotView view, int width, int height,
                                const draw::DrawParams& params);
 inline RenderedImage render_offscreen(const ViewData& data, SnapshotView view, int width, int height) {
