@@ -124,8 +124,9 @@ Frame draw_plot(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const Axes& axes, const st
   // Row 1: the title, centred; row 2: the y label over the y axis.
   if (!axes.title.empty()) {
     const ImVec2 ts = ImGui::CalcTextSize(axes.title.c_str());
-    dl->AddText(ImVec2(std::floor(std::max(p0.x + 4, 0.5f * (f.x0 + f.x1 - ts.x))), p0.y + 3), st.text,
-                axes.title.c_str());
+    // Centred over the plot area, but inside the widget when that is narrow.
+    const float tx = std::max(p0.x + 4, std::min(0.5f * (f.x0 + f.x1 - ts.x), p1.x - 4 - ts.x));
+    dl->AddText(ImVec2(std::floor(tx), p0.y + 3), st.text, axes.title.c_str());
   }
   if (f.x1 - f.x0 < 20 || f.y1 - f.y0 < 20) return f;  // too small to say anything
 
