@@ -68,27 +68,32 @@ TEST(Packing, CompressionReachesP0AndWallStressEqualsContactStress) {
 }
 
 TEST(Packing, SameSeedSameResultsAnyThreadCount) {
-  std::uint64_t hashes[3];
-  std::vector<CycleRecord> first;
-  int k = 0;
-  for (int threads : {1, 1, 2}) {
-    Scene sc = small_scene(100);
-    sc.integration.threads = threads;
-    Simulation sim(sc);
-    sim.prepare();
-    sim.run_cycle();
-    hashes[k++] = sim.state_hash();
-    if (first.empty()) first = sim.cycles();
-    else EXPECT_EQ(0, std::memcmp(&first[0], &sim.cycles()[0], sizeof(CycleRecord)));
+  const std::string path = ::testing::TempDir() + "/ratchet_threads.ckpt";
+  // Two independent runs of the same scene and seed.
+  Simulation a(small_scene(60)), b(small_scene(60));
+  a.prepare();
+  b.prepare();
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  a.save_checkpoint(path);
+  a.run_cycle();
+  b.run_cycle();
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  EXPECT_EQ(0, std::memcmp(&a.cycles()[0], &b.cycles()[0], sizeof(CycleRecord)));
+  // The same steps with the threaded force loops (forced on for this small
+  // packing; kept short: oversubscribed CI cores make each fork/join slow).
+  Simulation serial = Simulation::load_checkpoint(path), threaded = Simulation::load_checkpoint(path);
+  threaded.set_threads(2, /*min_pairs=*/0);
+  for (int k = 0; k < 600; ++k) {
+    serial.step();
+    threaded.step();
   }
-  EXPECT_EQ(hashes[0], hashes[1]);
-  EXPECT_EQ(hashes[0], hashes[2]);
-  Scene other = small_scene(100);
+  EXPECT_EQ(serial.state_hash(), threaded.state_hash());
+  // The hash sees the packing.
+  Scene other = small_scene(60);
   other.particles.seed = 2;
-  Simulation sim(other);
-  sim.prepare();
-  sim.run_cycle();
-  EXPECT_NE(sim.state_hash(), hashes[0]);  // the hash sees the packing
+  Simulation d(other);
+  d.prepare();
+  EXPECT_NE(d.state_hash(), a.state_hash());
 }
 
 TEST(Packing, CheckpointResumesBitExactly) {

@@ -494,9 +494,10 @@ const std::vector<EmbeddedContactDisplacement>& Simulation::contact_displacement
 std::int64_t Simulation::total_steps() const { return impl_->world.steps; }
 std::int64_t Simulation::contact_rebuilds() const { return impl_->world.contacts.builds; }
 int Simulation::threads() const { return impl_->world.threads; }
-void Simulation::set_threads(int t) {
+void Simulation::set_threads(int t, int min_pairs) {
   scene_.integration.threads = t;
   impl_->world.threads = t;
+  impl_->world.parallel_min_pairs = min_pairs;
 }
 
 SeriesSample Simulation::sample() const {

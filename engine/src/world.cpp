@@ -76,7 +76,8 @@ void World::pair_forces() {
   PairOut* out = pair_out_.data();
   double* diss = pair_diss_.data();
 
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  const bool parallel = threads > 1 && np >= parallel_min_pairs;
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
   for (int k = 0; k < np; ++k) {
     Pair& p = pairs[k];
     const int i = p.i, j = p.j;
@@ -162,7 +163,8 @@ void World::gather() {
   double* tq = disks.tq.data();
   // Per disk, contributions in ascending pair order: identical sums for any
   // thread count.
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  const bool parallel = threads > 1 && static_cast<int>(contacts.pairs.size()) >= parallel_min_pairs;
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
   for (int a = 0; a < n; ++a) {
     double sx = 0.0, sy = 0.0, st = 0.0;
     for (int q = start[a]; q < start[a + 1]; ++q) {

@@ -33,6 +33,10 @@ class World {
   double time = 0.0;             // s
   std::int64_t steps = 0;
   int threads = 1;
+  // Smallest contact list worth a parallel loop: below it the loops' fork and
+  // join cost more than they save (and oversubscribed cores make it worse).
+  // Results do not depend on it.
+  int parallel_min_pairs = 2048;
 
   // (Re)creates the integrator for the current state; call after changing
   // dt, the integrator kind, or the state by hand.

@@ -90,7 +90,9 @@ class Simulation {
   std::int64_t total_steps() const;
   std::int64_t contact_rebuilds() const;
   int threads() const;
-  void set_threads(int threads);
+  // min_pairs: the smallest contact list run in parallel (tests set 0 to
+  // exercise the threaded path on small packings).
+  void set_threads(int threads, int min_pairs = 2048);
 
   struct Impl;
 
