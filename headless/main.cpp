@@ -136,16 +136,17 @@ int drive(Simulation& sim, RunOutput& out, int target, bool quiet, const RunHook
     return 3;
   }
   progress.done();
-  // Only at cycle boundaries: a checkpoint mid-cycle would resume from there.
-  if (sim.step_in_cycle() == 0) out.checkpoint(sim);
+  // Also mid-cycle (SIGINT): the checkpoint holds the cycle's partial
+  // samples, so resume continues the same cycle bit-exactly.
+  out.checkpoint(sim);
   out.summary(sim, rate(), status == 130 ? "interrupted" : "finished");
   const Regime r = sim.regime();
   std::fprintf(stderr, "%s after %d cycles: regime %s (d gamma/dN = %.3e +- %.1e)\nresults in %s\n",
                status == 130 ? "interrupted" : "done", sim.cycle(), r.name.c_str(), r.rate, r.rate_error,
                out.dir().c_str());
-  if (status == 130 && sim.step_in_cycle() != 0)
-    std::fprintf(stderr, "the unfinished cycle %d will be recomputed by: ratchet resume %s\n", sim.cycle() + 1,
-                 out.dir().c_str());
+  if (status == 130)
+    std::fprintf(stderr, "continue with: ratchet resume %s (at step %lld of cycle %d)\n", out.dir().c_str(),
+                 sim.step_in_cycle(), sim.cycle() + 1);
   return status;
 }
 

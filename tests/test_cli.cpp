@@ -114,3 +114,26 @@ TEST(Cli, FieldsAreWrittenOnlyWhenAsked) {
   // The same physics with or without the fields: they are observers only.
   EXPECT_EQ(slurp(tmp / "off" / "cycles.csv"), slurp(tmp / "on" / "cycles.csv"));
 }
+
+TEST(Cli, InterruptedRunResumesBitExactly) {
+  // SIGINT lands mid-cycle at a moment of the OS's choosing; whatever it is,
+  // the checkpoint written at exit must let resume reproduce the full run.
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_sigint";
+  fs::remove_all(tmp);
+  const fs::path scene = scene_file(
+      R"({"name": "tiny", "particles": {"count": 60}, "loading": {"t0": 3000, "cycles": 2},
+          "analysis": {"samples_per_cycle": 60}, "output": {"series_per_cycle": 20, "checkpoint_every": 0}})");
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --out " + (tmp / "full").string()));
+  const std::string dir = (tmp / "cut").string();
+  const std::string cmd = std::string(RATCHET_CLI) + " run " + scene.string() + " --quiet --out " + dir +
+                          " > /dev/null 2>&1 & pid=$!; "
+                          "while [ ! -f " + dir + "/checkpoint.bin ]; do sleep 0.05; done; sleep 0.5; "
+                          "kill -INT $pid; wait $pid; echo $? > " + dir + "/rc";
+  ASSERT_EQ(0, std::system(("bash -c '" + cmd + "'").c_str()));
+  const std::string rc = slurp(tmp / "cut" / "rc");
+  // 130: interrupted; 0: it finished before the signal (a fast machine).
+  ASSERT_TRUE(rc == "130\n" || rc == "0\n") << rc;
+  ASSERT_EQ(0, run("resume " + dir + " --quiet"));
+  EXPECT_EQ(slurp(tmp / "full" / "cycles.csv"), slurp(tmp / "cut" / "cycles.csv"));
+  EXPECT_EQ(slurp(tmp / "full" / "series.csv"), slurp(tmp / "cut" / "series.csv"));
+}
