@@ -68,6 +68,28 @@ TEST(LensArea, SmallOverlapSeriesLimit) {
   }
 }
 
+TEST(LensArea, SegmentSeriesMatchesTheAngleFormulaWhereItIsUsed) {
+  // The series branch (u = h/R < 0.15) against R^2 (x - sin x)/2 with
+  // x = 2 atan2(h, a) in long double (whose own cancellation limits it to
+  // u >= 0.01 at this tolerance) ...
+  const double R = 0.01;
+  for (double u : {0.01, 0.05, 0.1, 0.14, 0.1499999}) {
+    const double h = u * R, a = std::sqrt(R * R - h * h);
+    const long double x = 2.0L * std::atan2((long double)h, (long double)a);
+    const long double ref = (long double)R * R * 0.5L * (x - std::sin(x));
+    EXPECT_NEAR(segment(R, h, a) / (double)ref, 1.0, 4e-15) << u;
+  }
+  // ... and, for tiny u, against its two leading terms (the rest is 1.6 u^4 / 10 of them).
+  for (double u : {1e-6, 1e-5}) {
+    const double h = u * R;
+    EXPECT_NEAR(segment(R, h, std::sqrt(R * R - h * h)) / (R * R * (2.0 / 3 * u * u * u + u * u * u * u * u / 5)), 1.0,
+                1e-15);
+  }
+  // Continuity across the switch.
+  const double h1 = 0.15 * R * (1 - 1e-12), h2 = 0.15 * R * (1 + 1e-12);
+  EXPECT_NEAR(segment(R, h1, std::sqrt(R * R - h1 * h1)) / segment(R, h2, std::sqrt(R * R - h2 * h2)), 1.0, 1e-10);
+}
+
 TEST(LensArea, EdgeCasesAreFiniteAndExact) {
   const double ri = 0.01, rj = 0.006;
   EXPECT_EQ(lens_area(ri, rj, ri + rj), 0.0);                        // touching

@@ -34,6 +34,26 @@ inline double segment_unit(double x) {
   return 0.5 * (x - std::sin(x));
 }
 
+// Area of the segment of a circle of radius R cut by a chord of half-length
+// h at distance a from the centre (a > 0: the smaller segment), as R^2 f(u)
+// with u = h / R and f(u) = asin(u) - u sqrt(1 - u^2). For u < 0.15 (overlaps
+// below ~1 % of R, nearly every contact) the series
+//   f(u) = sum_k 2 C(2k,k) / 4^k u^(2k+3) / (2k+3)
+// to k = 9 is exact to double precision (the next term is < 1e-18 of the sum)
+// and avoids atan2 and sin; beyond, the angle formula.
+inline double segment(double R, double h, double a) {
+  const double u = h / R;
+  if (a > 0.0 && u < 0.15) {
+    const double u2 = u * u;
+    constexpr double c[10] = {2.0 / 3,     1.0 / 5,       3.0 / 28,        5.0 / 72,         35.0 / 704,
+                              63.0 / 1664, 77.0 / 2560,   429.0 / 17408,   6435.0 / 311296,  12155.0 / 688128};
+    double p = c[9];
+    for (int k = 8; k >= 0; --k) p = p * u2 + c[k];
+    return R * R * u * u2 * p;
+  }
+  return R * R * segment_unit(2.0 * std::atan2(h, a));
+}
+
 inline Lens lens(double ri, double rj, double d) {
   Lens g;
   const double rs = ri + rj;
@@ -52,9 +72,7 @@ inline Lens lens(double ri, double rj, double d) {
   const double h = 0.5 * std::sqrt(p > 0.0 ? p : 0.0) / d;  // half chord
   g.a_i = (d * d + ri * ri - rj * rj) / (2.0 * d);
   g.a_j = d - g.a_i;
-  const double ti = 2.0 * std::atan2(h, g.a_i);  // central angles of the two segments
-  const double tj = 2.0 * std::atan2(h, g.a_j);
-  g.area = ri * ri * segment_unit(ti) + rj * rj * segment_unit(tj);
+  g.area = segment(ri, h, g.a_i) + segment(rj, h, g.a_j);
   return g;
 }
 
