@@ -6,6 +6,8 @@
 // once the first snapshot is on screen, --screenshot FILE then writes the
 // window's picture, and the program exits (non-zero if it never got a
 // snapshot within --timeout seconds or could not write the file).
+// --report-fps then prints the median frame time of those N frames, and where
+// it went (bench/viewer_fps.sh).
 #include <glad/gl.h>  // before GLFW; GLFW_INCLUDE_NONE keeps the system GL header out
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -14,9 +16,11 @@
 #include <imgui_impl_opengl3.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cfloat>
 #include <chrono>
 #include <cstdio>
+#include <vector>
 
 #include "app.h"
 #include "ratchet/draw/gl_loader.h"
@@ -27,17 +31,34 @@ using namespace ratchet;
 
 namespace {
 void glfw_error(int code, const char* what) { std::fprintf(stderr, "GLFW error %d: %s\n", code, what); }
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Frame times of the scripted frames, by phase, in ms.
+struct FrameTimes {
+  std::vector<double> total, ui, imgui, swap;
+  static double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return 0.0;
+    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+  }
+};
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"ratchet-viewer: watch and steer a Ratchet run"};
   viewer::AppOptions o;
   double timeout = 120.0;
+  bool report_fps = false;
   cli.add_option("input", o.input, "scene file or shipped name, checkpoint, or run directory (default: the default scene)");
   cli.add_option("--frames", o.frames, "scripted: frames to render once a snapshot is shown, then exit")
       ->check(CLI::PositiveNumber);
   cli.add_option("--screenshot", o.screenshot, "scripted: PNG written after the last frame");
   cli.add_option("--timeout", timeout, "scripted: seconds to wait for the first snapshot")->check(CLI::PositiveNumber);
+  cli.add_flag("--report-fps", report_fps, "scripted: print the median frame time of the --frames frames");
   cli.add_flag("--run", o.run, "start running (checkpoints otherwise open paused)");
   cli.add_flag("--paused", o.paused, "stay paused after preparing a new sample");
   cli.add_option("--width", o.width, "window width")->check(CLI::Range(320, 8192));
@@ -92,7 +113,9 @@ int main(int argc, char** argv) {
     viewer::App app(engine, o);
     int shown = 0;
     const auto start = std::chrono::steady_clock::now();
+    FrameTimes times;
     while (!glfwWindowShouldClose(window)) {
+      const auto t_frame = std::chrono::steady_clock::now();
       glfwPollEvents();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
@@ -105,8 +128,10 @@ int main(int argc, char** argv) {
       const float fb_scale = io.DisplaySize.x > 0 ? static_cast<float>(fb_w) / io.DisplaySize.x : 1.0f;
       draw::clear_framebuffer(draw::DrawParams{}.background, fb_w, fb_h);
       app.frame(renderer, fb_w, fb_h, fb_scale);
+      const double t_ui = seconds_since(t_frame);
       ImGui::Render();
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      const double t_imgui = seconds_since(t_frame) - t_ui;
 
       std::string shot = app.take_screenshot_request();
       const bool last = scripted && app.has_snapshot() && ++shown >= o.frames;
@@ -119,7 +144,16 @@ int main(int argc, char** argv) {
         app.save_screenshot(shot, fb_w, fb_h, std::move(px), /*wait=*/last);
         if (last) std::fprintf(stderr, "ratchet-viewer: wrote %s (%dx%d) after %d frames\n", shot.c_str(), fb_w, fb_h, shown);
       }
+      const double t_before_swap = seconds_since(t_frame);
       glfwSwapBuffers(window);
+      // The frames after the first snapshot, without the one that reads the screenshot back.
+      if (report_fps && app.has_snapshot() && shot.empty()) {
+        const double t = seconds_since(t_frame);
+        times.total.push_back(1e3 * t);
+        times.ui.push_back(1e3 * t_ui);
+        times.imgui.push_back(1e3 * t_imgui);
+        times.swap.push_back(1e3 * (t - t_before_swap));
+      }
       if (last) break;
       if (scripted && !app.has_snapshot() &&
           std::chrono::steady_clock::now() - start > std::chrono::duration<double>(timeout)) {
@@ -127,6 +161,18 @@ int main(int argc, char** argv) {
         status = 1;
         break;
       }
+    }
+    if (report_fps && !times.total.empty()) {
+      const viewer::Frame& f = engine.frame();
+      const double med = FrameTimes::quantile(times.total, 0.5);
+      std::printf("ratchet-viewer: %zu frames, %zu disks, %zu contacts, %dx%d, %s: median frame %.1f ms (%.1f frames/s), "
+                  "p10 %.1f ms, p90 %.1f ms; medians: UI and scene %.1f ms, ImGui draw %.1f ms, swap %.1f ms; "
+                  "engine %s at %.4g steps/s\n",
+                  times.total.size(), f.snapshot.x.size(), f.snapshot.contacts.size(), o.width, o.height,
+                  reinterpret_cast<const char*>(glGetString(GL_RENDERER)), med, med > 0 ? 1e3 / med : 0.0,
+                  FrameTimes::quantile(times.total, 0.1), FrameTimes::quantile(times.total, 0.9),
+                  FrameTimes::quantile(times.ui, 0.5), FrameTimes::quantile(times.imgui, 0.5),
+                  FrameTimes::quantile(times.swap, 0.5), to_string(f.state), f.steps_per_s);
     }
     if (scripted && !o.screenshot.empty() && status == 0) {
       std::FILE* f = std::fopen(o.screenshot.c_str(), "rb");
