@@ -173,12 +173,14 @@ int run_snapshot(const SnapshotOptions& o) {
     const ViewData data = load_view_data(o, need_fields);
     const auto t0 = std::chrono::steady_clock::now();
     const RenderedImage img = render_offscreen(data, view, w, h, params);
+    const auto t1 = std::chrono::steady_clock::now();
     write_png(o.out, img.width, img.height, img.rgb);
+    const auto t2 = std::chrono::steady_clock::now();
+    auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
     if (!o.quiet)
-      std::fprintf(stderr, "wrote %s (%dx%d, %s view, cycle %d, %zu disks, %.2f s on %s)\n", o.out.c_str(), w, h,
-                   to_string(view), data.snapshot.cycle, data.snapshot.x.size(),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                   img.gl_renderer.c_str());
+      std::fprintf(stderr, "wrote %s (%dx%d, %s view, cycle %d, %zu disks, %.3f s = render %.3f s + PNG %.3f s, on %s)\n",
+                   o.out.c_str(), w, h, to_string(view), data.snapshot.cycle, data.snapshot.x.size(), secs(t0, t2),
+                   secs(t0, t1), secs(t1, t2), img.gl_renderer.c_str());
     if (need_fields && data.snapshot.dx.empty())
       std::fprintf(stderr,
                    "note: the input has no per-cycle displacement field; run with --set output.fields=true, or give "
