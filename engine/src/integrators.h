@@ -38,6 +38,8 @@ class TimeIntegrator {
 
 // velocity_forces: some force depends on velocity (damping), which selects
 // Gear's c0 = 3/20 instead of 3/16.
+std::unique_ptr<TimeIntegrator> make_gear5(double dt, bool rotations, bool velocity_forces);  // gear5.cpp
+std::unique_ptr<TimeIntegrator> make_verlet(double dt, bool rotations);                        // verlet.cpp
 std::unique_ptr<TimeIntegrator> make_integrator(Integrator kind, double dt, bool rotations, bool velocity_forces);
 
 }  // namespace ratchet

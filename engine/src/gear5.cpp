@@ -1,0 +1,149 @@
+// Fifth-order Gear predictor-corrector for second-order equations, in scaled
+// derivatives r_k = dt^k / k! * d^k x / dt^k (Allen & Tildesley, app. E).
+#include <array>
+#include <stdexcept>
+
+#include "integrators.h"
+
+namespace ratchet {
+namespace {
+
+class Gear5 final : public TimeIntegrator {
+ public:
+  Gear5(double dt, bool rotations, bool velocity_forces) : TimeIntegrator(dt, rotations) {
+    c_ = {velocity_forces ? 3.0 / 20.0 : 3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0};
+  }
+
+  void reset(const Disks& d, const Walls& w) override {
+    const std::size_t n = d.size();
+    for (int k = 1; k < 6; ++k) {
+      X_[k].assign(n, 0.0);
+      Y_[k].assign(n, 0.0);
+      P_[k].assign(n, 0.0);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      X_[1][i] = d.vx[i] * dt_;
+      Y_[1][i] = d.vy[i] * dt_;
+      P_[1][i] = d.w[i] * dt_;
+    }
+    for (int m = 0; m < 2; ++m) {
+      W_[m] = {};
+      W_[m][1] = w.v[m] * dt_;
+    }
+  }
+
+  void prime(const Disks& d, const Walls& w) override {
+    const double h2 = 0.5 * dt_ * dt_;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      X_[2][i] = h2 * d.fx[i] * d.inv_m[i];
+      Y_[2][i] = h2 * d.fy[i] * d.inv_m[i];
+      P_[2][i] = rotations_ ? h2 * d.tq[i] * d.inv_I[i] : 0.0;
+    }
+    for (int m = 0; m < 2; ++m) W_[m][2] = h2 * w.accel(m);
+  }
+
+  void predict(Disks& d, Walls& w) override {
+    predict_dof(d.x, X_, d.vx);
+    predict_dof(d.y, Y_, d.vy);
+    if (rotations_) predict_dof(d.phi, P_, d.w);
+    for (int m = 0; m < 2; ++m) {
+      auto& r = W_[m];
+      r[0] = w.L[m];
+      pascal(r);
+      w.L[m] = r[0];
+      w.v[m] = r[1] / dt_;
+    }
+  }
+
+  void correct(Disks& d, Walls& w) override {
+    const double h2 = 0.5 * dt_ * dt_;
+    correct_dof(d.x, X_, d.vx, d.fx, d.inv_m, h2);
+    correct_dof(d.y, Y_, d.vy, d.fy, d.inv_m, h2);
+    if (rotations_) correct_dof(d.phi, P_, d.w, d.tq, d.inv_I, h2);
+    for (int m = 0; m < 2; ++m) {
+      auto& r = W_[m];
+      const double delta = h2 * w.accel(m) - r[2];
+      for (int k = 0; k < 6; ++k) r[k] += c_[k] * delta;
+      w.L[m] = r[0];
+      w.v[m] = r[1] / dt_;
+    }
+  }
+
+  std::vector<double> save() const override {
+    std::vector<double> b;
+    for (const auto* a : {&X_, &Y_, &P_})
+      for (int k = 1; k < 6; ++k) b.insert(b.end(), (*a)[k].begin(), (*a)[k].end());
+    for (int m = 0; m < 2; ++m) b.insert(b.end(), W_[m].begin(), W_[m].end());
+    return b;
+  }
+
+  void load(const std::vector<double>& b) override {
+    const std::size_t n = X_[1].size();
+    if (b.size() != 15 * n + 12) throw std::runtime_error("Gear-5 state in checkpoint has the wrong size");
+    std::size_t o = 0;
+    for (auto* a : {&X_, &Y_, &P_})
+      for (int k = 1; k < 6; ++k) {
+        std::copy(b.begin() + o, b.begin() + o + n, (*a)[k].begin());
+        o += n;
+      }
+    for (int m = 0; m < 2; ++m)
+      for (int k = 0; k < 6; ++k) W_[m][k] = b[o++];
+  }
+
+ private:
+  using Derivs = std::array<std::vector<double>, 6>;  // [0] unused: positions live in Disks
+
+  static void pascal(std::array<double, 6>& r) {
+    r[0] += r[1] + r[2] + r[3] + r[4] + r[5];
+    r[1] += 2 * r[2] + 3 * r[3] + 4 * r[4] + 5 * r[5];
+    r[2] += 3 * r[3] + 6 * r[4] + 10 * r[5];
+    r[3] += 4 * r[4] + 10 * r[5];
+    r[4] += 5 * r[5];
+  }
+
+  void predict_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v) const {
+    const std::size_t n = x.size();
+    double* r1 = r[1].data();
+    double* r2 = r[2].data();
+    double* r3 = r[3].data();
+    double* r4 = r[4].data();
+    const double* r5 = r[5].data();
+    const double inv_dt = 1.0 / dt_;
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] += r1[i] + r2[i] + r3[i] + r4[i] + r5[i];
+      r1[i] += 2 * r2[i] + 3 * r3[i] + 4 * r4[i] + 5 * r5[i];
+      r2[i] += 3 * r3[i] + 6 * r4[i] + 10 * r5[i];
+      r3[i] += 4 * r4[i] + 10 * r5[i];
+      r4[i] += 5 * r5[i];
+      v[i] = r1[i] * inv_dt;
+    }
+  }
+
+  void correct_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v, const std::vector<double>& f,
+                   const std::vector<double>& inv_mass, double h2) const {
+    const std::size_t n = x.size();
+    const double inv_dt = 1.0 / dt_;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double delta = h2 * f[i] * inv_mass[i] - r[2][i];
+      x[i] += c_[0] * delta;
+      r[1][i] += c_[1] * delta;
+      r[2][i] += delta;  // c2 = 1
+      r[3][i] += c_[3] * delta;
+      r[4][i] += c_[4] * delta;
+      r[5][i] += c_[5] * delta;
+      v[i] = r[1][i] * inv_dt;
+    }
+  }
+
+  std::array<double, 6> c_{};
+  Derivs X_, Y_, P_;
+  std::array<double, 6> W_[2]{};
+};
+
+}  // namespace
+
+std::unique_ptr<TimeIntegrator> make_gear5(double dt, bool rotations, bool velocity_forces) {
+  return std::make_unique<Gear5>(dt, rotations, velocity_forces);
+}
+
+}  // namespace ratchet

@@ -1,0 +1,100 @@
+// Velocity Verlet: forces see x(t+dt) and the half-step velocity v(t+dt/2)
+// (as LAMMPS's fix nve does), then the velocity is completed.
+#include <stdexcept>
+
+#include "integrators.h"
+
+namespace ratchet {
+namespace {
+
+class Verlet final : public TimeIntegrator {
+ public:
+  Verlet(double dt, bool rotations) : TimeIntegrator(dt, rotations) {}
+
+  void reset(const Disks& d, const Walls&) override {
+    ax_.assign(d.size(), 0.0);
+    ay_.assign(d.size(), 0.0);
+    al_.assign(d.size(), 0.0);
+    aw_[0] = aw_[1] = 0.0;
+  }
+
+  void prime(const Disks& d, const Walls& w) override {
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      ax_[i] = d.fx[i] * d.inv_m[i];
+      ay_[i] = d.fy[i] * d.inv_m[i];
+      al_[i] = rotations_ ? d.tq[i] * d.inv_I[i] : 0.0;
+    }
+    for (int m = 0; m < 2; ++m) aw_[m] = w.accel(m);
+  }
+
+  void predict(Disks& d, Walls& w) override {
+    const double h = 0.5 * dt_;
+    const std::size_t n = d.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      d.vx[i] += h * ax_[i];
+      d.vy[i] += h * ay_[i];
+      d.x[i] += dt_ * d.vx[i];
+      d.y[i] += dt_ * d.vy[i];
+    }
+    if (rotations_)
+      for (std::size_t i = 0; i < n; ++i) {
+        d.w[i] += h * al_[i];
+        d.phi[i] += dt_ * d.w[i];
+      }
+    for (int m = 0; m < 2; ++m) {
+      w.v[m] += h * aw_[m];
+      w.L[m] += dt_ * w.v[m];
+    }
+  }
+
+  void correct(Disks& d, Walls& w) override {
+    const double h = 0.5 * dt_;
+    const std::size_t n = d.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      ax_[i] = d.fx[i] * d.inv_m[i];
+      ay_[i] = d.fy[i] * d.inv_m[i];
+      d.vx[i] += h * ax_[i];
+      d.vy[i] += h * ay_[i];
+    }
+    if (rotations_)
+      for (std::size_t i = 0; i < n; ++i) {
+        al_[i] = d.tq[i] * d.inv_I[i];
+        d.w[i] += h * al_[i];
+      }
+    for (int m = 0; m < 2; ++m) {
+      aw_[m] = w.accel(m);
+      w.v[m] += h * aw_[m];
+    }
+  }
+
+  std::vector<double> save() const override {
+    std::vector<double> b(ax_);
+    b.insert(b.end(), ay_.begin(), ay_.end());
+    b.insert(b.end(), al_.begin(), al_.end());
+    b.push_back(aw_[0]);
+    b.push_back(aw_[1]);
+    return b;
+  }
+
+  void load(const std::vector<double>& b) override {
+    const std::size_t n = ax_.size();
+    if (b.size() != 3 * n + 2) throw std::runtime_error("Verlet state in checkpoint has the wrong size");
+    std::copy(b.begin(), b.begin() + n, ax_.begin());
+    std::copy(b.begin() + n, b.begin() + 2 * n, ay_.begin());
+    std::copy(b.begin() + 2 * n, b.begin() + 3 * n, al_.begin());
+    aw_[0] = b[3 * n];
+    aw_[1] = b[3 * n + 1];
+  }
+
+ private:
+  std::vector<double> ax_, ay_, al_;
+  double aw_[2] = {0.0, 0.0};
+};
+
+}  // namespace
+
+std::unique_ptr<TimeIntegrator> make_verlet(double dt, bool rotations) {
+  return std::make_unique<Verlet>(dt, rotations);
+}
+
+}  // namespace ratchet
