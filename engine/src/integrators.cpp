@@ -8,7 +8,7 @@ double TimeIntegrator::stability_limit(Integrator kind) {
   // matrix's spectral radius first exceeds 1 at omega dt = 0.313
   // (scripts/gear_stability.py); with c0 = 3/20 the undamped oscillator grows
   // by < 5e-6 per step below 0.3, which the contact damping outweighs
-  // (the paper's 1/gamma_n = 400 t_s damps ~1e-3 per step there).
+  // (1/gamma_n = 400 t_s takes ~6e-5 of the amplitude per step at dt = 0.05 t_s).
   return kind == Integrator::verlet ? 2.0 : 0.30;
 }
 
