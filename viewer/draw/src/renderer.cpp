@@ -2,8 +2,12 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ratchet::draw {
 
@@ -141,12 +145,55 @@ GLuint link(const char* vs, const char* fs, const char* name) {
 
 }  // namespace
 
+// Each disk and each segment is a quad of four vertices that carry the
+// instance's data, drawn as one indexed triangle list (one draw call per
+// layer). Not instancing: llvmpipe runs its vertex pipeline per instance, and
+// on 4000 disks with 8000 contacts the instanced lines took 7.4-7.9 ms a
+// frame against 6.7 ms as a list (17.5 against 6.3 ms with glibc's default
+// heap trimming, which the viewer turns off); docs/performance.md. The two
+// triangles of a quad are the ones the strip 0 1 2 3 made, in the same order,
+// so the pictures are bit-identical.
+struct DiskVertex {
+  float cx, cy;  // corner, -1 .. 1
+  DiskInstance d;
+};
+struct SegmentVertex {
+  float cx, cy;  // x: 0 at p0, 1 at p1; y: -1 .. 1 across
+  SegmentInstance s;
+};
+constexpr float kDiskCorners[4][2] = {{-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
+constexpr float kSegmentCorners[4][2] = {{0, -1}, {1, -1}, {0, 1}, {1, 1}};
+
 struct Renderer::Gl {
   GLuint disk_prog = 0, seg_prog = 0;
   GLuint disk_vao = 0, seg_vao = 0;
-  GLuint quad_vbo = 0, seg_quad_vbo = 0, disk_vbo = 0, seg_vbo = 0;
+  GLuint disk_vbo = 0, seg_vbo = 0, ibo = 0;
   GLint d_center = -1, d_ndc = -1, d_px = -1, d_outline = -1, d_marker = -1;
   GLint s_center = -1, s_ndc = -1, s_viewport = -1;
+  std::size_t quads_indexed = 0;  // quads the index buffer holds
+  // Kept between frames: no allocation per frame once they are large enough.
+  std::vector<DiskVertex> disk_vertices;
+  std::vector<SegmentVertex> segment_vertices;
+  std::vector<std::uint32_t> indices;
+
+  // Index buffer of `n` quads (0 1 2, 2 1 3 per quad), shared by both VAOs.
+  void ensure_indices(std::size_t n) {
+    if (n <= quads_indexed) return;
+    std::size_t cap = std::max<std::size_t>(1024, quads_indexed);
+    while (cap < n) cap *= 2;
+    indices.resize(cap * 6);
+    for (std::size_t q = 0; q < cap; ++q) {
+      const auto b = static_cast<std::uint32_t>(4 * q);
+      std::uint32_t* i = indices.data() + 6 * q;
+      i[0] = b, i[1] = b + 1, i[2] = b + 2, i[3] = b + 2, i[4] = b + 1, i[5] = b + 3;
+    }
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
+                 indices.data(), GL_STATIC_DRAW);
+    indices.clear();
+    indices.shrink_to_fit();
+    quads_indexed = cap;
+  }
 };
 
 Renderer::Renderer() : gl_(std::make_unique<Gl>()) {
@@ -163,46 +210,40 @@ Renderer::Renderer() : gl_(std::make_unique<Gl>()) {
   g.s_ndc = glGetUniformLocation(g.seg_prog, "u_ndc_per_m");
   g.s_viewport = glGetUniformLocation(g.seg_prog, "u_viewport_px");
 
-  const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};
-  const float seg_quad[] = {0, -1, 1, -1, 0, 1, 1, 1};
   glGenVertexArrays(1, &g.disk_vao);
   glGenVertexArrays(1, &g.seg_vao);
-  GLuint b[4];
-  glGenBuffers(4, b);
-  g.quad_vbo = b[0], g.seg_quad_vbo = b[1], g.disk_vbo = b[2], g.seg_vbo = b[3];
+  GLuint b[3];
+  glGenBuffers(3, b);
+  g.disk_vbo = b[0], g.seg_vbo = b[1], g.ibo = b[2];
+  auto offset = [](std::size_t o) { return reinterpret_cast<void*>(o); };
 
   glBindVertexArray(g.disk_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.quad_vbo);
-  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
   glBindBuffer(GL_ARRAY_BUFFER, g.disk_vbo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);  // part of the VAO's state
+  constexpr auto ds = static_cast<GLsizei>(sizeof(DiskVertex));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, ds, offset(offsetof(DiskVertex, cx)));
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(DiskInstance), reinterpret_cast<void*>(offsetof(DiskInstance, x)));
-  glVertexAttribDivisor(1, 1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, ds, offset(offsetof(DiskVertex, d) + offsetof(DiskInstance, x)));
   glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(DiskInstance),
-                        reinterpret_cast<void*>(offsetof(DiskInstance, color)));
-  glVertexAttribDivisor(2, 1);
+  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, ds,
+                        offset(offsetof(DiskVertex, d) + offsetof(DiskInstance, color)));
 
   glBindVertexArray(g.seg_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.seg_quad_vbo);
-  glBufferData(GL_ARRAY_BUFFER, sizeof seg_quad, seg_quad, GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
   glBindBuffer(GL_ARRAY_BUFFER, g.seg_vbo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+  constexpr auto ss = static_cast<GLsizei>(sizeof(SegmentVertex));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, ss, offset(offsetof(SegmentVertex, cx)));
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance),
-                        reinterpret_cast<void*>(offsetof(SegmentInstance, x0)));
-  glVertexAttribDivisor(1, 1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, ss,
+                        offset(offsetof(SegmentVertex, s) + offsetof(SegmentInstance, x0)));
   glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance),
-                        reinterpret_cast<void*>(offsetof(SegmentInstance, width_px)));
-  glVertexAttribDivisor(2, 1);
+  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, ss,
+                        offset(offsetof(SegmentVertex, s) + offsetof(SegmentInstance, width_px)));
   glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(SegmentInstance),
-                        reinterpret_cast<void*>(offsetof(SegmentInstance, color)));
-  glVertexAttribDivisor(3, 1);
+  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, ss,
+                        offset(offsetof(SegmentVertex, s) + offsetof(SegmentInstance, color)));
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
@@ -214,8 +255,8 @@ Renderer::~Renderer() {
   glDeleteProgram(g.seg_prog);
   glDeleteVertexArrays(1, &g.disk_vao);
   glDeleteVertexArrays(1, &g.seg_vao);
-  const GLuint b[4] = {g.quad_vbo, g.seg_quad_vbo, g.disk_vbo, g.seg_vbo};
-  glDeleteBuffers(4, b);
+  const GLuint b[3] = {g.disk_vbo, g.seg_vbo, g.ibo};
+  glDeleteBuffers(3, b);
 }
 
 namespace {
@@ -257,12 +298,16 @@ void Renderer::draw_disks(const std::vector<DiskInstance>& disks, const DrawPara
   glUniform1f(g.d_px, static_cast<float>(v.scale));
   glUniform1f(g.d_outline, p.outline_px);
   glUniform1i(g.d_marker, p.rotation_marker ? 1 : 0);
+  auto& vx = g.disk_vertices;
+  vx.resize(4 * disks.size());
+  for (std::size_t k = 0; k < disks.size(); ++k)
+    for (int c = 0; c < 4; ++c) vx[4 * k + c] = DiskVertex{kDiskCorners[c][0], kDiskCorners[c][1], disks[k]};
   glBindVertexArray(g.disk_vao);
+  g.ensure_indices(disks.size());
   glBindBuffer(GL_ARRAY_BUFFER, g.disk_vbo);
   // Orphan and refill: the snapshot changes every frame.
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(disks.size() * sizeof(DiskInstance)), disks.data(),
-               GL_STREAM_DRAW);
-  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(disks.size()));
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vx.size() * sizeof(DiskVertex)), vx.data(), GL_STREAM_DRAW);
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * disks.size()), GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
   glUseProgram(0);
   restore_viewport(fb_w, fb_h);
@@ -277,11 +322,16 @@ void Renderer::draw_segments(const std::vector<SegmentInstance>& segs, const Vie
   glUniform2f(g.s_center, static_cast<float>(v.cx), static_cast<float>(v.cy));
   glUniform2f(g.s_ndc, static_cast<float>(2.0 * v.scale / v.vw), static_cast<float>(2.0 * v.scale / v.vh));
   glUniform2f(g.s_viewport, static_cast<float>(v.vw), static_cast<float>(v.vh));
+  auto& vx = g.segment_vertices;
+  vx.resize(4 * segs.size());
+  for (std::size_t k = 0; k < segs.size(); ++k)
+    for (int c = 0; c < 4; ++c) vx[4 * k + c] = SegmentVertex{kSegmentCorners[c][0], kSegmentCorners[c][1], segs[k]};
   glBindVertexArray(g.seg_vao);
+  g.ensure_indices(segs.size());
   glBindBuffer(GL_ARRAY_BUFFER, g.seg_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(segs.size() * sizeof(SegmentInstance)), segs.data(),
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vx.size() * sizeof(SegmentVertex)), vx.data(),
                GL_STREAM_DRAW);
-  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(segs.size()));
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * segs.size()), GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
   glUseProgram(0);
   restore_viewport(fb_w, fb_h);

@@ -1,9 +1,11 @@
 // The renderer: draws a Snapshot into a viewport of the current GL 3.3 core
-// framebuffer. Disks are one instanced draw of a quad each, the circle cut in
+// framebuffer. Disks are one draw call of a quad each, the circle cut in
 // the fragment shader (STACK.md trap 10: ~30 ms for 10,000 disks at 1024^2 on
 // llvmpipe, 5-8x faster than ImDrawList circles); contacts, arrows and walls
-// are one instanced draw of line segments. The renderer keeps GL objects only,
-// no copy of the model: everything comes from the Snapshot of the call.
+// are one draw call of line-segment quads. The quads are expanded on the CPU
+// into one indexed triangle list per layer rather than instanced (cheaper on
+// llvmpipe, see renderer.cpp). The renderer keeps GL objects and its vertex
+// arrays only, no copy of the model: everything comes from the Snapshot of the call.
 #pragma once
 
 #include <memory>
@@ -39,7 +41,7 @@ class Renderer {
   // to it. Leaves blending on and the viewport at the full framebuffer.
   DrawResult draw(const Snapshot& s, const DrawParams& p, const ViewTransform& view, int fb_w, int fb_h);
 
-  // Lower level, for callers with their own instance arrays.
+  // Lower level, for callers with their own instance arrays (one quad each).
   void draw_disks(const std::vector<DiskInstance>& disks, const DrawParams& p, const ViewTransform& view, int fb_w,
                   int fb_h);
   void draw_segments(const std::vector<SegmentInstance>& segments, const ViewTransform& view, int fb_w, int fb_h);
