@@ -1,5 +1,7 @@
 #include "engine_thread.h"
 
+#include <pthread.h>
+
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -323,6 +325,7 @@ struct EngineThread::Worker {
   }
 
   void loop() {
+    pthread_setname_np(pthread_self(), "engine");  // top, perf, and --report-fps tell it apart
     publish();
     while (!quit) {
       while (!deferred.empty() && !quit) {

@@ -14,13 +14,19 @@
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
+#include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cfloat>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <vector>
+#include <unistd.h>
 
 #include "app.h"
 #include "ratchet/draw/gl_loader.h"
@@ -36,6 +42,37 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// CPU time (user + system, ms) of this process's threads by kind: "engine"
+// (the engine thread names itself), "llvmpipe" (Mesa's rasterizer threads),
+// "ui" (the main thread) and "other", from /proc/self/task.
+std::map<std::string, double> thread_cpu_ms() {
+  std::map<std::string, double> out;
+  const double tick_ms = 1e3 / static_cast<double>(sysconf(_SC_CLK_TCK));
+  const std::string self = std::to_string(getpid());
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::ifstream f(e.path() / "stat");
+    std::string line;
+    if (!std::getline(f, line)) continue;
+    const auto open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    const std::string comm = line.substr(open + 1, close - open - 1);
+    std::istringstream rest(line.substr(close + 2));
+    std::string field;
+    double utime = 0, stime = 0;
+    for (int k = 3; k <= 15 && rest >> field; ++k) {  // fields 14 and 15: utime, stime
+      if (k == 14) utime = std::stod(field);
+      if (k == 15) stime = std::stod(field);
+    }
+    const std::string kind = e.path().filename() == self         ? "ui"
+                             : comm == "engine"                  ? "engine"
+                             : comm.rfind("llvmpipe", 0) == 0    ? "llvmpipe"
+                                                                 : "other";
+    out[kind] += (utime + stime) * tick_ms;
+  }
+  return out;
+}
+
 // Frame times of the scripted frames, by phase, in ms.
 struct FrameTimes {
   std::vector<double> total, ui, imgui, swap;
@@ -49,6 +86,12 @@ struct FrameTimes {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every frame allocates and frees a few MB (llvmpipe's binned scene and
+  // vertex storage, the engine's snapshots). With glibc's default trimming
+  // the heap is handed back and faulted in again each frame: a 4000-disk
+  // frame took 36 ms with it, 25 ms without (docs/performance.md). Keep it.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
   CLI::App cli{"ratchet-viewer: watch and steer a Ratchet run"};
   viewer::AppOptions o;
   double timeout = 120.0;
@@ -114,6 +157,7 @@ int main(int argc, char** argv) {
     int shown = 0;
     const auto start = std::chrono::steady_clock::now();
     FrameTimes times;
+    std::map<std::string, double> cpu0;
     while (!glfwWindowShouldClose(window)) {
       const auto t_frame = std::chrono::steady_clock::now();
       glfwPollEvents();
@@ -148,6 +192,7 @@ int main(int argc, char** argv) {
       glfwSwapBuffers(window);
       // The frames after the first snapshot, without the one that reads the screenshot back.
       if (report_fps && app.has_snapshot() && shot.empty()) {
+        if (times.total.empty()) cpu0 = thread_cpu_ms();
         const double t = seconds_since(t_frame);
         times.total.push_back(1e3 * t);
         times.ui.push_back(1e3 * t_ui);
@@ -163,6 +208,8 @@ int main(int argc, char** argv) {
       }
     }
     if (report_fps && !times.total.empty()) {
+      std::map<std::string, double> cpu = thread_cpu_ms();
+      for (auto& [k, v] : cpu) v = (v - cpu0[k]) / static_cast<double>(times.total.size());
       const viewer::Frame& f = engine.frame();
       const double med = FrameTimes::quantile(times.total, 0.5);
       std::printf("ratchet-viewer: %zu frames, %zu disks, %zu contacts, %dx%d, %s: median frame %.1f ms (%.1f frames/s), "
@@ -173,6 +220,9 @@ int main(int argc, char** argv) {
                   FrameTimes::quantile(times.total, 0.1), FrameTimes::quantile(times.total, 0.9),
                   FrameTimes::quantile(times.ui, 0.5), FrameTimes::quantile(times.imgui, 0.5),
                   FrameTimes::quantile(times.swap, 0.5), to_string(f.state), f.steps_per_s);
+      // CPU per frame, whatever else the machine runs (the X server's own share is not in it).
+      std::printf("ratchet-viewer: CPU per frame: UI thread %.1f ms, llvmpipe threads %.1f ms, engine %.1f ms, "
+                  "other %.1f ms\n", cpu["ui"], cpu["llvmpipe"], cpu["engine"], cpu["other"]);
     }
     if (scripted && !o.screenshot.empty() && status == 0) {
       std::FILE* f = std::fopen(o.screenshot.c_str(), "rb");
