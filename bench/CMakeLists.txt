@@ -1,1 +1,8 @@
 # Google Benchmark programs (see docs/performance.md)
+
+# The scene view's frame time by layer on OSMesa (plain timing program, not
+# Google Benchmark: it needs a GL context and a checkpoint). GL builds only.
+if(TARGET ratchet_headless_render)
+  add_executable(ratchet-render-bench render_bench.cpp)
+  target_link_libraries(ratchet-render-bench PRIVATE ratchet_headless_render ratchet_engine CLI11::CLI11)
+endif()
