@@ -147,12 +147,13 @@ GLuint link(const char* vs, const char* fs, const char* name) {
 
 // Each disk and each segment is a quad of four vertices that carry the
 // instance's data, drawn as one indexed triangle list (one draw call per
-// layer). Not instancing: llvmpipe runs its vertex pipeline per instance, and
-// on 4000 disks with 8000 contacts the instanced lines took 7.4-7.9 ms a
-// frame against 6.7 ms as a list (17.5 against 6.3 ms with glibc's default
-// heap trimming, which the viewer turns off); docs/performance.md. The two
-// triangles of a quad are the ones the strip 0 1 2 3 made, in the same order,
-// so the pictures are bit-identical.
+// layer). Not instancing: llvmpipe runs its vertex pipeline per instance; on
+// 4000 disks with 8000 contacts the viewer's UI thread spent 4.8 ms of CPU a
+// frame with instancing and 3.7 ms with the list, and the lines alone drawn
+// offscreen took 6.9-19 ms instanced against 4.0-7.8 ms as a list on the
+// (noisy) 2-core machine; docs/performance.md. The two triangles of a quad
+// are the ones the strip 0 1 2 3 made, in the same order, so the pictures are
+// bit-identical.
 struct DiskVertex {
   float cx, cy;  // corner, -1 .. 1
   DiskInstance d;
