@@ -174,7 +174,6 @@ struct Simulation::Impl {
   }
 };
 
-const char* to_string_phase(bool prepared) { return prepared ? "cyclic" : "preparation"; }
 
 Simulation::Simulation() : impl_(std::make_unique<Impl>()) {}
 Simulation::~Simulation() = default;

@@ -46,7 +46,9 @@ class Simulation {
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
 
-  static TimeScales time_scales(const Scene& scene);  // throws SceneError-like std::invalid_argument
+  // Without building anything heavier than the radii; throws std::invalid_argument
+  // for a time step above the stability bound.
+  static TimeScales time_scales(const Scene& scene);
 
   const Scene& scene() const { return scene_; }
   const TimeScales& scales() const { return scales_; }
