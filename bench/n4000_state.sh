@@ -8,7 +8,7 @@
 # Where: $RATCHET_BENCH_DATA (default BUILD_DIR/bench-data)/n4000.
 # How: `ratchet run bench/n4000.json --cycles 0`, the full isotropic
 # compression of 4000 disks, which is most of the cost (see
-# docs/performance.md, "Rendering": about 10-20 minutes on 2 busy cores).
+# docs/performance.md, "Rendering": 8-14 minutes on 2 cores, depending on the load).
 # With PACKING=FILE.xyr (e.g. /tmp/lammps-anchor/dense_4000.xyr, a packing of
 # 4000 disks) it starts from that packing instead, and the preparation only
 # re-establishes rest at P0.
