@@ -27,20 +27,8 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted = true; }
 
-// A scene argument is a file, or the name of a shipped scene.
-std::string resolve_scene(const std::string& arg) {
-  if (fs::exists(arg)) return arg;
-  const fs::path shipped = fs::path(RATCHET_ASSETS_DIR) / "scenes" / (arg + ".json");
-  if (fs::exists(shipped)) return shipped.string();
-  std::string names;
-  if (fs::is_directory(fs::path(RATCHET_ASSETS_DIR) / "scenes"))
-    for (const auto& e : fs::directory_iterator(fs::path(RATCHET_ASSETS_DIR) / "scenes"))
-      if (e.path().extension() == ".json") names += " " + e.path().stem().string();
-  throw SceneError("no scene file '" + arg + "' and no shipped scene of that name (shipped:" + names + ")");
-}
-
 Scene scene_from_args(const std::string& arg, const std::vector<std::string>& sets) {
-  Scene s = load_scene(resolve_scene(arg));
+  Scene s = load_scene(find_scene(arg, RATCHET_ASSETS_DIR));
   for (const auto& a : sets) apply_override(s, a);
   return s;
 }

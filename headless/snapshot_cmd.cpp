@@ -18,25 +18,6 @@ namespace ratchet {
 
 namespace {
 
-bool looks_like_json(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  char c = 0;
-  while (f.get(c))
-    if (!std::isspace(static_cast<unsigned char>(c))) return c == '{' || c == '/';
-  return false;
-}
-
-std::string shipped_scene(const std::string& name) {
-  const fs::path p = fs::path(RATCHET_ASSETS_DIR) / "scenes" / (name + ".json");
-  if (fs::exists(p)) return p.string();
-  std::string names;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(fs::path(RATCHET_ASSETS_DIR) / "scenes", ec))
-    if (e.path().extension() == ".json") names += " " + e.path().stem().string();
-  throw SceneError("no scene, checkpoint or run directory '" + name + "' and no shipped scene of that name (shipped:" +
-                   (names.empty() ? std::string(" none") : names) + ")");
-}
-
 class Progress {
  public:
   explicit Progress(bool quiet) : quiet_(quiet) {}
@@ -88,9 +69,9 @@ ViewData load_view_data(const SnapshotOptions& o, bool need_fields) {
     path = (fs::path(path) / "checkpoint.bin").string();
     if (!fs::exists(path)) throw std::runtime_error("'" + o.input + "' is a directory without a checkpoint.bin");
   }
-  if (!fs::exists(path)) path = shipped_scene(path);
+  if (!fs::exists(path)) path = find_scene(path, RATCHET_ASSETS_DIR);
   ViewData d;
-  if (looks_like_json(path)) {
+  if (looks_like_scene_text(path)) {
     Scene scene = load_scene(path);
     for (const auto& a : o.sets) apply_override(scene, a);
     if (need_fields) scene.output.fields = true;  // the vortex view needs the per-cycle displacements

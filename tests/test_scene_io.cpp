@@ -455,3 +455,19 @@ TEST(SceneIo, AssetScenesParse) {
     }
   }
 }
+
+TEST(SceneIo, FindSceneTakesFilesOrShippedNames) {
+  const std::string assets = std::string(RATCHET_SOURCE_DIR) + "/assets";
+  const std::string p = ratchet::find_scene("ratcheting", assets);
+  EXPECT_NE(p.find("scenes/ratcheting.json"), std::string::npos) << p;
+  EXPECT_TRUE(ratchet::looks_like_scene_text(p));
+  EXPECT_FALSE(ratchet::looks_like_scene_text(assets + "/golden/input/checkpoint.bin"));
+  try {
+    ratchet::find_scene("no_such_scene", assets);
+    FAIL() << "no error";
+  } catch (const ratchet::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("shipped: base_n400 collapse ratcheting shakedown two_disks"),
+              std::string::npos)
+        << e.what();
+  }
+}

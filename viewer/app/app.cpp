@@ -21,14 +21,6 @@ namespace ratchet::viewer {
 
 namespace {
 
-bool looks_like_json(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  char c = 0;
-  while (f.get(c))
-    if (!std::isspace(static_cast<unsigned char>(c))) return c == '{' || c == '/';
-  return false;
-}
-
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // Slider on a double; true when an edit was finished (released), which is
@@ -83,12 +75,8 @@ void App::load_input(const std::string& input) {
     }
     std::string path = input;
     if (fs::is_directory(path)) path = (fs::path(path) / "checkpoint.bin").string();
-    if (!fs::exists(path)) {
-      const fs::path shipped = fs::path(RATCHET_ASSETS_DIR) / "scenes" / (input + ".json");
-      if (!fs::exists(shipped)) throw SceneError("no scene, checkpoint or run directory '" + input + "'");
-      path = shipped.string();
-    }
-    if (looks_like_json(path)) {
+    if (!fs::exists(path)) path = find_scene(input, RATCHET_ASSETS_DIR);
+    if (looks_like_scene_text(path)) {
       edit_ = load_scene(path);
       engine_.send({Command::new_sample, edit_, {}, 0.0});
     } else {

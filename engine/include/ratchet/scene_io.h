@@ -23,6 +23,13 @@ Scene load_scene(const std::string& path);
 void apply_override(Scene& scene, const std::string& assignment);
 // Range and consistency checks (also run by parse_scene / apply_override).
 void validate(const Scene& scene);
+// A scene argument as users give it: an existing file, else the name of a
+// shipped scene, assets_dir/scenes/NAME.json. Throws SceneError that lists
+// the shipped names.
+std::string find_scene(const std::string& arg, const std::string& assets_dir);
+// True when a file's first non-blank character opens a JSON scene ('{' or a
+// comment) rather than a binary checkpoint.
+bool looks_like_scene_text(const std::string& path);
 // Every parameter, as pretty JSON text that parse_scene reads back identically.
 std::string scene_to_json(const Scene& scene);
 

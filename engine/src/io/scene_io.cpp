@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -602,6 +603,31 @@ std::string scene_to_json(const Scene& scene) {
   }
   // replace: a description built in code may hold invalid UTF-8; never throw here.
   return doc.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+std::string find_scene(const std::string& arg, const std::string& assets_dir) {
+  namespace fs = std::filesystem;
+  if (fs::exists(arg)) return arg;
+  const fs::path dir = fs::path(assets_dir) / "scenes";
+  const fs::path shipped = dir / (arg + ".json");
+  if (fs::exists(shipped)) return shipped.string();
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (const auto& n : names) list += " " + n;
+  throw SceneError("no file '" + arg + "' and no shipped scene of that name (shipped:" +
+                   (list.empty() ? std::string(" none") : list) + ")");
+}
+
+bool looks_like_scene_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char c = 0;
+  while (f.get(c))
+    if (!std::isspace(static_cast<unsigned char>(c))) return c == '{' || c == '/';
+  return false;
 }
 
 }  // namespace ratchet
