@@ -13,6 +13,7 @@
 
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
+#include "exit_codes.h"
 #include "run_output.h"
 #ifdef RATCHET_HAVE_SNAPSHOT
 #include "run_frames.h"
@@ -247,7 +248,7 @@ int main(int argc, char** argv) {
   auto frames_done = [](int status) { return status; };
 #endif
 
-  try {
+  return with_exit_codes([&] {
     if (run->parsed()) {
       Scene scene = scene_from_args(scene_arg, sets);
       if (cycles >= 0) scene.loading.cycles = cycles;
@@ -312,15 +313,6 @@ int main(int argc, char** argv) {
       if (threads > 0) scene.integration.threads = threads;
       return run_bench(scene, bench_steps, bench_repeats);
     }
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -1,5 +1,7 @@
 #include "snapshot_cmd.h"
 
+#include "exit_codes.h"
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -146,7 +148,7 @@ int run_snapshot(const SnapshotOptions& o) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
-  try {
+  return with_exit_codes([&] {
     // Everything that can fail cheaply fails before a long preparation.
     check_writable(o.out);
     { OsmesaContext probe(OsmesaContext::kMinSide, OsmesaContext::kMinSide); }
@@ -167,19 +169,7 @@ int run_snapshot(const SnapshotOptions& o) {
                    "note: the input has no per-cycle displacement field; run with --set output.fields=true, or give "
                    "--cycles 1 or more\n");
     return 0;
-  } catch (const SceneError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const RunError& e) {
-    std::fprintf(stderr, "error: the run failed: %s\n", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 int snapshot_main(int argc, char** argv) {

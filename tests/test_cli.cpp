@@ -137,3 +137,12 @@ TEST(Cli, InterruptedRunResumesBitExactly) {
   EXPECT_EQ(slurp(tmp / "full" / "cycles.csv"), slurp(tmp / "cut" / "cycles.csv"));
   EXPECT_EQ(slurp(tmp / "full" / "series.csv"), slurp(tmp / "cut" / "series.csv"));
 }
+
+TEST(Cli, AFailedRunExitsWithThreeAndSaysWhy) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_failed";
+  fs::remove_all(tmp);
+  std::string out;
+  EXPECT_EQ(3, run("run two_disks --quiet --set prep.max_time=1 --out " + tmp.string(), &out));
+  EXPECT_NE(out.find("did not reach rest within prep.max_time"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(tmp / "checkpoint.bin"));  // nothing pretends to be a prepared sample
+}
