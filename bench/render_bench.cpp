@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     SnapshotOptions o;
     o.input = input;
     o.quiet = true;
-    const ViewData d = load_view_data(o, false);
+    const ViewData d = load_view_data(o, ViewNeeds{});
     const Snapshot& s = d.snapshot;
     OsmesaContext gl(w, h);
     draw::Renderer renderer;

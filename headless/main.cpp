@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
   auto frame_options = [&](CLI::App* c) {
     c->add_option("--snapshot-every", snapshot_every, "write DIR/frames/<view>_NNNNNN.png every K cycles (OSMesa)")
         ->check(CLI::NonNegativeNumber);
-    c->add_option("--snapshot-view", snapshot_view, "frames: disks | contacts | vortex | loop | dashboard (default)");
+    c->add_option("--snapshot-view", snapshot_view, "frames: one of the snapshot views (default dashboard)");
     c->add_option("--snapshot-size", snapshot_size, "frames: WxH in pixels (default 1024x1024)");
   };
 

@@ -17,8 +17,7 @@ namespace ratchet {
 RunFrames::RunFrames(const RunFramesOptions& o, const Scene& scene) : o_(o) {
   if (o.every < 1) throw std::invalid_argument("--snapshot-every must be 1 or more");
   if (!parse_view(o.view, view_))
-    throw std::invalid_argument("--snapshot-view '" + o.view +
-                                "': expected one of disks, contacts, vortex, loop, dashboard");
+    throw std::invalid_argument("--snapshot-view '" + o.view + "': expected one of " + view_names());
   params_ = default_params(view_);
   try {
     parse_size(o.size, w_, h_);
@@ -27,9 +26,15 @@ RunFrames::RunFrames(const RunFramesOptions& o, const Scene& scene) : o_(o) {
     if (m.rfind("--size", 0) == 0) m = "--snapshot-size" + m.substr(6);
     throw std::invalid_argument(m);
   }
-  if (view_ == SnapshotView::vortex && !scene.output.fields)
-    throw std::invalid_argument("--snapshot-view vortex needs the per-cycle displacement field: add --set "
-                                "output.fields=true (for a resume: the run must have been started with it)");
+  const ViewNeeds need = view_needs(view_, params_);
+  if (need.fields && !scene.output.fields)
+    throw std::invalid_argument("--snapshot-view " + o.view +
+                                " needs the per-cycle displacement field: add --set output.fields=true (for a "
+                                "resume: the run must have been started with it)");
+  if (need.contact_displacements && !scene.output.contact_displacements)
+    throw std::invalid_argument("--snapshot-view " + o.view +
+                                " needs the contact picture: add --set output.contact_displacements=true (for a "
+                                "resume: the run must have been started with it)");
   try {
     renderer_ = std::make_unique<OffscreenRenderer>(w_, h_);
   } catch (const OsmesaUnavailable& e) {
@@ -47,7 +52,7 @@ void RunFrames::begin(const std::string& dir, bool fresh, double t) {
   if (ec) throw std::runtime_error("cannot create '" + dir_ + "': " + ec.message());
   if (fresh) {
     // Only our own file names: anything else a user put there stays.
-    static const std::regex ours("(disks|contacts|vortex|loop|dashboard)_[0-9]{6}\\.png");
+    static const std::regex ours("(" + view_names("|") + ")_[0-9]{6}\\.png");
     for (const auto& e : fs::directory_iterator(dir_, ec))
       if (std::regex_match(e.path().filename().string(), ours)) fs::remove(e.path(), ec);
     data_.series.clear();

@@ -65,7 +65,7 @@ void parse_size(const std::string& s, int& w, int& h) {
   h = static_cast<int>(b);
 }
 
-ViewData load_view_data(const SnapshotOptions& o, bool need_fields) {
+ViewData load_view_data(const SnapshotOptions& o, const ViewNeeds& need) {
   std::string path = o.input;
   if (fs::is_directory(path)) {
     path = (fs::path(path) / "checkpoint.bin").string();
@@ -76,7 +76,9 @@ ViewData load_view_data(const SnapshotOptions& o, bool need_fields) {
   if (looks_like_scene_text(path)) {
     Scene scene = load_scene(path);
     for (const auto& a : o.sets) apply_override(scene, a);
-    if (need_fields) scene.output.fields = true;  // the vortex view needs the per-cycle displacements
+    // The vortex view needs the per-cycle displacements, the embedded view the contact picture.
+    scene.output.fields |= need.fields;
+    scene.output.contact_displacements |= need.contact_displacements;
     validate(scene);
     Simulation sim(scene);
     if (!o.quiet)
@@ -97,10 +99,15 @@ ViewData load_view_data(const SnapshotOptions& o, bool need_fields) {
   Simulation sim = Simulation::load_checkpoint(path);
   const fs::path csv = fs::path(path).parent_path() / "series.csv";
   if (fs::exists(csv)) d.series = draw::read_series_csv(csv.string(), sim.time());
-  if (!o.sets.empty() || (need_fields && o.cycles > 0 && !sim.scene().output.fields)) {
+  const bool add_fields = need.fields && !sim.scene().output.fields;
+  const bool add_contacts = need.contact_displacements && !sim.scene().output.contact_displacements;
+  if (!o.sets.empty() || (o.cycles > 0 && (add_fields || add_contacts))) {
     Scene scene = sim.scene();
     for (const auto& a : o.sets) apply_override(scene, a);
-    if (need_fields && o.cycles > 0) scene.output.fields = true;
+    if (o.cycles > 0) {
+      scene.output.fields |= need.fields;
+      scene.output.contact_displacements |= need.contact_displacements;
+    }
     sim.update_scene(scene);
   }
   run_cycles(sim, o.cycles, d.series, o.quiet);
@@ -116,7 +123,7 @@ CLI::App* add_snapshot_command(CLI::App& app, SnapshotOptions& o) {
   s->add_option("input", o.input, "scene file or shipped name (prepared, then --cycles), checkpoint file, or run dir")
       ->required();
   s->add_option("--cycles", o.cycles, "loading cycles to run first (default 0)")->check(CLI::NonNegativeNumber);
-  s->add_option("--view", o.view, "disks | contacts | vortex | loop | dashboard (default disks)");
+  s->add_option("--view", o.view, view_names(" | ") + " (default disks)");
   s->add_option("--color", o.color, "disk colour: radius | rotation | coordination | displacement | uniform");
   s->add_option("--size", o.size, "image size WxH in pixels (default 1024x1024)");
   s->add_option("--magnification", o.magnification, "vortex arrow length / displacement (default: automatic)")
@@ -130,8 +137,7 @@ CLI::App* add_snapshot_command(CLI::App& app, SnapshotOptions& o) {
 int run_snapshot(const SnapshotOptions& o) {
   SnapshotView view;
   if (!parse_view(o.view, view)) {
-    std::fprintf(stderr, "error: --view '%s': expected one of disks, contacts, vortex, loop, dashboard\n",
-                 o.view.c_str());
+    std::fprintf(stderr, "error: --view '%s': expected one of %s\n", o.view.c_str(), view_names().c_str());
     return 2;
   }
   draw::DrawParams params = default_params(view);
@@ -152,8 +158,8 @@ int run_snapshot(const SnapshotOptions& o) {
     // Everything that can fail cheaply fails before a long preparation.
     check_writable(o.out);
     { OsmesaContext probe(OsmesaContext::kMinSide, OsmesaContext::kMinSide); }
-    const bool need_fields = view == SnapshotView::vortex || params.color == draw::ColorField::displacement;
-    const ViewData data = load_view_data(o, need_fields);
+    const ViewNeeds need = view_needs(view, params);
+    const ViewData data = load_view_data(o, need);
     const auto t0 = std::chrono::steady_clock::now();
     const RenderedImage img = render_offscreen(data, view, w, h, params);
     const auto t1 = std::chrono::steady_clock::now();
@@ -164,10 +170,14 @@ int run_snapshot(const SnapshotOptions& o) {
       std::fprintf(stderr, "wrote %s (%dx%d, %s view, cycle %d, %zu disks, %.3f s = render %.3f s + PNG %.3f s, on %s)\n",
                    o.out.c_str(), w, h, to_string(view), data.snapshot.cycle, data.snapshot.x.size(), secs(t0, t2),
                    secs(t0, t1), secs(t1, t2), img.gl_renderer.c_str());
-    if (need_fields && data.snapshot.dx.empty())
+    if (need.fields && data.snapshot.dx.empty())
       std::fprintf(stderr,
                    "note: the input has no per-cycle displacement field; run with --set output.fields=true, or give "
                    "--cycles 1 or more\n");
+    if (need.contact_displacements && data.snapshot.embedded.empty())
+      std::fprintf(stderr,
+                   "note: the input has no contact picture; run with --set output.contact_displacements=true, or "
+                   "give --cycles 1 or more\n");
     return 0;
   });
 }

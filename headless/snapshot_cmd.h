@@ -44,7 +44,7 @@ int snapshot_main(int argc, char** argv);
 // The state and history the picture shows, from a scene (prepared, then
 // `cycles` cycles), a checkpoint (plus the series.csv beside it, plus
 // `cycles` more) or a run directory (its checkpoint.bin). Throws.
-ViewData load_view_data(const SnapshotOptions& opts, bool need_fields);
+ViewData load_view_data(const SnapshotOptions& opts, const ViewNeeds& need);
 // "800x600" or "800"; throws std::invalid_argument with a message.
 void parse_size(const std::string& s, int& w, int& h);
 

@@ -19,25 +19,50 @@ namespace ratchet {
 
 namespace fs = std::filesystem;
 
+const std::vector<SnapshotView>& all_views() {
+  static const std::vector<SnapshotView> v = {
+      SnapshotView::disks,   SnapshotView::contacts, SnapshotView::embedded, SnapshotView::vortex,
+      SnapshotView::loop,    SnapshotView::gamma_p,  SnapshotView::sliding,  SnapshotView::mr_zeta,
+      SnapshotView::energy,  SnapshotView::dashboard};
+  return v;
+}
+
 const char* to_string(SnapshotView v) {
   switch (v) {
     case SnapshotView::disks: return "disks";
     case SnapshotView::contacts: return "contacts";
+    case SnapshotView::embedded: return "embedded";
     case SnapshotView::vortex: return "vortex";
     case SnapshotView::loop: return "loop";
+    case SnapshotView::gamma_p: return "gamma_p";
+    case SnapshotView::sliding: return "sliding";
+    case SnapshotView::mr_zeta: return "mr_zeta";
+    case SnapshotView::energy: return "energy";
     case SnapshotView::dashboard: return "dashboard";
   }
   return "?";
 }
 
 bool parse_view(const std::string& s, SnapshotView& out) {
-  for (SnapshotView v : {SnapshotView::disks, SnapshotView::contacts, SnapshotView::vortex, SnapshotView::loop,
-                         SnapshotView::dashboard})
+  for (SnapshotView v : all_views())
     if (s == to_string(v)) {
       out = v;
       return true;
     }
   return false;
+}
+
+std::string view_names(const char* sep) {
+  std::string out;
+  for (SnapshotView v : all_views()) out += (out.empty() ? "" : sep) + std::string(to_string(v));
+  return out;
+}
+
+ViewNeeds view_needs(SnapshotView v, const draw::DrawParams& p) {
+  ViewNeeds n;
+  n.fields = v == SnapshotView::vortex || p.vortex || (p.disks && p.color == draw::ColorField::displacement);
+  n.contact_displacements = v == SnapshotView::embedded || p.embedded;
+  return n;
 }
 
 draw::DrawParams default_params(SnapshotView v) {
@@ -49,11 +74,19 @@ draw::DrawParams default_params(SnapshotView v) {
       p.contacts = true;
       p.color = draw::ColorField::coordination;
       break;
+    case SnapshotView::embedded:  // the arrows over plain pale disks, like the vortex view
+      p.embedded = true;
+      p.color = draw::ColorField::uniform;
+      break;
     case SnapshotView::vortex:  // plain pale disks: the arrows carry the picture
       p.vortex = true;
       p.color = draw::ColorField::uniform;
       break;
-    case SnapshotView::loop: p.disks = false; break;
+    case SnapshotView::loop:
+    case SnapshotView::gamma_p:
+    case SnapshotView::sliding:
+    case SnapshotView::mr_zeta:
+    case SnapshotView::energy: p.disks = false; break;
   }
   return p;
 }
@@ -122,19 +155,22 @@ void scene_panel(draw::Renderer& renderer, const ViewData& d, const draw::DrawPa
   draw::DrawResult pre;
   pre.force_ref = draw::force_reference(d.snapshot, p);
   if (p.vortex) pre.vortex = draw::vortex_field(d.snapshot, p);
+  if (p.embedded) pre.embedded = draw::embedded_arrows(d.snapshot, p, 1.0);
   const bool legend = p.disks && p.color != draw::ColorField::uniform;
   const float color_w = legend ? std::clamp(0.4f * (x1 - x0), 160.0f, 300.0f) : 0.0f;
   const float color_h = legend ? draw::color_legend_height() : 0.0f;
   const ImVec2 lines = draw::line_legend_size(p, pre);
   const bool stacked = legend && lines.x > 0 && 6 + color_w + 10 + lines.x > x1 - x0 - 6;
   const float leg_h = (legend || lines.x > 0) ? (stacked ? color_h + 6 + lines.y : std::max(color_h, lines.y)) + 8 : 0;
-  img.scene_view = draw::ViewTransform::fit(d.snapshot.box_w, d.snapshot.box_h, x0, y0 + cap_h, x1 - x0,
-                                            y1 - y0 - cap_h - leg_h, 10.0);
+  const float lab_h = p.walls && p.wall_labels ? draw::wall_label_height() : 0.0f;
+  img.scene_view = draw::ViewTransform::fit(d.snapshot.box_w, d.snapshot.box_h, x0, y0 + cap_h + lab_h, x1 - x0,
+                                            y1 - y0 - cap_h - leg_h - 2 * lab_h, 10.0);
   draw::DrawParams q = p;
   q.clear = false;  // the frame was cleared once, with the same background
   img.result = renderer.draw(d.snapshot, q, img.scene_view, fb_w, fb_h);
   img.has_scene = true;
   img.params = p;
+  if (p.walls && p.wall_labels) draw::draw_wall_labels(dl, d.snapshot, img.scene_view);
   draw::draw_text_box(dl, ImVec2(x0 + 4, y0 + 3), caption);
   float ly = y1 - leg_h + 4, lx = x0 + 6;
   if (legend) {
@@ -191,29 +227,50 @@ RenderedImage OffscreenRenderer::render(const ViewData& d, SnapshotView view, co
     switch (view) {
       case SnapshotView::disks:
       case SnapshotView::contacts:
+      case SnapshotView::embedded:
       case SnapshotView::vortex: scene_panel(renderer, d, p, 0, 0, W, H, w, h, img); break;
       case SnapshotView::loop:
         plot_panel("loop", pl::loop_axes(), pl::loop_series(d.series, d.cycles, d.period), ImVec2(0, 0), ImVec2(W, H),
                    img);
         break;
+      case SnapshotView::gamma_p:
+        plot_panel("gamma_p", pl::gamma_p_axes(), pl::gamma_p_series(d.cycles), ImVec2(0, 0), ImVec2(W, H), img);
+        break;
+      case SnapshotView::sliding:
+        plot_panel("sliding", pl::sliding_axes(d.period), pl::sliding_series(d.series, d.period), ImVec2(0, 0),
+                   ImVec2(W, H), img);
+        break;
+      case SnapshotView::mr_zeta: {
+        const float cy = std::floor(0.5f * H);
+        plot_panel("m_r", pl::m_r_axes(), pl::m_r_series(d.cycles), ImVec2(0, 0), ImVec2(W, cy), img);
+        plot_panel("zeta", pl::zeta_axes(), pl::zeta_series(d.cycles), ImVec2(0, cy), ImVec2(W, H), img);
+        break;
+      }
+      case SnapshotView::energy:
+        plot_panel("energy", pl::energy_axes(), pl::energy_series(d.cycles), ImVec2(0, 0), ImVec2(W, H), img);
+        break;
       case SnapshotView::dashboard: {
-        // The scene on the left, four plots on the right (M_R and zeta share a cell).
+        // The scene on the left; on the right three rows of two plots: the
+        // loop and gamma_P, the sliding fraction and the energy ledger, M_R and zeta.
         const float split = std::floor(W * 0.5f);
         scene_panel(renderer, d, p, 0, 0, split, H, w, h, img);
-        const float cx = std::floor(split + 0.5f * (W - split)), cy = std::floor(0.5f * H), cz = std::floor(0.75f * H);
+        const float cx = std::floor(split + 0.5f * (W - split));
+        const float r1 = std::floor(0.4f * H), r2 = std::floor(0.7f * H);
         plot_panel("loop", pl::loop_axes(), pl::loop_series(d.series, d.cycles, d.period), ImVec2(split, 0),
-                   ImVec2(cx, cy), img);
-        plot_panel("gamma_p", pl::gamma_p_axes(), pl::gamma_p_series(d.cycles), ImVec2(cx, 0), ImVec2(W, cy), img);
-        plot_panel("sliding", pl::sliding_axes(d.period), pl::sliding_series(d.series, d.period), ImVec2(split, cy),
-                   ImVec2(cx, H), img);
-        plot_panel("m_r", pl::m_r_axes(), pl::m_r_series(d.cycles), ImVec2(cx, cy), ImVec2(W, cz), img);
-        plot_panel("zeta", pl::zeta_axes(), pl::zeta_series(d.cycles), ImVec2(cx, cz), ImVec2(W, H), img);
+                   ImVec2(cx, r1), img);
+        plot_panel("gamma_p", pl::gamma_p_axes(), pl::gamma_p_series(d.cycles), ImVec2(cx, 0), ImVec2(W, r1), img);
+        plot_panel("sliding", pl::sliding_axes(d.period), pl::sliding_series(d.series, d.period), ImVec2(split, r1),
+                   ImVec2(cx, r2), img);
+        plot_panel("energy", pl::energy_axes(), pl::energy_series(d.cycles), ImVec2(cx, r1), ImVec2(W, r2), img);
+        plot_panel("m_r", pl::m_r_axes(), pl::m_r_series(d.cycles), ImVec2(split, r2), ImVec2(cx, H), img);
+        plot_panel("zeta", pl::zeta_axes(), pl::zeta_series(d.cycles), ImVec2(cx, r2), ImVec2(W, H), img);
         // Hairlines between the panels.
         ImDrawList* dl = ImGui::GetBackgroundDrawList();
         const ImU32 sep = IM_COL32(170, 170, 170, 255);
         dl->AddLine(ImVec2(split + 0.5f, 0), ImVec2(split + 0.5f, H), sep);
         dl->AddLine(ImVec2(cx + 0.5f, 0), ImVec2(cx + 0.5f, H), sep);
-        dl->AddLine(ImVec2(split, cy + 0.5f), ImVec2(W, cy + 0.5f), sep);
+        dl->AddLine(ImVec2(split, r1 + 0.5f), ImVec2(W, r1 + 0.5f), sep);
+        dl->AddLine(ImVec2(split, r2 + 0.5f), ImVec2(W, r2 + 0.5f), sep);
         break;
       }
     }

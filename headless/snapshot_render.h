@@ -19,9 +19,21 @@
 
 namespace ratchet {
 
-enum class SnapshotView { disks, contacts, vortex, loop, dashboard };
+// Scene views (disks; contacts: force chains; embedded: the paper's contact
+// picture; vortex: the non-affine displacement field), single plots, and a
+// dashboard of the scene beside every plot.
+enum class SnapshotView { disks, contacts, embedded, vortex, loop, gamma_p, sliding, mr_zeta, energy, dashboard };
+const std::vector<SnapshotView>& all_views();
 const char* to_string(SnapshotView v);
 bool parse_view(const std::string& s, SnapshotView& out);
+std::string view_names(const char* sep = ", ");  // "disks, contacts, ..." for help and error messages
+
+// What a view needs the run to record: the per-cycle displacement field
+// (output.fields) and the embedded-point displacements (output.contact_displacements).
+struct ViewNeeds {
+  bool fields = false, contact_displacements = false;
+};
+ViewNeeds view_needs(SnapshotView v, const draw::DrawParams& p);
 
 // Everything a picture shows: the state and the run's history up to it.
 struct ViewData {
@@ -45,7 +57,7 @@ struct RenderedImage {
   draw::ViewTransform scene_view;
   draw::DrawParams params;
   draw::DrawResult result;
-  std::vector<std::pair<std::string, draw::plot::Frame>> plots;  // "loop", "gamma_p", "sliding", "m_r", "zeta"
+  std::vector<std::pair<std::string, draw::plot::Frame>> plots;  // "loop", "gamma_p", "sliding", "m_r", "zeta", "energy"
   std::string gl_renderer;
   const draw::plot::Frame* plot(const std::string& name) const;
 };

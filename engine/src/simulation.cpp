@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -340,12 +341,16 @@ static void begin_cycle(Simulation::Impl& m, const Scene& sc) {
     m.e_el0 = w.elastic_energy();
     m.acc0 = w.energy;
   }
+  // What is recorded at the cycle's start decides what its end computes: a
+  // record switched on mid-cycle (update_scene) starts with the next cycle.
+  m.x_start.clear();
+  m.y_start.clear();
+  m.embedded.clear();
   if (sc.output.fields) {
     m.x_start = w.disks.x;
     m.y_start = w.disks.y;
   }
   if (sc.output.contact_displacements) {
-    m.embedded.clear();
     const Disks& d = w.disks;
     for (const Pair& p : w.contacts.pairs) {
       if (!p.touching) continue;
@@ -371,7 +376,11 @@ static void begin_cycle(Simulation::Impl& m, const Scene& sc) {
 
 static void end_cycle_fields(Simulation::Impl& m, const Scene& sc) {
   const Disks& d = m.world.disks;
-  if (sc.output.fields) {
+  // The last completed cycle's records, or none: never an older cycle's.
+  m.field_dx.clear();
+  m.field_dy.clear();
+  m.contact_disp.clear();
+  if (sc.output.fields && m.x_start.size() == d.size()) {
     m.field_dx.resize(d.size());
     m.field_dy.resize(d.size());
     for (std::size_t i = 0; i < d.size(); ++i) {
@@ -380,7 +389,6 @@ static void end_cycle_fields(Simulation::Impl& m, const Scene& sc) {
     }
   }
   if (sc.output.contact_displacements) {
-    m.contact_disp.clear();
     const auto& pairs = m.world.contacts.pairs;
     for (const auto& e : m.embedded) {
       auto it = std::lower_bound(pairs.begin(), pairs.end(), e, [](const Pair& p, const Simulation::Impl::Embedded& q) {
@@ -461,7 +469,7 @@ bool Simulation::step() {
   for (const Pair& p : w.contacts.pairs) touching += p.touching;
   rec.phi = area / (w.walls.L[0] * w.walls.L[1]);
   rec.z = 2.0 * static_cast<double>(touching) / static_cast<double>(w.disks.size());
-  if (w.ledger) {
+  if (w.ledger && std::isfinite(m.e_kin0)) {  // e_kin0 is NaN when the ledger started mid-cycle
     rec.work = w.energy.boundary_work - m.acc0.boundary_work;
     rec.d_kinetic = w.kinetic_energy() - m.e_kin0;
     rec.d_elastic = w.elastic_energy() - m.e_el0;
@@ -533,6 +541,10 @@ Snapshot Simulation::snapshot(bool with_contacts) const {
   s.box_h = w.walls.L[1];
   s.sigma1 = w.walls.sigma[0];
   s.sigma2 = w.walls.sigma[1];
+  s.sigma1_wall = m.wall_stress(0);
+  s.sigma2_wall = m.wall_stress(1);
+  s.p0 = scene_.loading.p0 * scene_.contact.k_n;
+  s.embedded = m.contact_disp;
   s.x = d.x, s.y = d.y, s.r = d.r, s.phi = d.phi, s.vx = d.vx, s.vy = d.vy, s.omega = d.w;
   s.z.assign(d.size(), 0);
   s.dx = m.field_dx;
@@ -595,7 +607,11 @@ void Simulation::update_scene(const Scene& next) {
   configure_world(w, scene_, scales_);
   for (int k = 0; k < 2; ++k)
     w.walls.damping[k] = 2.0 * scene_.walls.damping_ratio * std::sqrt(scene_.contact.k_n * w.walls.mass[k]);
-  if (m.prepared) w.ledger = scene_.output.energy;
+  if (m.prepared) {
+    // A ledger switched on mid-cycle has no start values: this cycle reports none.
+    if (scene_.output.energy && !w.ledger) m.e_kin0 = std::numeric_limits<double>::quiet_NaN();
+    w.ledger = scene_.output.energy;
+  }
   if (restart_integrator) w.start(scene_.integration.integrator, scales_.dt);
   if (new_period) m.cycle_step = 0;  // the cycle restarts with the new period
 }

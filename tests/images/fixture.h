@@ -23,7 +23,7 @@ inline const ViewData& golden_input() {
     o.input = golden_dir() + "/input";
     o.quiet = true;
     try {
-      return load_view_data(o, true);
+      return load_view_data(o, ViewNeeds{true, true});
     } catch (const std::exception& e) {
       ADD_FAILURE() << "cannot load the image tests' input: " << e.what()
                     << "\n(if the checkpoint format changed: scripts/regen_goldens.sh --input)";

@@ -5,7 +5,7 @@
 find_package(glfw3 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-add_executable(ratchet-viewer main.cpp app.cpp engine_thread.cpp)
+add_executable(ratchet-viewer main.cpp app.cpp engine_thread.cpp status.cpp)
 target_link_libraries(ratchet-viewer PRIVATE ratchet_draw ratchet_imgui_gl ratchet_engine glfw CLI11::CLI11
                       Threads::Threads)
 target_compile_definitions(ratchet-viewer PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
@@ -25,7 +25,7 @@ endif()
 
 # The engine thread's commands without a window (plain build).
 include(GoogleTest)
-add_executable(ratchet_engine_thread_tests tests/test_engine_thread.cpp engine_thread.cpp)
+add_executable(ratchet_engine_thread_tests tests/test_engine_thread.cpp tests/test_status.cpp engine_thread.cpp status.cpp)
 target_link_libraries(ratchet_engine_thread_tests PRIVATE ratchet_draw ratchet_engine GTest::gtest_main
                       Threads::Threads)
 target_compile_definitions(ratchet_engine_thread_tests PRIVATE RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,6 +14,7 @@
 #include "ratchet/draw/plots.h"
 #include "ratchet/draw/png.h"
 #include "ratchet/scene_io.h"
+#include "status.h"
 
 namespace fs = std::filesystem;
 
@@ -233,6 +234,20 @@ void App::controls_panel(float x, float y, float w, float h) {
     ImGui::Checkbox("vortex", &params_.vortex);
     ImGui::SameLine();
     ImGui::Checkbox("walls", &params_.walls);
+    ImGui::Checkbox("contact picture", &params_.embedded);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("at each contact, the two embedded points' displacements over the last cycle");
+    // The vortex and contact views need per-cycle records the engine keeps
+    // only on request (they cost time): ask for them, from the next cycle on.
+    const bool want_fields = params_.vortex || params_.color == draw::ColorField::displacement;
+    if (f.has_snapshot && ((want_fields && !edit_.output.fields) ||
+                           (params_.embedded && !edit_.output.contact_displacements))) {
+      edit_.output.fields |= want_fields;
+      edit_.output.contact_displacements |= params_.embedded;
+      send_scene();
+    }
+    if ((want_fields && f.snapshot.dx.empty()) || (params_.embedded && f.snapshot.embedded.empty()))
+      ImGui::TextDisabled("recorded from the next full cycle on");
     ImGui::SliderFloat("max line px", &params_.force_width_max_px, 1.0f, 16.0f, "%.1f");
     const double mag_lo = 0.0, mag_hi = 1e5;
     ImGui::SliderScalar("arrow x (0 auto)", ImGuiDataType_Double, &params_.vortex_magnification, &mag_lo, &mag_hi,
@@ -260,15 +275,16 @@ void App::plots_panel(float x, float y, float w, float h) {
   namespace pl = draw::plot;
   const float avail = ImGui::GetContentRegionAvail().y - 3 * ImGui::GetStyle().ItemSpacing.y;
   const float full = ImGui::GetContentRegionAvail().x;
-  pl::plot_widget("##loop", ImVec2(full, std::floor(avail * 0.34f)), pl::loop_axes(),
-                  pl::loop_series(series_, cycles, f.period));
-  pl::plot_widget("##gamma_p", ImVec2(full, std::floor(avail * 0.22f)), pl::gamma_p_axes(), pl::gamma_p_series(cycles));
-  pl::plot_widget("##sliding", ImVec2(full, std::floor(avail * 0.22f)), pl::sliding_axes(f.period),
-                  pl::sliding_series(series_, f.period));
   const float half = std::floor(0.5f * (full - ImGui::GetStyle().ItemSpacing.x));
-  pl::plot_widget("##m_r", ImVec2(half, std::floor(avail * 0.22f)), pl::m_r_axes(), pl::m_r_series(cycles));
+  pl::plot_widget("##loop", ImVec2(full, std::floor(avail * 0.31f)), pl::loop_axes(),
+                  pl::loop_series(series_, cycles, f.period));
+  pl::plot_widget("##gamma_p", ImVec2(full, std::floor(avail * 0.19f)), pl::gamma_p_axes(), pl::gamma_p_series(cycles));
+  pl::plot_widget("##sliding", ImVec2(full, std::floor(avail * 0.16f)), pl::sliding_axes(f.period),
+                  pl::sliding_series(series_, f.period));
+  pl::plot_widget("##energy", ImVec2(full, std::floor(avail * 0.17f)), pl::energy_axes(), pl::energy_series(cycles));
+  pl::plot_widget("##m_r", ImVec2(half, std::floor(avail * 0.17f)), pl::m_r_axes(), pl::m_r_series(cycles));
   ImGui::SameLine();
-  pl::plot_widget("##zeta", ImVec2(half, std::floor(avail * 0.22f)), pl::zeta_axes(), pl::zeta_series(cycles));
+  pl::plot_widget("##zeta", ImVec2(half, std::floor(avail * 0.17f)), pl::zeta_axes(), pl::zeta_series(cycles));
   ImGui::End();
 }
 
@@ -283,7 +299,20 @@ void App::status_bar(float x, float y, float w, float h) {
     ImGui::Text("%s  t = %.5g s  cycle %d  step %lld/%lld", to_string(f.state), f.snapshot.time, f.snapshot.cycle,
                 f.step_in_cycle, f.steps_per_cycle);
   ImGui::SameLine();
-  ImGui::Text("|  %.3g steps/s  |  %.0f fps  |  %zu disks", f.steps_per_s, fps_, f.snapshot.x.size());
+  ImGui::Text("|  %.3g steps/s  |  %.0f fps  |  %zu disks  |  dt %.2f of bound", f.steps_per_s, fps_,
+              f.snapshot.x.size(), f.dt_bound > 0 ? f.dt / f.dt_bound : 0.0);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("dt = %.3g s, stability bound %.3g s", f.dt, f.dt_bound);
+  if (f.snapshot.cycle > 0) {
+    ImGui::SameLine();
+    ImGui::Text("|  %s", f.regime.name.c_str());
+    if (ImGui::IsItemHovered() && !f.regime.reason.empty()) ImGui::SetTooltip("%s", f.regime.reason.c_str());
+  }
+  const std::vector<std::string> warn =
+      run_warnings(series_, StatusInputs{f.dt, f.dt_bound, f.snapshot.p0, std::max(f.series_per_cycle, 2)});
+  for (const auto& m : warn) {
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(0.8f, 0.45f, 0.0f, 1), "|  %s", m.c_str());
+  }
   if (!message_.empty()) {
     ImGui::SameLine();
     ImGui::TextColored(ImVec4(0.75f, 0.2f, 0.1f, 1), "|  %s", message_.c_str());
@@ -301,7 +330,8 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
   const Snapshot& snap = f.snapshot;
   ImGuiIO& io = ImGui::GetIO();
   const std::string caption = draw::wrap_fields(f.scene.name + "   " + draw::snapshot_caption(snap), w - 20);
-  const float cap = ImGui::CalcTextSize(caption.c_str()).y + 12, leg = draw::color_legend_height() + 10;
+  const float lab = params_.walls && params_.wall_labels ? draw::wall_label_height() : 0.0f;
+  const float cap = ImGui::CalcTextSize(caption.c_str()).y + 12 + lab, leg = draw::color_legend_height() + 10 + lab;
   // Fit: the box in the area between the caption and the legend strip.
   if (auto_fit_) view_ = draw::ViewTransform::fit(snap.box_w, snap.box_h, x, y + cap, w, h - cap - leg, 12.0);
   view_.vx = x, view_.vy = y, view_.vw = std::floor(w), view_.vh = std::floor(h);
@@ -321,6 +351,12 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
       auto_fit_ = false;
     }
     if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) auto_fit_ = true;
+    // Hovering a disk: what it is and what touches it.
+    if (!ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
+      const draw::Vec2d wpt = view_.to_world(m.x, m.y);
+      const int k = draw::pick_disk(snap, wpt.x, wpt.y);
+      if (k >= 0) ImGui::SetTooltip("%s", draw::disk_tooltip(snap, k).c_str());
+    }
   }
   // The same transform in framebuffer pixels (HiDPI: fb_scale per window pixel).
   draw::ViewTransform fbv = view_;
@@ -329,6 +365,7 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
   p.clear = false;
   const draw::DrawResult r = renderer.draw(snap, p, fbv, fb_w, fb_h);
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  if (p.walls && p.wall_labels) draw::draw_wall_labels(dl, snap, view_);
   draw::draw_text_box(dl, ImVec2(x + 6, y + 4), caption);
   float lx = x + 6;
   const float ly = y + h - leg + 4;

@@ -71,6 +71,7 @@ struct EngineThread::Worker {
   }
 
   void reset_history() {
+    regime = Regime{};
     chunks.clear();
     tail.clear();
     cycles = std::make_shared<const std::vector<CycleRecord>>();
@@ -90,7 +91,11 @@ struct EngineThread::Worker {
     sim->set_series_sink([this](const SeriesSample& s) { append(s); });
   }
 
-  void on_cycle_end() { cycles = std::make_shared<const std::vector<CycleRecord>>(sim->cycles()); }
+  void on_cycle_end() {
+    cycles = std::make_shared<const std::vector<CycleRecord>>(sim->cycles());
+    regime = sim->regime();
+  }
+  Regime regime;
 
   void publish() {
     Frame& f = frames.back();
@@ -105,7 +110,11 @@ struct EngineThread::Worker {
       f.step_in_cycle = sim->prepared() ? sim->step_in_cycle() : 0;
       f.steps_per_cycle = sim->scales().steps_per_cycle;
       f.total_steps = sim->total_steps();
+      f.dt = sim->scales().dt;
+      f.dt_bound = sim->scales().dt_bound;
+      f.series_per_cycle = sim->scene().output.series_per_cycle;
     }
+    f.regime = regime;
     f.history.chunks = chunks;  // pointers: the chunks themselves are shared
     f.history.tail = tail;
     f.history.cycles = cycles;

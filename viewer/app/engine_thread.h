@@ -48,6 +48,9 @@ struct Frame {
   long long step_in_cycle = 0, steps_per_cycle = 0;
   std::int64_t total_steps = 0;
   double steps_per_s = 0.0;
+  double dt = 0.0, dt_bound = 0.0;  // the time step and its stability bound, s
+  int series_per_cycle = 0;
+  Regime regime;             // the regime rule over the cycles so far
   std::string message;       // the last error or notice, for the status bar
   std::uint64_t message_seq = 0;
 };

@@ -32,13 +32,6 @@ struct TimeScales {
   double omega_max = 0.0;  // fastest two-body mode, 1/s (docs/model.md)
 };
 
-struct EmbeddedContactDisplacement {
-  int i = 0, j = 0;
-  double cx = 0.0, cy = 0.0;    // contact point at the cycle's start
-  double six = 0.0, siy = 0.0;  // s_i = displacement of i's embedded point minus that of the contact point
-  double sjx = 0.0, sjy = 0.0;
-};
-
 class Simulation {
  public:
   explicit Simulation(const Scene& scene);

@@ -17,6 +17,16 @@ struct SnapshotContact {
   bool sliding = false;      // |f_t| = mu f_n
 };
 
+// The paper's contact picture: over the last completed cycle, the
+// displacement of the material point of each disk that sat at the contact
+// point at the cycle's start, minus the contact point's own displacement.
+struct EmbeddedContactDisplacement {
+  int i = 0, j = 0;
+  double cx = 0.0, cy = 0.0;    // contact point at the cycle's start
+  double six = 0.0, siy = 0.0;  // s_i = displacement of i's embedded point minus that of the contact point
+  double sjx = 0.0, sjy = 0.0;
+};
+
 struct Snapshot {
   double time = 0.0;         // s, since the start of cyclic loading (negative during preparation)
   double time_s = 0.0;       // t_s, the time unit
@@ -24,6 +34,8 @@ struct Snapshot {
   int phase = 0;             // 0 preparation, 1 cyclic loading
   double box_w = 0.0, box_h = 0.0;  // L1, L2: the box is [0, L1] x [0, L2]
   double sigma1 = 0.0, sigma2 = 0.0;  // applied wall stresses, N/m
+  double sigma1_wall = 0.0, sigma2_wall = 0.0;  // measured: the disks' force on the wall / its length
+  double p0 = 0.0;                    // the confining pressure P0, N/m (the unit of the stress labels)
   std::vector<double> x, y, r, phi;   // disk centres, radii, rotation angles
   std::vector<double> vx, vy, omega;  // velocities
   std::vector<int> z;                 // contacts per disk
@@ -31,6 +43,9 @@ struct Snapshot {
   // (empty unless fields are on).
   std::vector<double> dx, dy;
   std::vector<SnapshotContact> contacts;
+  // The contact picture of the last completed cycle (empty unless
+  // output.contact_displacements is on).
+  std::vector<EmbeddedContactDisplacement> embedded;
 };
 
 }  // namespace ratchet

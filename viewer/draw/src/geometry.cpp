@@ -209,13 +209,34 @@ VortexField vortex_field(const Snapshot& s, const DrawParams& p) {
   return f;
 }
 
+namespace {
+
+// An arrow from (x0, y0) to (x1, y1): the shaft and two head strokes, 30 % of
+// the arrow, 2.5 to 8 px (none when the arrow is under 2 px: a dot).
+void append_arrow(std::vector<SegmentInstance>& out, double x0, double y0, double x1, double y1, float width_px,
+                  Rgba8 c, double px_per_m) {
+  const double ax = x1 - x0, ay = y1 - y0, lw = std::hypot(ax, ay);
+  out.push_back({static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1), static_cast<float>(y1),
+                 width_px, c});
+  if (lw * px_per_m < 2.0) return;
+  const double cosh = std::cos(0.45), sinh = std::sin(0.45);  // heads open at about 26 degrees
+  const double hl = std::clamp(0.3 * lw * px_per_m, 2.5, 8.0) / px_per_m;
+  const double bx = -ax / lw * hl, by = -ay / lw * hl;
+  for (double sgn : {1.0, -1.0}) {
+    const double hx = bx * cosh - sgn * by * sinh, hy = sgn * bx * sinh + by * cosh;
+    out.push_back({static_cast<float>(x1), static_cast<float>(y1), static_cast<float>(x1 + hx),
+                   static_cast<float>(y1 + hy), width_px, c});
+  }
+}
+
+}  // namespace
+
 std::vector<SegmentInstance> vortex_arrows(const Snapshot& s, const VortexField& f, const DrawParams& p,
                                            double px_per_m) {
   std::vector<SegmentInstance> out;
   if (!f.valid) return out;
   out.reserve(3 * f.ux.size());
   const Rgba8 c = to_rgba8(p.arrow_color);
-  const double cosh = std::cos(0.45), sinh = std::sin(0.45);  // heads open at about 26 degrees
   for (std::size_t i = 0; i < f.ux.size(); ++i) {
     double ux = f.ux[i], uy = f.uy[i];
     const double l = std::hypot(ux, uy);
@@ -226,22 +247,56 @@ std::vector<SegmentInstance> vortex_arrows(const Snapshot& s, const VortexField&
     }
     // The arrow is centred on the disk so that the field lines read continuously.
     const double ax = ux * f.magnification, ay = uy * f.magnification;
-    const double x0 = s.x[i] - 0.5 * ax, y0 = s.y[i] - 0.5 * ay, x1 = s.x[i] + 0.5 * ax, y1 = s.y[i] + 0.5 * ay;
-    const double lw = std::hypot(ax, ay);
-    out.push_back({static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1), static_cast<float>(y1),
-                   p.arrow_width_px, c});
-    // Head strokes: 30 % of the arrow, at most 8 px, at least 2.5 px.
-    const double head_px = std::clamp(0.3 * lw * px_per_m, 2.5, 8.0);
-    if (lw * px_per_m < 2.0) continue;  // a dot; a head would be noise
-    const double hl = head_px / px_per_m;
-    const double bx = -ax / lw * hl, by = -ay / lw * hl;
-    for (double sgn : {1.0, -1.0}) {
-      const double hx = bx * cosh - sgn * by * sinh, hy = sgn * bx * sinh + by * cosh;
-      out.push_back({static_cast<float>(x1), static_cast<float>(y1), static_cast<float>(x1 + hx),
-                     static_cast<float>(y1 + hy), p.arrow_width_px, c});
-    }
+    append_arrow(out, s.x[i] - 0.5 * ax, s.y[i] - 0.5 * ay, s.x[i] + 0.5 * ax, s.y[i] + 0.5 * ay, p.arrow_width_px, c,
+                 px_per_m);
   }
   return out;
+}
+
+EmbeddedArrows embedded_arrows(const Snapshot& s, const DrawParams& p, double px_per_m) {
+  EmbeddedArrows a;
+  if (s.embedded.empty()) return a;
+  std::vector<double> len;
+  len.reserve(2 * s.embedded.size());
+  for (const auto& e : s.embedded) {
+    len.push_back(std::hypot(e.six, e.siy));
+    len.push_back(std::hypot(e.sjx, e.sjy));
+  }
+  a.clip_length = quantile(len, p.vortex_clip);
+  // Automatic: an arrow of clip_length is drawn one mean radius long, so that
+  // the two arrows of a contact stay within its two disks.
+  a.magnification = p.embedded_magnification > 0 ? p.embedded_magnification
+                    : a.clip_length > 0           ? mean_radius(s) / a.clip_length
+                                                  : 1.0;
+  a.contacts = static_cast<int>(s.embedded.size());
+  a.segments.reserve(6 * s.embedded.size());
+  const Rgba8 ci = to_rgba8(p.embedded_i_color), cj = to_rgba8(p.embedded_j_color);
+  auto arrow = [&](double cx, double cy, double ux, double uy, Rgba8 c) {
+    const double l = std::hypot(ux, uy);
+    if (l <= 0) return;
+    if (a.clip_length > 0 && l > a.clip_length) {
+      ux *= a.clip_length / l;
+      uy *= a.clip_length / l;
+      ++a.clipped;
+    }
+    append_arrow(a.segments, cx, cy, cx + ux * a.magnification, cy + uy * a.magnification, p.arrow_width_px, c,
+                 px_per_m);
+  };
+  for (const auto& e : s.embedded) {
+    arrow(e.cx, e.cy, e.six, e.siy, ci);
+    arrow(e.cx, e.cy, e.sjx, e.sjy, cj);
+  }
+  a.valid = true;
+  return a;
+}
+
+int pick_disk(const Snapshot& s, double x, double y) {
+  int hit = -1;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    const double dx = x - s.x[i], dy = y - s.y[i];
+    if (dx * dx + dy * dy <= s.r[i] * s.r[i]) hit = static_cast<int>(i);
+  }
+  return hit;
 }
 
 }  // namespace ratchet::draw

@@ -107,6 +107,18 @@ std::vector<std::pair<ImU32, std::string>> line_legend_rows(const DrawParams& p,
       rows.emplace_back(0, "run with output.fields = true");
     }
   }
+  if (p.embedded) {
+    if (r.embedded.valid) {
+      rows.emplace_back(to_imgui(p.embedded_i_color), "embedded point on disk i");
+      rows.emplace_back(to_imgui(p.embedded_j_color), "embedded point on disk j");
+      std::snprintf(b, sizeof b, "per cycle, rel. to the contact, x%.3g, %d clipped", r.embedded.magnification,
+                    r.embedded.clipped);
+      rows.emplace_back(0, b);
+    } else {
+      rows.emplace_back(to_imgui(p.embedded_i_color), "no contact picture:");
+      rows.emplace_back(0, "run with output.contact_displacements = true");
+    }
+  }
   return rows;
 }
 
@@ -135,6 +147,63 @@ ImVec2 draw_line_legend(ImDrawList* dl, ImVec2 pos, const DrawParams& p, const D
     y += fs + 4;
   }
   return size;
+}
+
+std::string wall_label(const Snapshot& s, int axis) {
+  const double p0 = s.p0 > 0 ? s.p0 : 1.0;
+  const double measured = axis == 0 ? s.sigma1_wall : s.sigma2_wall, applied = axis == 0 ? s.sigma1 : s.sigma2;
+  char b[96];
+  std::snprintf(b, sizeof b, "%s wall: sigma%d = %.3f P0 (applied %.3f)", axis == 0 ? "right" : "top", axis + 1,
+                measured / p0, applied / p0);
+  return b;
+}
+
+float wall_label_height() { return ImGui::GetFontSize() + 6; }
+
+void draw_wall_labels(ImDrawList* dl, const Snapshot& s, const ViewTransform& v) {
+  if (s.p0 <= 0 || s.x.empty()) return;
+  const std::string l1 = wall_label(s, 0), l2 = wall_label(s, 1);
+  const ImVec2 t1 = ImGui::CalcTextSize(l1.c_str()), t2 = ImGui::CalcTextSize(l2.c_str());
+  const Vec2d top = v.to_pixel(0.5 * s.box_w, s.box_h), bottom_right = v.to_pixel(s.box_w, 0.0);
+  const ImU32 fg = IM_COL32(20, 20, 20, 255);
+  // Outside the box, so that no disk is hidden: sigma_2 centred over the top
+  // wall, sigma_1 under the bottom right corner, ending at the right wall.
+  dl->AddText(ImVec2(std::floor(static_cast<float>(top.x) - 0.5f * t2.x), std::floor(static_cast<float>(top.y) - t2.y - 4)),
+              fg, l2.c_str());
+  dl->AddText(ImVec2(std::floor(static_cast<float>(bottom_right.x) - t1.x), std::floor(static_cast<float>(bottom_right.y) + 4)),
+              fg, l1.c_str());
+}
+
+std::string disk_tooltip(const Snapshot& s, int k, int max_contacts) {
+  if (k < 0 || k >= static_cast<int>(s.x.size())) return {};
+  char b[200];
+  std::string out;
+  const int z = k < static_cast<int>(s.z.size()) ? s.z[k] : 0;
+  std::snprintf(b, sizeof b, "disk %d   r = %.4g mm   z = %d\n", k, 1e3 * s.r[k], z);
+  out += b;
+  std::snprintf(b, sizeof b, "x, y = %.5g, %.5g mm   v = %.3g, %.3g mm/s\n", 1e3 * s.x[k], 1e3 * s.y[k],
+                k < static_cast<int>(s.vx.size()) ? 1e3 * s.vx[k] : 0.0,
+                k < static_cast<int>(s.vy.size()) ? 1e3 * s.vy[k] : 0.0);
+  out += b;
+  std::snprintf(b, sizeof b, "phi = %.4g rad   omega = %.3g rad/s", k < static_cast<int>(s.phi.size()) ? s.phi[k] : 0.0,
+                k < static_cast<int>(s.omega.size()) ? s.omega[k] : 0.0);
+  out += b;
+  int shown = 0, total = 0;
+  for (const auto& c : s.contacts) {
+    if (c.i != k && c.j != k) continue;
+    ++total;
+    if (shown >= max_contacts) continue;
+    ++shown;
+    static const char* walls[] = {"left wall", "bottom wall", "right wall", "top wall"};
+    const int other = c.i == k ? c.j : c.i;
+    std::string with = other >= 0 ? "disk " + std::to_string(other) : walls[std::clamp(-1 - other, 0, 3)];
+    std::snprintf(b, sizeof b, "\n  %-12s f_n = %.3g N   f_t = %+.3g N%s", with.c_str(), c.fn, c.ft,
+                  c.sliding ? "   sliding" : "");
+    out += b;
+  }
+  if (total > shown) out += "\n  ... " + std::to_string(total - shown) + " more";
+  if (total == 0) out += "\n  no contacts";
+  return out;
 }
 
 }  // namespace ratchet::draw

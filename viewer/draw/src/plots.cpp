@@ -192,6 +192,18 @@ Frame draw_plot(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const Axes& axes, const st
     if (s.markers || d.size() == 1)
       for (const ImVec2& q : d) dl->AddRectFilled(ImVec2(q.x - 2, q.y - 2), ImVec2(q.x + 2, q.y + 2), s.color);
   }
+  if (axes.legend && have) {
+    float ly = f.y0 + 4, lw = 0;
+    for (const auto& s : series) lw = std::max(lw, ImGui::CalcTextSize(s.name.c_str()).x);
+    const float lh = static_cast<float>(series.size()) * (fs + 2) + 4;
+    const float lx = std::floor(f.x1 - 34 - lw);  // top right: the per-cycle curves start on the left
+    dl->AddRectFilled(ImVec2(lx, ly - 2), ImVec2(f.x1 - 4, ly + lh - 2), IM_COL32(255, 255, 255, 220));
+    for (const auto& s : series) {
+      dl->AddLine(ImVec2(lx + 4, ly + 0.5f * fs), ImVec2(lx + 22, ly + 0.5f * fs), s.color, 2.5f);
+      dl->AddText(ImVec2(lx + 26, ly), st.text, s.name.c_str());
+      ly += fs + 2;
+    }
+  }
   dl->PopClipRect();
   dl->AddRect(ImVec2(f.x0, f.y0), ImVec2(f.x1 + 1, f.y1 + 1), st.border);
   if (!have && !axes.empty_note.empty()) {
@@ -389,6 +401,39 @@ std::vector<Series> zeta_series(const std::vector<CycleRecord>& c) {
 }
 Axes zeta_axes() {
   Axes a = make_axes("resilient strain ratio", "N", "zeta = -eps1_R / eps2_R");
+  return a;
+}
+
+std::vector<Series> energy_series(const std::vector<CycleRecord>& c) {
+  // A run without the ledger has all zeros: nothing to plot (the note says why).
+  bool any = false;
+  for (const auto& r : c) any |= r.work != 0.0 || r.friction != 0.0 || r.viscous != 0.0;
+  if (!any) return {};
+  std::vector<Series> out;
+  auto add = [&](ImU32 col, const char* name, auto value) {
+    Series s;
+    for (const auto& r : c) {
+      s.x.push_back(r.cycle);
+      s.y.push_back(value(r));
+    }
+    s.markers = c.size() <= 60;
+    s.monotonic_x = true;
+    s.color = col;
+    s.name = name;
+    out.push_back(std::move(s));
+  };
+  add(IM_COL32(30, 30, 30, 255), "work", [](const CycleRecord& r) { return r.work; });
+  add(IM_COL32(214, 39, 40, 255), "friction", [](const CycleRecord& r) { return r.friction; });
+  add(IM_COL32(31, 119, 180, 255), "viscous", [](const CycleRecord& r) { return r.viscous; });
+  add(IM_COL32(44, 160, 44, 255), "stored",
+      [](const CycleRecord& r) { return r.d_elastic + r.d_kinetic; });
+  add(IM_COL32(148, 103, 189, 255), "imbalance", [](const CycleRecord& r) { return r.imbalance; });
+  return out;
+}
+Axes energy_axes() {
+  Axes a = make_axes("energy ledger per cycle", "N", "energy / J");
+  a.legend = true;
+  a.empty_note = "no ledger: run with output.energy = true";
   return a;
 }
 

@@ -39,10 +39,19 @@ struct DrawParams {
   float arrow_width_px = 1.4f;
   Rgba arrow_color{0.05f, 0.15f, 0.55f, 1.0f};
 
-  // Walls: the four sides of the box.
+  // Contact view (the paper's contact picture): at each contact, the
+  // displacements over the last cycle of the two embedded material points,
+  // relative to the contact point. Needs output.contact_displacements.
+  bool embedded = false;
+  double embedded_magnification = 0.0;  // arrow length / displacement; 0: automatic (as the vortex arrows)
+  Rgba embedded_i_color{0.85f, 0.40f, 0.00f, 1.0f};  // the point on disk i
+  Rgba embedded_j_color{0.00f, 0.50f, 0.55f, 1.0f};  // the point on disk j
+
+  // Walls: the four sides of the box, with the measured stress on the moving ones.
   bool walls = true;
   float wall_width_px = 3.0f;
   Rgba wall_color{0.10f, 0.10f, 0.10f, 1.0f};
+  bool wall_labels = true;  // sigma_1 and sigma_2 as measured, in units of P0, beside the walls
 };
 
 }  // namespace ratchet::draw

@@ -60,4 +60,19 @@ VortexField vortex_field(const Snapshot& s, const DrawParams& p);
 std::vector<SegmentInstance> vortex_arrows(const Snapshot& s, const VortexField& f, const DrawParams& p,
                                            double px_per_m);
 
+// The contact view: two arrows from each contact point, s_i and s_j (see
+// EmbeddedContactDisplacement), at a common magnification. A sticking contact
+// shows two equal arrows; a sliding one two that part.
+struct EmbeddedArrows {
+  bool valid = false;          // false: the snapshot has no contact picture
+  double magnification = 1.0;  // drawn length / displacement
+  double clip_length = 0.0;    // m: longer arrows are clipped to this (p.vortex_clip quantile)
+  int contacts = 0, clipped = 0;
+  std::vector<SegmentInstance> segments;
+};
+EmbeddedArrows embedded_arrows(const Snapshot& s, const DrawParams& p, double px_per_m);
+
+// The disk under world point (x, y), or -1 (the topmost, i.e. the last drawn, wins).
+int pick_disk(const Snapshot& s, double x, double y);
+
 }  // namespace ratchet::draw

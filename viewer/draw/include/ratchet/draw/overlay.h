@@ -9,6 +9,7 @@
 #include "ratchet/draw/colormap.h"
 #include "ratchet/draw/draw_params.h"
 #include "ratchet/draw/renderer.h"
+#include "ratchet/draw/view.h"
 #include "ratchet/snapshot.h"
 
 namespace ratchet::draw {
@@ -34,5 +35,16 @@ ImVec2 line_legend_size(const DrawParams& p, const DrawResult& r);
 ImVec2 draw_line_legend(ImDrawList* dl, ImVec2 pos, const DrawParams& p, const DrawResult& r);
 // Width and height of the colour legend draw_color_legend draws.
 float color_legend_height();
+
+// The measured stresses of the two moving walls, in units of P0, outside the
+// box: over the top wall (sigma_2) and under the bottom right corner (sigma_1).
+// A caller leaves wall_label_height() free above and below the box.
+void draw_wall_labels(ImDrawList* dl, const Snapshot& s, const ViewTransform& view);
+std::string wall_label(const Snapshot& s, int axis);  // "right wall: sigma1 = 1.002 P0 (applied 1.000)"
+float wall_label_height();
+
+// What the viewer's tooltip says about disk k: id, radius, position,
+// velocity, rotation, and each contact with its forces.
+std::string disk_tooltip(const Snapshot& s, int k, int max_contacts = 12);
 
 }  // namespace ratchet::draw

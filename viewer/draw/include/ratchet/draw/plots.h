@@ -44,6 +44,7 @@ struct Axes {
   Range x, y;                  // used when not auto
   bool y_include_zero = false; // auto y range reaches down (or up) to 0
   std::string empty_note = "no data yet";
+  bool legend = false;         // the series' names and colours in the data area's top-right corner
 };
 
 struct Style {
@@ -98,5 +99,10 @@ std::vector<Series> m_r_series(const std::vector<CycleRecord>& c);
 Axes m_r_axes();
 std::vector<Series> zeta_series(const std::vector<CycleRecord>& c);
 Axes zeta_axes();
+// The energy ledger per cycle (output.energy): "work" of the wall loads,
+// "friction" and "viscous" dissipation, the change of "stored" (elastic +
+// kinetic) energy, and the "imbalance" left over, which should be ~0.
+std::vector<Series> energy_series(const std::vector<CycleRecord>& c);
+Axes energy_axes();
 
 }  // namespace ratchet::draw::plot

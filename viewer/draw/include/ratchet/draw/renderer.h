@@ -22,6 +22,7 @@ struct DrawResult {
   ColorScale scale;
   VortexField vortex;  // ux/uy left empty; valid, magnification, clip_length, clipped filled
   double force_ref = 0.0;
+  EmbeddedArrows embedded;  // segments left empty
   int disks = 0, segments = 0;
 };
 
