@@ -1,0 +1,110 @@
+// Vortex cells of the per-cycle displacement field (MODEL.md §6, last item):
+// the displacement of each disk centre over one loading cycle, with the
+// uniform (affine) deformation of the box removed, coarse-grained on a grid;
+// its vorticity; the cells (clusters of disks rotating as a whole) found in
+// it; and their tracking from cycle to cycle. Pure functions of their inputs,
+// no engine internals: the CLI writes them, the viewer draws them.
+//
+// Coarse-graining: at each grid node a Gaussian-weighted linear fit of the
+// residual displacement against position gives u and its gradient directly
+// (for a uniform density of points the fitted gradient is the Gaussian-
+// smoothed gradient, so nodes near the walls need no one-sided differences).
+//
+// Cells: the Okubo-Weiss criterion, the usual one for coherent vortices in 2D
+// flows: W = s_n^2 + s_s^2 - omega^2 (normal and shear strain, vorticity of
+// the coarse-grained field) is negative where rotation dominates strain, i.e.
+// where the material turns as a block. A cell is a 4-connected cluster of
+// nodes with W < -okubo_weiss_k * sd(W) and the same sign of omega, of at
+// least min_nodes nodes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace ratchet {
+
+struct VortexParams {
+  double spacing = 0.0;       // grid spacing, m; 0: the mean disk spacing sqrt(L1 L2 / N)
+  double kernel = 0.0;        // Gaussian coarse-graining width (sd), m; 0: = spacing
+  bool remove_affine = true;  // subtract the least-squares affine fit of the displacements first
+  double okubo_weiss_k = 0.2; // threshold: W < -k sd(W) (Isern-Fontanet et al. 2003 use 0.2)
+  int min_nodes = 3;          // smaller clusters are noise
+  double min_weight = 1.5;    // a node needs this many kernel-weighted disks (sum of weights) to be valid
+};
+
+struct VortexCell {
+  int id = -1;                // tracking id (VortexTracker); -1 before tracking
+  int sense = 0;              // +1 counter-clockwise (omega > 0), -1 clockwise
+  double cx = 0.0, cy = 0.0;  // |omega|-weighted centroid, m
+  int nodes = 0;
+  double area = 0.0;          // m^2 (nodes x spacing^2)
+  double radius = 0.0;        // sqrt(area / pi), m
+  double circulation = 0.0;   // integral of omega over the cell, m^2 (displacement per cycle x length)
+  double rotation = 0.0;      // mean omega / 2: the cell's rigid rotation per cycle, rad (signed)
+  double peak = 0.0;          // largest |omega| in the cell
+  int born = 0;               // cycle the cell was first seen (tracking)
+  int age = 1;                // cycles seen so far, this one included (tracking)
+};
+
+struct VortexCells {
+  int nx = 0, ny = 0;          // grid nodes; node (i, j) at ((i + 0.5) h, (j + 0.5) h) * (L / (n h))
+  double hx = 0.0, hy = 0.0;   // node spacing along x and y, m (the box divided evenly)
+  double affine[6] = {0, 0, 0, 0, 0, 0};  // removed: ux = a0 + a1 x + a2 y, uy = a3 + a4 x + a5 y
+  // Per node, row-major (index j * nx + i): residual displacement, vorticity
+  // dUy/dx - dUx/dy, Okubo-Weiss W, validity, cell index into `cells` or -1.
+  std::vector<double> ux, uy, omega, okubo_weiss;
+  std::vector<std::uint8_t> valid;
+  std::vector<int> label;
+  double omega_rms = 0.0;      // over valid nodes
+  double w_threshold = 0.0;    // the W below which a node is in a cell (negative)
+  std::vector<VortexCell> cells;  // by decreasing |circulation|
+};
+
+// x, y: disk centres; dx, dy: their displacements over the cycle (n each);
+// the box [0, box_w] x [0, box_h]. Throws std::invalid_argument on
+// mismatched sizes or a non-positive box.
+VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<double>& y,
+                              const std::vector<double>& dx, const std::vector<double>& dy, double box_w,
+                              double box_h, const VortexParams& params = {});
+
+struct VortexTrackParams {
+  // A cell continues a cell of the previous cycle of the same sense when
+  // their centroids are closer than this times the larger radius; pairs are
+  // matched one to one, closest first.
+  double max_jump = 1.0;
+};
+
+// A cell that has ended (not found in a cycle after it was last seen).
+struct VortexLife {
+  int id = 0, sense = 0;
+  int born = 0, last = 0;      // first and last cycle seen
+  int lifetime() const { return last - born + 1; }
+  double mean_radius = 0.0;    // m, over its cycles
+};
+
+class VortexTracker {
+ public:
+  explicit VortexTracker(VortexTrackParams p = {}) : params_(p) {}
+  // Assigns ids, born and age to `found.cells` (cells of cycle `cycle`),
+  // matching them to the live cells of the previous update; cells not
+  // matched end and go to ended().
+  void update(int cycle, VortexCells& found);
+  const std::vector<VortexCell>& live() const { return live_; }
+  const std::vector<VortexLife>& ended() const { return ended_; }
+  int next_id() const { return next_id_; }
+  // Restarts from saved live cells (a resumed run): ids, born and age kept.
+  void restore(const std::vector<VortexCell>& live, int next_id, int last_cycle);
+  // Lives of the cells still alive, as if they ended now (for summaries).
+  std::vector<VortexLife> open_lives() const;
+
+ private:
+  VortexTrackParams params_;
+  std::vector<VortexCell> live_;
+  std::vector<double> radius_sum_;  // per live cell, for mean_radius
+  std::vector<VortexLife> ended_;
+  int next_id_ = 0;
+  int last_cycle_ = 0;
+};
+
+}  // namespace ratchet
