@@ -15,6 +15,7 @@
 #include "ratchet/simulation.h"
 #include "exit_codes.h"
 #include "run_output.h"
+#include "sweep.h"
 #ifdef RATCHET_HAVE_SNAPSHOT
 #include "run_frames.h"
 #include "snapshot_cmd.h"
@@ -193,12 +194,16 @@ int main(int argc, char** argv) {
   bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(CLI::PositiveNumber);
   bench->add_option("--threads", threads, "threads")->check(CLI::Range(1, 256));
 
+  SweepOptions sweep_opts;
+  CLI::App* sweep = add_sweep_command(app, sweep_opts);
+
 #ifdef RATCHET_HAVE_SNAPSHOT
   SnapshotOptions snap_opts;
   CLI::App* snap = add_snapshot_command(app, snap_opts);
 #endif
 
   CLI11_PARSE(app, argc, argv);
+  if (sweep->parsed()) return run_sweep(sweep_opts);
 #ifdef RATCHET_HAVE_SNAPSHOT
   if (snap->parsed()) return run_snapshot(snap_opts);
 #endif

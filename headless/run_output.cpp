@@ -72,7 +72,8 @@ std::string format_duration(double s) {
 }
 
 RunOutput::RunOutput(RunOutput&& o) noexcept
-    : dir_(std::move(o.dir_)), series_(o.series_), cycles_(o.cycles_), wall_start_(o.wall_start_) {
+    : dir_(std::move(o.dir_)), series_(o.series_), cycles_(o.cycles_), wall_start_(o.wall_start_),
+      vortex_(std::move(o.vortex_)) {
   o.series_ = o.cycles_ = nullptr;
 }
 
@@ -85,7 +86,7 @@ RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create output directory '" + dir + "': " + ec.message());
-  for (const char* f : {"checkpoint.bin", "cycles.csv", "series.csv", "summary.json"}) {
+  for (const char* f : {"checkpoint.bin", "cycles.csv", "series.csv", "summary.json", "vortex.csv", "vortex_lives.csv"}) {
     if (!fs::exists(fs::path(dir) / f)) continue;
     if (!force)
       throw std::invalid_argument("'" + dir + "' holds a run already (" + f +
@@ -104,6 +105,7 @@ RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool 
   std::fputs(kSeriesHeader, o.series_);
   std::fputs(kCyclesHeader, o.cycles_);
   o.flush();
+  if (sim.scene().output.fields) o.vortex_.create(dir);
   return o;
 }
 
@@ -133,6 +135,8 @@ void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta) {
     if (ec) throw std::runtime_error("cannot truncate '" + p.string() + "': " + ec.message());
   }
   open_appending();
+  const auto c = meta.find("vortex.cycle");
+  vortex_.reopen(dir_, meta, c == meta.end() ? 0 : static_cast<int>(c->second));
 }
 
 void RunOutput::open_appending() {
@@ -169,6 +173,10 @@ void RunOutput::checkpoint(const Simulation& sim) {
   std::map<std::string, std::int64_t> meta;
   meta["series.csv.bytes"] = file_size(series_);
   meta["cycles.csv.bytes"] = file_size(cycles_);
+  if (vortex_.active()) {
+    vortex_.add_meta(meta);
+    meta["vortex.cycle"] = sim.cycle();
+  }
   sim.save_checkpoint(checkpoint_path(), meta);
 }
 
@@ -203,6 +211,7 @@ void RunOutput::fields(const Simulation& sim) {
     }
     std::snprintf(name, sizeof name, "displacement_%06d.csv", sim.cycle());
     write_atomic((d / name).string(), text);
+    vortex_.cycle(sim);
   }
   if (sc.output.contact_displacements) {
     // The paper's contact picture: per contact alive at both ends of the
@@ -270,6 +279,10 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim.state_hash()));
   j["state_hash"] = hash;
   j["files"] = {"scene.json", "series.csv", "cycles.csv", "checkpoint.bin"};
+  if (vortex_.active()) {
+    j["vortex"] = vortex_.summary();
+    for (const char* f : {"vortex.csv", "vortex_lives.csv"}) j["files"].push_back(f);
+  }
   write_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "ratchet/simulation.h"
+#include "run_vortex.h"
 
 namespace ratchet {
 
@@ -39,6 +40,7 @@ class RunOutput {
   std::FILE* series_ = nullptr;
   std::FILE* cycles_ = nullptr;
   double wall_start_ = 0.0;
+  RunVortex vortex_;  // output.fields: vortex cells and their tracking
 };
 
 std::string format_duration(double seconds);

@@ -96,13 +96,17 @@ TEST(VortexCells, AffineFieldAloneHasNoCells) {
   const VortexCells c = find_vortex_cells(f.x, f.y, f.dx, f.dy, 0.4, 0.3);
   EXPECT_TRUE(c.cells.empty());
   for (std::size_t q = 0; q < c.omega.size(); ++q)
-    if (c.valid[q]) EXPECT_NEAR(c.omega[q], 0.0, 1e-12);
+    if (c.valid[q]) {
+      EXPECT_NEAR(c.omega[q], 0.0, 1e-12);
+    }
   // Without the affine removal the uniform rotation (a4 - a2 = -5e-4) is the field's vorticity.
   VortexParams keep;
   keep.remove_affine = false;
   const VortexCells k = find_vortex_cells(f.x, f.y, f.dx, f.dy, 0.4, 0.3, keep);
   for (std::size_t q = 0; q < k.omega.size(); ++q)
-    if (k.valid[q]) EXPECT_NEAR(k.omega[q], aff[4] - aff[2], 1e-10);
+    if (k.valid[q]) {
+      EXPECT_NEAR(k.omega[q], aff[4] - aff[2], 1e-10);
+    }
 }
 
 TEST(VortexCells, RejectsMismatchedInput) {

@@ -45,6 +45,7 @@ struct VortexCell {
   double peak = 0.0;          // largest |omega| in the cell
   int born = 0;               // cycle the cell was first seen (tracking)
   int age = 1;                // cycles seen so far, this one included (tracking)
+  double radius_sum = 0.0;    // sum of radius over those cycles (tracking; mean = radius_sum / age)
 };
 
 struct VortexCells {
@@ -93,7 +94,7 @@ class VortexTracker {
   const std::vector<VortexCell>& live() const { return live_; }
   const std::vector<VortexLife>& ended() const { return ended_; }
   int next_id() const { return next_id_; }
-  // Restarts from saved live cells (a resumed run): ids, born and age kept.
+  // Restarts from saved live cells (a resumed run): ids, born, age and radius_sum kept.
   void restore(const std::vector<VortexCell>& live, int next_id, int last_cycle);
   // Lives of the cells still alive, as if they ended now (for summaries).
   std::vector<VortexLife> open_lives() const;
@@ -101,7 +102,6 @@ class VortexTracker {
  private:
   VortexTrackParams params_;
   std::vector<VortexCell> live_;
-  std::vector<double> radius_sum_;  // per live cell, for mean_radius
   std::vector<VortexLife> ended_;
   int next_id_ = 0;
   int last_cycle_ = 0;

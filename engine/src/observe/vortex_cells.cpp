@@ -254,9 +254,8 @@ void VortexTracker::update(int cycle, VortexCells& found) {
   for (std::size_t a = 0; a < live_.size(); ++a) {
     if (old_used[a]) continue;
     const VortexCell& o = live_[a];
-    ended_.push_back({o.id, o.sense, o.born, o.born + o.age - 1, radius_sum_[a] / o.age});
+    ended_.push_back({o.id, o.sense, o.born, o.born + o.age - 1, o.radius_sum / o.age});
   }
-  std::vector<double> sums(found.cells.size());
   for (std::size_t b = 0; b < found.cells.size(); ++b) {
     VortexCell& c = found.cells[b];
     if (match_of_new[b] >= 0) {
@@ -264,23 +263,20 @@ void VortexTracker::update(int cycle, VortexCells& found) {
       c.id = live_[a].id;
       c.born = live_[a].born;
       c.age = live_[a].age + 1;
-      sums[b] = radius_sum_[a] + c.radius;
+      c.radius_sum = live_[a].radius_sum + c.radius;
     } else {
       c.id = next_id_++;
       c.born = cycle;
       c.age = 1;
-      sums[b] = c.radius;
+      c.radius_sum = c.radius;
     }
   }
   live_ = found.cells;
-  radius_sum_ = std::move(sums);
   last_cycle_ = cycle;
 }
 
 void VortexTracker::restore(const std::vector<VortexCell>& live, int next_id, int last_cycle) {
   live_ = live;
-  radius_sum_.clear();
-  for (const auto& c : live_) radius_sum_.push_back(c.radius * c.age);  // earlier radii are not kept
   next_id_ = next_id;
   last_cycle_ = last_cycle;
 }
@@ -289,7 +285,7 @@ std::vector<VortexLife> VortexTracker::open_lives() const {
   std::vector<VortexLife> v;
   for (std::size_t a = 0; a < live_.size(); ++a) {
     const VortexCell& o = live_[a];
-    v.push_back({o.id, o.sense, o.born, o.born + o.age - 1, radius_sum_[a] / o.age});
+    v.push_back({o.id, o.sense, o.born, o.born + o.age - 1, o.radius_sum / o.age});
   }
   return v;
 }

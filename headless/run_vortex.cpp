@@ -1,0 +1,206 @@
+#include "run_vortex.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace ratchet {
+namespace {
+
+constexpr const char* kVortexHeader =
+    "cycle,cells,cells_ccw,cells_cw,mean_radius,mean_abs_rotation,omega_rms,mean_age,max_age,ended\n";
+constexpr const char* kLivesHeader = "id,sense,born,last,lifetime,mean_radius\n";
+constexpr const char* kCellsHeader = "id,sense,cx,cy,nodes,area,radius,circulation,rotation,peak,born,age,radius_sum\n";
+
+[[noreturn]] void fail(const std::string& what, const std::string& path) {
+  throw std::runtime_error("cannot " + what + " '" + path + "': " + std::strerror(errno) +
+                           " (check the directory exists, is writable and the disk is not full)");
+}
+
+std::vector<std::vector<double>> read_rows(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path + "': " + std::strerror(errno));
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<double> r;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) r.push_back(std::stod(cell));
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string cells_path(const std::string& dir, int cycle) {
+  char name[64];
+  std::snprintf(name, sizeof name, "cells_%06d.csv", cycle);
+  return (fs::path(dir) / "fields" / name).string();
+}
+
+}  // namespace
+
+std::vector<VortexCell> read_vortex_cells(const std::string& path) {
+  std::vector<VortexCell> cells;
+  for (const auto& r : read_rows(path)) {
+    if (r.size() < 13) throw std::runtime_error("'" + path + "': a row has fewer than 13 columns");
+    VortexCell c;
+    c.id = static_cast<int>(r[0]);
+    c.sense = static_cast<int>(r[1]);
+    c.cx = r[2], c.cy = r[3];
+    c.nodes = static_cast<int>(r[4]);
+    c.area = r[5], c.radius = r[6], c.circulation = r[7], c.rotation = r[8], c.peak = r[9];
+    c.born = static_cast<int>(r[10]);
+    c.age = static_cast<int>(r[11]);
+    c.radius_sum = r[12];
+    cells.push_back(c);
+  }
+  return cells;
+}
+
+RunVortex::RunVortex(RunVortex&& o) noexcept
+    : dir_(std::move(o.dir_)), vortex_(o.vortex_), lives_(o.lives_), tracker_(std::move(o.tracker_)) {
+  o.vortex_ = o.lives_ = nullptr;
+}
+
+RunVortex& RunVortex::operator=(RunVortex&& o) noexcept {
+  std::swap(dir_, o.dir_);
+  std::swap(vortex_, o.vortex_);
+  std::swap(lives_, o.lives_);
+  std::swap(tracker_, o.tracker_);
+  return *this;
+}
+
+RunVortex::~RunVortex() {
+  if (vortex_) std::fclose(vortex_);
+  if (lives_) std::fclose(lives_);
+}
+
+void RunVortex::create(const std::string& dir) {
+  dir_ = dir;
+  vortex_ = std::fopen((dir + "/vortex.csv").c_str(), "w");
+  if (!vortex_) fail("write", dir + "/vortex.csv");
+  lives_ = std::fopen((dir + "/vortex_lives.csv").c_str(), "w");
+  if (!lives_) fail("write", dir + "/vortex_lives.csv");
+  std::fputs(kVortexHeader, vortex_);
+  std::fputs(kLivesHeader, lives_);
+  flush();
+}
+
+void RunVortex::reopen(const std::string& dir, const std::map<std::string, std::int64_t>& meta, int cycle) {
+  dir_ = dir;
+  const auto it_v = meta.find("vortex.csv.bytes");
+  if (it_v == meta.end()) return;  // fields were off (or the run predates vortex output)
+  for (const char* name : {"vortex.csv", "vortex_lives.csv"}) {
+    const auto it = meta.find(std::string(name) + ".bytes");
+    const fs::path p = fs::path(dir) / name;
+    std::error_code ec;
+    const auto size = fs::file_size(p, ec);
+    if (it == meta.end() || ec || size < static_cast<std::uintmax_t>(it->second))
+      throw std::runtime_error("'" + p.string() + "' is missing or shorter than when the checkpoint was written; "
+                               "start the run again");
+    fs::resize_file(p, static_cast<std::uintmax_t>(it->second), ec);
+    if (ec) throw std::runtime_error("cannot truncate '" + p.string() + "': " + ec.message());
+  }
+  vortex_ = std::fopen((dir + "/vortex.csv").c_str(), "a");
+  if (!vortex_) fail("append to", dir + "/vortex.csv");
+  lives_ = std::fopen((dir + "/vortex_lives.csv").c_str(), "a");
+  if (!lives_) fail("append to", dir + "/vortex_lives.csv");
+  std::vector<VortexCell> live;
+  if (cycle > 0 && fs::exists(cells_path(dir, cycle))) live = read_vortex_cells(cells_path(dir, cycle));
+  const auto it_n = meta.find("vortex.next_id");
+  tracker_.restore(live, it_n == meta.end() ? 0 : static_cast<int>(it_n->second), cycle);
+}
+
+void RunVortex::flush() {
+  if (std::fflush(vortex_) != 0) fail("write", dir_ + "/vortex.csv");
+  if (std::fflush(lives_) != 0) fail("write", dir_ + "/vortex_lives.csv");
+}
+
+void RunVortex::cycle(const Simulation& sim) {
+  if (!vortex_) return;
+  const Snapshot s = sim.snapshot(false);
+  if (s.dx.size() != s.x.size()) return;
+  VortexCells found = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h);
+  const std::size_t ended_before = tracker_.ended().size();
+  tracker_.update(sim.cycle(), found);
+  std::string text = kCellsHeader;
+  char row[400];
+  int ccw = 0, max_age = 0;
+  double r_sum = 0, rot_sum = 0, age_sum = 0;
+  for (const VortexCell& c : found.cells) {
+    // Full precision: a resumed run continues the tracking from this file.
+    std::snprintf(row, sizeof row, "%d,%d,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g\n", c.id, c.sense,
+                  c.cx, c.cy, c.nodes, c.area, c.radius, c.circulation, c.rotation, c.peak, c.born, c.age,
+                  c.radius_sum);
+    text += row;
+    ccw += c.sense > 0;
+    r_sum += c.radius;
+    rot_sum += std::abs(c.rotation);
+    age_sum += c.age;
+    max_age = std::max(max_age, c.age);
+  }
+  fs::create_directories(fs::path(dir_) / "fields");
+  const std::string path = cells_path(dir_, sim.cycle());
+  {
+    std::ofstream f(path);
+    if (!(f << text)) fail("write", path);
+  }
+  const auto n = static_cast<double>(found.cells.size());
+  const std::size_t ended = tracker_.ended().size() - ended_before;
+  std::fprintf(vortex_, "%d,%zu,%d,%zu,%.9g,%.9g,%.9g,%.9g,%d,%zu\n", sim.cycle(), found.cells.size(), ccw,
+               found.cells.size() - static_cast<std::size_t>(ccw), n > 0 ? r_sum / n : 0.0, n > 0 ? rot_sum / n : 0.0,
+               found.omega_rms, n > 0 ? age_sum / n : 0.0, max_age, ended);
+  for (std::size_t k = ended_before; k < tracker_.ended().size(); ++k) {
+    const VortexLife& l = tracker_.ended()[k];
+    std::fprintf(lives_, "%d,%d,%d,%d,%d,%.9g\n", l.id, l.sense, l.born, l.last, l.lifetime(), l.mean_radius);
+  }
+  flush();
+}
+
+void RunVortex::add_meta(std::map<std::string, std::int64_t>& meta) {
+  if (!vortex_) return;
+  flush();
+  meta["vortex.csv.bytes"] = std::ftell(vortex_);
+  meta["vortex_lives.csv.bytes"] = std::ftell(lives_);
+  meta["vortex.next_id"] = tracker_.next_id();
+}
+
+nlohmann::json RunVortex::summary() const {
+  using nlohmann::json;
+  if (!vortex_) return nullptr;
+  // All ended lives, also those from before a resume, come from the file.
+  std::vector<int> life;
+  for (const auto& r : read_rows(dir_ + "/vortex_lives.csv")) life.push_back(static_cast<int>(r[4]));
+  const std::size_t n_ended = life.size();
+  for (const auto& l : tracker_.open_lives()) life.push_back(l.lifetime());
+  std::vector<double> counts;
+  for (const auto& r : read_rows(dir_ + "/vortex.csv")) counts.push_back(r[1]);
+  double mean_count = 0;
+  for (double c : counts) mean_count += c;
+  if (!counts.empty()) mean_count /= static_cast<double>(counts.size());
+  std::sort(life.begin(), life.end());
+  double mean_life = 0;
+  for (int l : life) mean_life += l;
+  if (!life.empty()) mean_life /= static_cast<double>(life.size());
+  return json{{"note", "cells of the per-cycle displacement field (ratchet/vortex.h); lifetimes in cycles, "
+                       "open cells counted up to the last cycle"},
+              {"mean_cells_per_cycle", mean_count},
+              {"cells_tracked", life.size()},
+              {"cells_ended", n_ended},
+              {"mean_lifetime", mean_life},
+              {"median_lifetime", life.empty() ? 0 : life[life.size() / 2]},
+              {"max_lifetime", life.empty() ? 0 : life.back()},
+              {"files", {"vortex.csv", "vortex_lives.csv", "fields/cells_NNNNNN.csv"}}};
+}
+
+}  // namespace ratchet

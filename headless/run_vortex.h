@@ -1,0 +1,46 @@
+// The vortex cells of a run (output.fields): per cycle fields/cells_NNNNNN.csv
+// (the cells with their tracking ids), a row of vortex.csv (counts, sizes,
+// ages), and vortex_lives.csv (one row per cell that has ended). The tracker
+// survives resume: the checkpoint meta holds the next id and the two CSV
+// sizes, and the live cells are read back from the checkpoint cycle's file.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "ratchet/simulation.h"
+#include "ratchet/vortex.h"
+
+namespace ratchet {
+
+class RunVortex {
+ public:
+  RunVortex() = default;
+  RunVortex(RunVortex&&) noexcept;
+  RunVortex& operator=(RunVortex&&) noexcept;
+  ~RunVortex();
+
+  void create(const std::string& dir);  // new run: empty files with headers
+  // Resumed run: cut the files back to the checkpoint and rebuild the tracker.
+  void reopen(const std::string& dir, const std::map<std::string, std::int64_t>& meta, int cycle);
+  bool active() const { return vortex_ != nullptr; }
+  void cycle(const Simulation& sim);    // after a completed cycle with fields on
+  void add_meta(std::map<std::string, std::int64_t>& meta);
+  nlohmann::json summary() const;       // counts and lifetimes for summary.json
+
+ private:
+  void flush();
+  std::string dir_;
+  std::FILE* vortex_ = nullptr;
+  std::FILE* lives_ = nullptr;
+  VortexTracker tracker_;
+};
+
+// Reads fields/cells_NNNNNN.csv (the report and resume use it).
+std::vector<VortexCell> read_vortex_cells(const std::string& path);
+
+}  // namespace ratchet

@@ -1,0 +1,177 @@
+// ratchet sweep end to end on a tiny scene: expansion, parallel runs, the
+// table, skipping finished runs, resuming after the sweep is killed (the
+// resumed run must equal an uninterrupted one bit for bit), the Slurm files
+// run by hand as array tasks would run them, and bad sweep files.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+fs::path tmpdir() {
+  const fs::path p = fs::path(::testing::TempDir()) / ("ratchet_sweep_" + test_name());
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+int run(const std::string& args, std::string* output = nullptr) {
+  const std::string log = ::testing::TempDir() + "/ratchet_sweep_" + test_name() + ".log";
+  const int rc = std::system((std::string(RATCHET_CLI) + " " + args + " > " + log + " 2>&1").c_str());
+  if (output) *output = slurp(log);
+  return WEXITSTATUS(rc);
+}
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// 60 disks, t0 = 300 t_s: a few seconds per run.
+std::string tiny_sweep(int cycles, const std::string& grid) {
+  return R"({"name": "tiny",
+  "base": {"particles": {"count": 60}, "loading": {"t0": 300, "cycles": )" +
+         std::to_string(cycles) + R"(},
+           "analysis": {"samples_per_cycle": 60},
+           "output": {"series_per_cycle": 20, "checkpoint_every": 1, "fields": true, "energy": false}},
+  "set": {"contact.mu": 0.2},
+  "grid": )" + grid + "}";
+}
+}  // namespace
+
+TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << tiny_sweep(3, R"({"loading.delta_sigma": [0.1, 0.3], "contact.tangential": ["classic", "objective"]})");
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string() + " --jobs 2", &out)) << out;
+  const auto t = nlohmann::json::parse(slurp(d / "o" / "table.json"));
+  ASSERT_EQ(t["runs"].size(), 4u);
+  // First grid key slowest.
+  const double ds[4] = {0.1, 0.1, 0.3, 0.3};
+  const char* law[4] = {"classic", "objective", "classic", "objective"};
+  for (int k = 0; k < 4; ++k) {
+    const auto& r = t["runs"][k];
+    EXPECT_EQ(r["status"], "finished");
+    EXPECT_EQ(r["cycles"], 3);
+    EXPECT_DOUBLE_EQ(r["loading.delta_sigma"].get<double>(), ds[k]);
+    EXPECT_EQ(r["tangential"], law[k]);
+    // The table's numbers are the run's own summary.
+    const auto s = nlohmann::json::parse(slurp(d / "o" / r["dir"].get<std::string>() / "summary.json"));
+    EXPECT_EQ(r["rate"], s["regime"]["rate"]);
+    EXPECT_EQ(r["m_r"], s["late_means"]["m_r"]);
+    EXPECT_DOUBLE_EQ(s["scene"]["contact"]["mu"].get<double>(), 0.2);
+    EXPECT_DOUBLE_EQ(s["scene"]["loading"]["delta_sigma"].get<double>(), ds[k]);
+    EXPECT_TRUE(r["vortex_mean_cells"].is_number());
+  }
+  const std::string csv = slurp(d / "o" / "table.csv");
+  EXPECT_EQ(lines(csv), 5);
+  EXPECT_EQ(csv.rfind("run,dir,loading.delta_sigma,contact.tangential,", 0), 0u) << csv;
+  // Again: nothing to do, the runs are untouched.
+  const auto before = fs::last_write_time(d / "o" / "runs" / "0002" / "cycles.csv");
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string(), &out));
+  EXPECT_NE(out.find("4 finished already"), std::string::npos) << out;
+  EXPECT_EQ(before, fs::last_write_time(d / "o" / "runs" / "0002" / "cycles.csv"));
+  // Another sweep into the same directory is refused.
+  std::ofstream(d / "other.json") << tiny_sweep(5, R"({"loading.delta_sigma": [0.1, 0.3]})");
+  EXPECT_EQ(2, run("sweep " + (d / "other.json").string() + " --out " + (d / "o").string(), &out));
+  EXPECT_NE(out.find("holds a different sweep"), std::string::npos) << out;
+}
+
+TEST(Sweep, KilledSweepResumesItsRunsBitExactly) {
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << tiny_sweep(8, R"({"particles.seed": [1, 2, 3]})");
+  const fs::path o = d / "o";
+  const std::string log = (d / "first.log").string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    execl(RATCHET_CLI, RATCHET_CLI, "sweep", (d / "s.json").c_str(), "--out", o.c_str(), "--jobs", "1",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it (SIGKILL: no chance to clean up) once run 0 is finished and run 1
+  // is at least one cycle in.
+  const auto t0 = std::chrono::steady_clock::now();
+  bool ready = false;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    const fs::path c1 = o / "runs" / "0001" / "cycles.csv";
+    if (fs::exists(o / "runs" / "0000" / "summary.json") && fs::exists(c1) && lines(slurp(c1)) >= 3) {
+      ready = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(ready) << slurp(log);
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + o.string() + " --jobs 2", &out)) << out;
+  EXPECT_NE(out.find("1 finished already"), std::string::npos) << out;
+  EXPECT_NE(out.find("resume runs/0001"), std::string::npos) << out;
+  const auto t = nlohmann::json::parse(slurp(o / "table.json"));
+  for (const auto& r : t["runs"]) EXPECT_EQ(r["status"], "finished") << r.dump();
+  // The interrupted run against the same scene run in one go.
+  ASSERT_EQ(0, run("run " + (o / "runs" / "0001.json").string() + " --quiet --out " + (d / "ref").string()));
+  for (const char* f : {"cycles.csv", "series.csv", "vortex.csv", "vortex_lives.csv"})
+    EXPECT_EQ(slurp(d / "ref" / f), slurp(o / "runs" / "0001" / f)) << f;
+  EXPECT_EQ(lines(slurp(o / "runs" / "0001" / "cycles.csv")), 9);
+}
+
+TEST(Sweep, SlurmFilesRunAsArrayTasks) {
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << tiny_sweep(2, R"({"loading.delta_sigma": [0.1, 0.2, 0.3]})");
+  const fs::path o = d / "o";
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + o.string() +
+                       " --emit slurm --slurm-option=--partition=debug", &out)) << out;
+  const std::string arr = slurp(o / "slurm" / "array.sbatch");
+  EXPECT_NE(arr.find("#SBATCH --array=0-2\n"), std::string::npos) << arr;
+  EXPECT_NE(arr.find("#SBATCH --partition=debug\n"), std::string::npos) << arr;
+  EXPECT_NE(arr.find("--task \"$SLURM_ARRAY_TASK_ID\""), std::string::npos) << arr;
+  EXPECT_NE(slurp(o / "slurm" / "submit.sh").find("--dependency=afterany"), std::string::npos);
+  EXPECT_FALSE(fs::exists(o / "runs" / "0000" / "summary.json"));  // nothing ran
+  // What the scheduler does: run the script once per task id, then collect.
+  for (int k = 0; k < 3; ++k)
+    ASSERT_EQ(0, std::system(("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " sh " + (o / "slurm" / "array.sbatch").string() +
+                              " > /dev/null 2>&1").c_str()));
+  ASSERT_EQ(0, std::system(("sh " + (o / "slurm" / "collect.sbatch").string() + " > /dev/null 2>&1").c_str()));
+  const auto t = nlohmann::json::parse(slurp(o / "table.json"));
+  ASSERT_EQ(t["runs"].size(), 3u);
+  for (const auto& r : t["runs"]) EXPECT_EQ(r["status"], "finished");
+  // --collect on an unfinished sweep says so in its exit code and the table.
+  std::ofstream(d / "s2.json") << tiny_sweep(2, R"({"loading.delta_sigma": [0.1, 0.2]})");
+  EXPECT_EQ(3, run("sweep " + (d / "s2.json").string() + " --out " + (d / "o2").string() + " --collect"));
+  EXPECT_NE(slurp(d / "o2" / "table.csv").find("not run"), std::string::npos);
+}
+
+TEST(Sweep, BadSweepFilesAreRefusedWithTheProblemNamed) {
+  const fs::path d = tmpdir();
+  auto check = [&](const std::string& body, const std::string& expect) {
+    std::ofstream(d / "bad.json") << body;
+    std::string out;
+    EXPECT_EQ(2, run("sweep " + (d / "bad.json").string() + " --out " + (d / "o").string(), &out)) << body;
+    EXPECT_NE(out.find(expect), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(d / "o" / "runs" / "0000"));
+  };
+  check(R"({"grid": {"loading.delta_sigma": 0.1}})", "needs a non-empty array");
+  check(R"({"grid": {"loading.nope": [1]}})", "nope");
+  check(R"({"grid": {"loading.delta_sigma": [-1]}})", "delta_sigma");
+  check(R"({"runs": []})", "unknown key 'runs'");
+  check(R"({"list": [{"contact.mu": 0.1}], "grid": {"contact.mu": [0.2]}})", "in both list and grid");
+  check(R"({"base": "no_such_scene"})", "no_such_scene");
+  check(R"({"grid": )", "not valid JSON");
+}
