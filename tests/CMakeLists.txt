@@ -8,3 +8,7 @@ target_compile_definitions(ratchet_tests PRIVATE
   RATCHET_CLI="$<TARGET_FILE:ratchet>")
 add_dependencies(ratchet_tests ratchet)
 gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS engine)
+
+# A single-node Slurm on localhost runs a tiny sweep through sbatch (tests/slurm/slurm_sweep.sh).
+add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ratchet>)
+set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm RUN_SERIAL TRUE)
