@@ -124,7 +124,7 @@ CLI::App* add_snapshot_command(CLI::App& app, SnapshotOptions& o) {
       ->required();
   s->add_option("--cycles", o.cycles, "loading cycles to run first (default 0)")->check(CLI::NonNegativeNumber);
   s->add_option("--view", o.view, view_names(" | ") + " (default disks)");
-  s->add_option("--color", o.color, "disk colour: radius | rotation | coordination | displacement | uniform");
+  s->add_option("--color", o.color, "disk colour: radius | rotation | coordination | displacement | vorticity | uniform");
   s->add_option("--size", o.size, "image size WxH in pixels (default 1024x1024)");
   s->add_option("--magnification", o.magnification, "vortex arrow length / displacement (default: automatic)")
       ->check(CLI::NonNegativeNumber);
@@ -142,7 +142,7 @@ int run_snapshot(const SnapshotOptions& o) {
   }
   draw::DrawParams params = default_params(view);
   if (!o.color.empty() && !draw::parse_color_field(o.color, params.color)) {
-    std::fprintf(stderr, "error: --color '%s': expected radius, rotation, coordination, displacement or uniform\n",
+    std::fprintf(stderr, "error: --color '%s': expected radius, rotation, coordination, displacement, vorticity or uniform\n",
                  o.color.c_str());
     return 2;
   }

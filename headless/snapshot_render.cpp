@@ -60,7 +60,8 @@ std::string view_names(const char* sep) {
 
 ViewNeeds view_needs(SnapshotView v, const draw::DrawParams& p) {
   ViewNeeds n;
-  n.fields = v == SnapshotView::vortex || p.vortex || (p.disks && p.color == draw::ColorField::displacement);
+  n.fields = v == SnapshotView::vortex || p.vortex ||
+             (p.disks && (p.color == draw::ColorField::displacement || p.color == draw::ColorField::vorticity));
   n.contact_displacements = v == SnapshotView::embedded || p.embedded;
   return n;
 }
@@ -154,7 +155,10 @@ void scene_panel(draw::Renderer& renderer, const ViewData& d, const draw::DrawPa
   // the vortex magnification, both cheap to compute here.
   draw::DrawResult pre;
   pre.force_ref = draw::force_reference(d.snapshot, p);
-  if (p.vortex) pre.vortex = draw::vortex_field(d.snapshot, p);
+  if (p.vortex) {
+    pre.vortex = draw::vortex_field(d.snapshot, p);
+    pre.cells = draw::vortex_cells_of(d.snapshot);
+  }
   if (p.embedded) pre.embedded = draw::embedded_arrows(d.snapshot, p, 1.0);
   const bool legend = p.disks && p.color != draw::ColorField::uniform;
   const float color_w = legend ? std::clamp(0.4f * (x1 - x0), 160.0f, 300.0f) : 0.0f;

@@ -14,6 +14,7 @@ add_executable(ratchet_image_tests
   test_golden.cpp
   test_semantics.cpp
   test_semantics_more.cpp
+  test_vortex_view.cpp
   test_snapshot_cli.cpp
   test_run_frames.cpp)
 target_link_libraries(ratchet_image_tests PRIVATE ratchet_headless_render ratchet_engine PkgConfig::STB

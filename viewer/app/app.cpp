@@ -226,7 +226,7 @@ void App::controls_panel(float x, float y, float w, float h) {
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
     enum_combo("colour", params_.color,
                {draw::ColorField::uniform, draw::ColorField::radius, draw::ColorField::rotation,
-                draw::ColorField::coordination, draw::ColorField::displacement});
+                draw::ColorField::coordination, draw::ColorField::displacement, draw::ColorField::vorticity});
     ImGui::Checkbox("disks", &params_.disks);
     ImGui::SameLine();
     ImGui::Checkbox("contacts", &params_.contacts);
@@ -234,12 +234,18 @@ void App::controls_panel(float x, float y, float w, float h) {
     ImGui::Checkbox("vortex", &params_.vortex);
     ImGui::SameLine();
     ImGui::Checkbox("walls", &params_.walls);
+    if (params_.vortex) {
+      ImGui::Checkbox("vorticity shading", &params_.vorticity_shading);
+      ImGui::SameLine();
+      ImGui::Checkbox("vortex cells", &params_.vortex_cells);
+    }
     ImGui::Checkbox("contact picture", &params_.embedded);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("at each contact, the two embedded points' displacements over the last cycle");
     // The vortex and contact views need per-cycle records the engine keeps
     // only on request (they cost time): ask for them, from the next cycle on.
-    const bool want_fields = params_.vortex || params_.color == draw::ColorField::displacement;
+    const bool want_fields = params_.vortex || params_.color == draw::ColorField::displacement ||
+                             params_.color == draw::ColorField::vorticity;
     if (f.has_snapshot && ((want_fields && !edit_.output.fields) ||
                            (params_.embedded && !edit_.output.contact_displacements))) {
       edit_.output.fields |= want_fields;

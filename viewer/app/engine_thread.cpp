@@ -12,6 +12,7 @@
 #include "ratchet/draw/series_csv.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
+#include "ratchet/vortex.h"
 
 namespace ratchet::viewer {
 
@@ -72,6 +73,8 @@ struct EngineThread::Worker {
 
   void reset_history() {
     regime = Regime{};
+    tracker = VortexTracker{};
+    vortex.reset();
     chunks.clear();
     tail.clear();
     cycles = std::make_shared<const std::vector<CycleRecord>>();
@@ -94,8 +97,19 @@ struct EngineThread::Worker {
   void on_cycle_end() {
     cycles = std::make_shared<const std::vector<CycleRecord>>(sim->cycles());
     regime = sim->regime();
+    // The vortex cells of the cycle just finished, tracked from cycle to
+    // cycle (ids and ages), found once here rather than in every frame.
+    vortex.reset();
+    const Snapshot s = sim->snapshot(false);
+    if (!s.dx.empty() && s.box_w > 0 && s.box_h > 0) {
+      auto cells = std::make_shared<VortexCells>(find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h));
+      tracker.update(sim->cycle(), *cells);
+      vortex = std::move(cells);
+    }
   }
   Regime regime;
+  VortexTracker tracker;
+  std::shared_ptr<const VortexCells> vortex;
 
   void publish() {
     Frame& f = frames.back();
@@ -105,6 +119,7 @@ struct EngineThread::Worker {
     f.has_snapshot = sim != nullptr;
     if (sim) {
       f.snapshot = sim->snapshot(true);
+      if (!f.snapshot.dx.empty()) f.snapshot.vortex = vortex;
       f.scene = sim->scene();
       f.period = sim->scene().loading.t0 * sim->scales().t_s;
       f.step_in_cycle = sim->prepared() ? sim->step_in_cycle() : 0;

@@ -4,9 +4,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace ratchet {
+
+struct VortexCells;  // ratchet/vortex.h
 
 struct SnapshotContact {
   int i = 0, j = 0;          // disk indices (j < 0: a wall, -1 left, -2 bottom, -3 right, -4 top)
@@ -46,6 +49,10 @@ struct Snapshot {
   // The contact picture of the last completed cycle (empty unless
   // output.contact_displacements is on).
   std::vector<EmbeddedContactDisplacement> embedded;
+  // The vortex cells of dx, dy with their tracking ids, when the producer
+  // tracked them (the viewer's engine thread); null otherwise, and a view
+  // that needs them finds them itself (untracked).
+  std::shared_ptr<const VortexCells> vortex;
 };
 
 }  // namespace ratchet

@@ -87,13 +87,14 @@ const char* to_string(ColorField f) {
     case ColorField::rotation: return "rotation";
     case ColorField::coordination: return "coordination";
     case ColorField::displacement: return "displacement";
+    case ColorField::vorticity: return "vorticity";
   }
   return "?";
 }
 
 bool parse_color_field(const std::string& s, ColorField& out) {
   for (ColorField f : {ColorField::uniform, ColorField::radius, ColorField::rotation, ColorField::coordination,
-                       ColorField::displacement})
+                       ColorField::displacement, ColorField::vorticity})
     if (s == to_string(f)) {
       out = f;
       return true;

@@ -31,7 +31,98 @@ Rgba pale(Rgba c, float amount) {
 
 }  // namespace
 
-ColorScale color_scale(const Snapshot& s, const DrawParams& p) {
+std::shared_ptr<const VortexCells> vortex_cells_of(const Snapshot& s) {
+  if (s.vortex) return s.vortex;
+  if (!has_displacement(s) || !(s.box_w > 0) || !(s.box_h > 0)) return nullptr;
+  return std::make_shared<const VortexCells>(find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h));
+}
+
+std::vector<double> disk_vorticity(const Snapshot& s, const VortexCells& c) {
+  std::vector<double> out(s.x.size(), 0.0);
+  if (c.nx < 1 || c.ny < 1 || c.omega.size() != static_cast<std::size_t>(c.nx) * static_cast<std::size_t>(c.ny))
+    return out;
+  auto node = [&](int i, int j, double& w) {
+    i = std::clamp(i, 0, c.nx - 1);
+    j = std::clamp(j, 0, c.ny - 1);
+    const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(c.nx) + static_cast<std::size_t>(i);
+    if (!c.valid[k]) {
+      w = 0.0;
+      return 0.0;
+    }
+    return c.omega[k];
+  };
+  for (std::size_t d = 0; d < s.x.size(); ++d) {
+    // Node (i, j) sits at ((i + 0.5) hx, (j + 0.5) hy).
+    const double gx = s.x[d] / c.hx - 0.5, gy = s.y[d] / c.hy - 0.5;
+    const int i0 = static_cast<int>(std::floor(gx)), j0 = static_cast<int>(std::floor(gy));
+    const double fx = std::clamp(gx - i0, 0.0, 1.0), fy = std::clamp(gy - j0, 0.0, 1.0);
+    double sum = 0, wsum = 0;
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di) {
+        double w = (di ? fx : 1 - fx) * (dj ? fy : 1 - fy);
+        const double v = node(i0 + di, j0 + dj, w);
+        sum += w * v;
+        wsum += w;
+      }
+    out[d] = wsum > 0 ? sum / wsum : 0.0;  // invalid nodes drop out of the weights
+  }
+  return out;
+}
+
+double vorticity_range(const VortexCells& c, double q) {
+  std::vector<double> a;
+  a.reserve(c.omega.size());
+  for (std::size_t k = 0; k < c.omega.size(); ++k)
+    if (c.valid[k]) a.push_back(std::abs(c.omega[k]));
+  return std::max(quantile(a, q), 1e-300);
+}
+
+std::vector<SegmentInstance> vorticity_shading(const VortexCells& c, const DrawParams& p, double px_per_m,
+                                               double omega_max) {
+  std::vector<SegmentInstance> out;
+  out.reserve(c.omega.size());
+  ColorScale sc;
+  sc.map = ColorMap::diverging;
+  sc.lo = -omega_max;
+  sc.hi = omega_max;
+  // A node's rectangle: a horizontal segment as thick as the node is tall
+  // (its antialiased edges, half covered, meet the next row's), shortened by the square
+  // caps the segment shader adds (half a width past each end). Nodes are
+  // nearly square (the box divided evenly at the mean disk spacing); a node
+  // narrower than tall overlaps its neighbours by the difference.
+  const float thick = static_cast<float>(c.hy * px_per_m);
+  const double half = std::max(0.5 * c.hx - 0.5 * thick / px_per_m, 1e-3 * c.hx);
+  for (int j = 0; j < c.ny; ++j)
+    for (int i = 0; i < c.nx; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(c.nx) + static_cast<std::size_t>(i);
+      if (!c.valid[k]) continue;
+      Rgba col = sc.color_of(c.omega[k]);
+      col.a = p.shading_alpha;
+      const double x = (i + 0.5) * c.hx, y = (j + 0.5) * c.hy;
+      out.push_back({static_cast<float>(x - half), static_cast<float>(y), static_cast<float>(x + half),
+                     static_cast<float>(y), thick, to_rgba8(col)});
+    }
+  return out;
+}
+
+std::vector<SegmentInstance> cell_outlines(const VortexCells& c, const DrawParams& p) {
+  std::vector<SegmentInstance> out;
+  constexpr int kSides = 40;
+  const Rgba8 ccw = to_rgba8(p.cell_ccw_color), cw = to_rgba8(p.cell_cw_color);
+  for (const VortexCell& cell : c.cells) {
+    for (int k = 0; k < kSides; ++k) {
+      const double a0 = 2 * M_PI * k / kSides, a1 = 2 * M_PI * (k + 1) / kSides;
+      out.push_back({static_cast<float>(cell.cx + cell.radius * std::cos(a0)),
+                     static_cast<float>(cell.cy + cell.radius * std::sin(a0)),
+                     static_cast<float>(cell.cx + cell.radius * std::cos(a1)),
+                     static_cast<float>(cell.cy + cell.radius * std::sin(a1)), p.cell_width_px,
+                     cell.sense > 0 ? ccw : cw});
+    }
+  }
+  return out;
+}
+
+ColorScale color_scale(const Snapshot& s, const DrawParams& p, const VortexCells* cells) {
   ColorScale c;
   c.field = p.color;
   c.valid = true;
@@ -83,13 +174,35 @@ ColorScale color_scale(const Snapshot& s, const DrawParams& p) {
       c.label = "|d| per cycle / mean radius";
       break;
     }
+    case ColorField::vorticity: {
+      c.map = ColorMap::diverging;
+      std::shared_ptr<const VortexCells> found;
+      if (!cells) cells = (found = vortex_cells_of(s)).get();
+      if (!cells) {
+        c.valid = false;
+        c.label = "no displacement field (output.fields = false)";
+        break;
+      }
+      const double m = vorticity_range(*cells, p.quantile);
+      c.lo = -m;
+      c.hi = m;
+      c.label = "vorticity per cycle (coarse-grained)";
+      break;
+    }
   }
   return c;
 }
 
-std::vector<DiskInstance> disk_instances(const Snapshot& s, const DrawParams& p, const ColorScale& scale) {
+std::vector<DiskInstance> disk_instances(const Snapshot& s, const DrawParams& p, const ColorScale& scale,
+                                         const VortexCells* cells) {
   const std::size_t n = std::min({s.x.size(), s.y.size(), s.r.size()});
   std::vector<DiskInstance> out(n);
+  std::vector<double> omega;
+  if (scale.valid && scale.field == ColorField::vorticity) {
+    std::shared_ptr<const VortexCells> found;
+    if (!cells) cells = (found = vortex_cells_of(s)).get();
+    if (cells) omega = disk_vorticity(s, *cells);
+  }
   const float paleness = (p.contacts || p.vortex) ? p.pale_under_overlays : 0.0f;
   const double rm = std::max(mean_radius(s), 1e-300);
   for (std::size_t i = 0; i < n; ++i) {
@@ -101,6 +214,7 @@ std::vector<DiskInstance> disk_instances(const Snapshot& s, const DrawParams& p,
         case ColorField::rotation: c = scale.color_of(i < s.phi.size() ? s.phi[i] : 0.0); break;
         case ColorField::coordination: c = scale.color_of(i < s.z.size() ? s.z[i] : 0); break;
         case ColorField::displacement: c = scale.color_of(std::hypot(s.dx[i], s.dy[i]) / rm); break;
+        case ColorField::vorticity: c = scale.color_of(i < omega.size() ? omega[i] : 0.0); break;
       }
     }
     out[i] = {static_cast<float>(s.x[i]), static_cast<float>(s.y[i]), static_cast<float>(s.r[i]),

@@ -102,6 +102,15 @@ std::vector<std::pair<ImU32, std::string>> line_legend_rows(const DrawParams& p,
       rows.emplace_back(to_imgui(p.arrow_color), "non-affine displacement");
       std::snprintf(b, sizeof b, "per cycle x%.3g, %d clipped", r.vortex.magnification, r.vortex.clipped);
       rows.emplace_back(0, b);
+      if (r.cells && p.vortex_cells) {
+        int ccw = 0;
+        for (const auto& c : r.cells->cells) ccw += c.sense > 0;
+        const int cw = static_cast<int>(r.cells->cells.size()) - ccw;
+        std::snprintf(b, sizeof b, "%d vortex cells counter-clockwise", ccw);
+        rows.emplace_back(to_imgui(p.cell_ccw_color), b);
+        std::snprintf(b, sizeof b, "%d clockwise (shading: vorticity)", cw);
+        rows.emplace_back(to_imgui(p.cell_cw_color), b);
+      }
     } else {
       rows.emplace_back(to_imgui(p.arrow_color), "no displacement field:");
       rows.emplace_back(0, "run with output.fields = true");

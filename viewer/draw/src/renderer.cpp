@@ -353,9 +353,13 @@ DrawResult Renderer::draw(const Snapshot& s, const DrawParams& p, const ViewTran
     glClear(GL_COLOR_BUFFER_BIT);
     restore_viewport(fb_w, fb_h);
   }
-  r.scale = color_scale(s, p);
+  // The vortex cells, found once for every layer that needs them.
+  const bool need_cells = (p.vortex && (p.vorticity_shading || p.vortex_cells)) ||
+                          (p.disks && p.color == ColorField::vorticity);
+  if (need_cells) r.cells = vortex_cells_of(s);
+  r.scale = color_scale(s, p, r.cells.get());
   if (p.disks) {
-    const auto disks = disk_instances(s, p, r.scale);
+    const auto disks = disk_instances(s, p, r.scale, r.cells.get());
     draw_disks(disks, p, v, fb_w, fb_h);
     r.disks = static_cast<int>(disks.size());
   }
@@ -363,6 +367,17 @@ DrawResult Renderer::draw(const Snapshot& s, const DrawParams& p, const ViewTran
   if (p.contacts) {
     segs = contact_segments(s, p);
     r.force_ref = force_reference(s, p);
+  }
+  if (p.vortex && r.cells) {  // under the arrows
+    if (p.vorticity_shading) {
+      r.omega_max = vorticity_range(*r.cells, p.quantile);
+      const auto shade = vorticity_shading(*r.cells, p, v.scale, r.omega_max);
+      segs.insert(segs.begin(), shade.begin(), shade.end());
+    }
+    if (p.vortex_cells) {
+      const auto rings = cell_outlines(*r.cells, p);
+      segs.insert(segs.end(), rings.begin(), rings.end());
+    }
   }
   if (p.vortex) {
     VortexField f = vortex_field(s, p);

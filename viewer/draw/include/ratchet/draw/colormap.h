@@ -26,9 +26,9 @@ enum class ColorMap {
 // t in [0, 1] (clamped); for `discrete` t is (value - lo) / (hi - lo) of an integer value.
 Rgba colormap(ColorMap map, double t);
 
-enum class ColorField { uniform, radius, rotation, coordination, displacement };
+enum class ColorField { uniform, radius, rotation, coordination, displacement, vorticity };
 const char* to_string(ColorField f);
-// "radius", "rotation", "coordination", "displacement", "uniform"; false if unknown.
+// "radius", "rotation", "coordination", "displacement", "vorticity", "uniform"; false if unknown.
 bool parse_color_field(const std::string& s, ColorField& out);
 
 // How values were mapped to colours in one picture.

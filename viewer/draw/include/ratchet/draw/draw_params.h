@@ -38,6 +38,15 @@ struct DrawParams {
   double vortex_clip = 0.90;          // arrows longer than this quantile of lengths are clipped to it
   float arrow_width_px = 1.4f;
   Rgba arrow_color{0.05f, 0.15f, 0.55f, 1.0f};
+  // Under the arrows: the coarse-grained vorticity as shading (red turning
+  // counter-clockwise, blue clockwise) and the detected vortex cells as
+  // circles of their equivalent radius (ratchet/vortex.h).
+  bool vorticity_shading = true;
+  float shading_alpha = 0.45f;
+  bool vortex_cells = true;
+  float cell_width_px = 2.0f;
+  Rgba cell_ccw_color{0.75f, 0.05f, 0.05f, 1.0f};
+  Rgba cell_cw_color{0.05f, 0.20f, 0.75f, 1.0f};
 
   // Contact view (the paper's contact picture): at each contact, the
   // displacements over the last cycle of the two embedded material points,

@@ -4,11 +4,13 @@
 // where a contact was drawn).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "ratchet/draw/colormap.h"
 #include "ratchet/draw/draw_params.h"
 #include "ratchet/snapshot.h"
+#include "ratchet/vortex.h"
 
 namespace ratchet::draw {
 
@@ -28,9 +30,19 @@ struct SegmentInstance {
 // The q-quantile (0..1) of `v` (a copy is partially sorted); 0 for an empty vector.
 double quantile(std::vector<double> v, double q);
 
-// The scale the disks of `s` are coloured with under `p`.
-ColorScale color_scale(const Snapshot& s, const DrawParams& p);
-std::vector<DiskInstance> disk_instances(const Snapshot& s, const DrawParams& p, const ColorScale& scale);
+// The vortex cells of the snapshot's displacement field: s.vortex when the
+// producer attached them (tracked), else found here (untracked); null
+// without a displacement field.
+std::shared_ptr<const VortexCells> vortex_cells_of(const Snapshot& s);
+// The coarse-grained vorticity at each disk centre (bilinear between grid
+// nodes; 0 at invalid nodes), per cycle.
+std::vector<double> disk_vorticity(const Snapshot& s, const VortexCells& cells);
+
+// The scale the disks of `s` are coloured with under `p`. `cells`: the
+// vortex cells if the caller has them (the vorticity field), else found.
+ColorScale color_scale(const Snapshot& s, const DrawParams& p, const VortexCells* cells = nullptr);
+std::vector<DiskInstance> disk_instances(const Snapshot& s, const DrawParams& p, const ColorScale& scale,
+                                         const VortexCells* cells = nullptr);
 
 // Force chains: disk-disk contacts as centre-to-centre segments, wall contacts
 // from the disk centre to the contact point. Sliding contacts come last so
@@ -59,6 +71,16 @@ VortexField vortex_field(const Snapshot& s, const DrawParams& p);
 // Arrows (shaft + two head strokes) at the disk centres. `px_per_m` sizes the heads.
 std::vector<SegmentInstance> vortex_arrows(const Snapshot& s, const VortexField& f, const DrawParams& p,
                                            double px_per_m);
+
+// The vorticity shading: one filled rectangle per valid grid node (a segment
+// as wide as the node is tall), coloured on a diverging map symmetric about 0
+// up to `omega_max`, with p.shading_alpha.
+std::vector<SegmentInstance> vorticity_shading(const VortexCells& c, const DrawParams& p, double px_per_m,
+                                               double omega_max);
+// The range of that map: the p.quantile quantile of |omega| over valid nodes.
+double vorticity_range(const VortexCells& c, double q);
+// Each cell as a circle of its equivalent radius at its centroid.
+std::vector<SegmentInstance> cell_outlines(const VortexCells& c, const DrawParams& p);
 
 // The contact view: two arrows from each contact point, s_i and s_j (see
 // EmbeddedContactDisplacement), at a common magnification. A sticking contact

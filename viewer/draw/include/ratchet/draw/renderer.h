@@ -23,6 +23,8 @@ struct DrawResult {
   VortexField vortex;  // ux/uy left empty; valid, magnification, clip_length, clipped filled
   double force_ref = 0.0;
   EmbeddedArrows embedded;  // segments left empty
+  std::shared_ptr<const VortexCells> cells;  // vortex view: what was shaded and outlined
+  double omega_max = 0.0;                    // the shading's range, +-
   int disks = 0, segments = 0;
 };
 
