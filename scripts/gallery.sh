@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Renders the README's gallery, docs/img/{disks,contacts,vortex,loop,dashboard}.png,
+# Renders the README's gallery, docs/img/{disks,contacts,embedded,vortex,loop,energy,dashboard}.png,
 # from the committed 150-disk checkpoint of the image tests (assets/golden/input:
-# 2 loading cycles, displacement field on), with `ratchet snapshot` (OSMesa, no
+# 2 loading cycles, displacement field and contact picture on), with `ratchet snapshot` (OSMesa, no
 # display; llvmpipe is bit-exact run to run, so the same build gives the same files).
 #
 #   scripts/gallery.sh [BUILD_DIR]     (default: build, then build-h3, build-viewer)
 #
-# Sizes are kept small for the README: about 0.8 MB for the five pictures.
+# Sizes are kept small for the README: about 1 MB for the seven pictures.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-}"
@@ -28,7 +28,9 @@ while read -r view size; do
 done <<'VIEWS'
 disks 480x480
 contacts 480x480
+embedded 480x480
 vortex 480x480
 loop 640x400
+energy 640x400
 dashboard 960x600
 VIEWS

@@ -79,6 +79,9 @@ void App::load_input(const std::string& input) {
     if (!fs::exists(path)) path = find_scene(input, RATCHET_ASSETS_DIR);
     if (looks_like_scene_text(path)) {
       edit_ = load_scene(path);
+      // A scene that records the vortex field or the contact picture is
+      // there to show it (the vortex_cells preset).
+      if (edit_.output.fields) params_.vortex = true;
       engine_.send({Command::new_sample, edit_, {}, 0.0});
     } else {
       engine_.send({Command::load_checkpoint, {}, path, 0.0});
