@@ -21,6 +21,14 @@ if(XVFB_RUN)
                    --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer_screenshot.png)
   # Exit status 0 means: a snapshot was shown, 30 frames drawn, the PNG written.
   set_tests_properties(viewer.window_under_xvfb PROPERTIES TIMEOUT 180 LABELS "viewer" FAIL_REGULAR_EXPRESSION "error:")
+  # The mouse: the pointer resting on disk 17 of the paused checkpoint raises
+  # its tooltip (picking through the view transform, the tooltip text).
+  add_test(NAME viewer.hover_tooltip_under_xvfb
+           COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:ratchet-viewer>
+                   ${PROJECT_SOURCE_DIR}/assets/golden/input --frames 8 --width 1280 --height 800 --hover-disk 17
+                   --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer_hover.png)
+  set_tests_properties(viewer.hover_tooltip_under_xvfb PROPERTIES TIMEOUT 180 LABELS "viewer"
+                       PASS_REGULAR_EXPRESSION "tooltip over disk 17:\ndisk 17 .*f_n = ")
 endif()
 
 # The engine thread's commands without a window (plain build).

@@ -329,8 +329,18 @@ void App::status_bar(float x, float y, float w, float h) {
   ImGui::End();
 }
 
+bool App::pixel_of_disk(int k, float& px, float& py) const {
+  const Snapshot& s = engine_.frame().snapshot;
+  if (!view_valid_ || k < 0 || k >= static_cast<int>(s.x.size())) return false;
+  const draw::Vec2d p = view_.to_pixel(s.x[k], s.y[k]);
+  px = static_cast<float>(p.x);
+  py = static_cast<float>(p.y);
+  return true;
+}
+
 void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float h, int fb_w, int fb_h, float s) {
   const Frame& f = engine_.frame();
+  hovered_ = -1;
   if (!f.has_snapshot || f.snapshot.x.empty()) {
     ImGui::GetBackgroundDrawList()->AddText(ImVec2(x + 20, y + 20), IM_COL32(60, 60, 60, 255),
                                             f.state == EngineState::preparing ? "preparing the sample ..." : "no sample");
@@ -344,6 +354,7 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
   // Fit: the box in the area between the caption and the legend strip.
   if (auto_fit_) view_ = draw::ViewTransform::fit(snap.box_w, snap.box_h, x, y + cap, w, h - cap - leg, 12.0);
   view_.vx = x, view_.vy = y, view_.vw = std::floor(w), view_.vh = std::floor(h);
+  view_valid_ = true;
   if (auto_fit_) {  // centre of the fitted area, whatever the viewport
     view_.cx = 0.5 * snap.box_w;
     view_.cy = 0.5 * snap.box_h - 0.5 * (leg - cap) / view_.scale;
@@ -364,7 +375,11 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
     if (!ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
       const draw::Vec2d wpt = view_.to_world(m.x, m.y);
       const int k = draw::pick_disk(snap, wpt.x, wpt.y);
-      if (k >= 0) ImGui::SetTooltip("%s", draw::disk_tooltip(snap, k).c_str());
+      if (k >= 0) {
+        hover_text_ = draw::disk_tooltip(snap, k);
+        ImGui::SetTooltip("%s", hover_text_.c_str());
+        hovered_ = k;
+      }
     }
   }
   // The same transform in framebuffer pixels (HiDPI: fb_scale per window pixel).

@@ -22,6 +22,7 @@ struct AppOptions {
   std::string screenshot;  // scripted mode: PNG written after the last frame
   bool run = false;        // start running (a checkpoint otherwise opens paused)
   bool paused = false;     // a new sample stays paused after its preparation
+  int hover_disk = -1;     // scripted mode: the pointer rests on this disk (tests the tooltip)
   int width = 1600, height = 960;
 };
 
@@ -41,6 +42,12 @@ class App {
   std::string take_screenshot_request();
   void save_screenshot(const std::string& path, int w, int h, std::vector<std::uint8_t> rgb_bottom_up, bool wait);
   bool has_snapshot() const { return engine_.frame().has_snapshot; }
+  // Where disk k's centre was drawn in the last frame (window pixels); false
+  // before a frame showed it.
+  bool pixel_of_disk(int k, float& px, float& py) const;
+  // The disk whose tooltip the last frame showed, or -1; and what it said.
+  int hovered_disk() const { return hovered_; }
+  const std::string& hover_text() const { return hover_text_; }
 
  private:
   void controls_panel(float x, float y, float w, float h);
@@ -72,6 +79,9 @@ class App {
   double fps_t0_ = 0.0;
   int fps_frames_ = 0;
   std::vector<std::future<std::string>> pending_png_;
+  bool view_valid_ = false;
+  int hovered_ = -1;
+  std::string hover_text_;
 };
 
 }  // namespace ratchet::viewer

@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   viewer::AppOptions o;
   double timeout = 120.0;
   bool report_fps = false;
+  cli.add_option("--hover-disk", o.hover_disk, "scripted: rest the pointer on this disk (the tooltip is printed)");
   cli.add_option("input", o.input, "scene file or shipped name, checkpoint, or run directory (default: the default scene)");
   cli.add_option("--frames", o.frames, "scripted: frames to render once a snapshot is shown, then exit")
       ->check(CLI::PositiveNumber);
@@ -164,7 +165,11 @@ int main(int argc, char** argv) {
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       // Scripted: the Xvfb pointer sits mid-screen and would raise tooltips (trap 5).
-      if (scripted) io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);
+      if (scripted) {
+        float hx = 0, hy = 0;
+        io.MousePos = o.hover_disk >= 0 && app.pixel_of_disk(o.hover_disk, hx, hy) ? ImVec2(hx, hy)
+                                                                                  : ImVec2(-FLT_MAX, -FLT_MAX);
+      }
       ImGui::NewFrame();
       app.update_from_engine();
       int fb_w = 0, fb_h = 0;
@@ -223,6 +228,16 @@ int main(int argc, char** argv) {
       // CPU per frame, whatever else the machine runs (the X server's own share is not in it).
       std::printf("ratchet-viewer: CPU per frame: UI thread %.1f ms, llvmpipe threads %.1f ms, engine %.1f ms, "
                   "other %.1f ms\n", cpu["ui"], cpu["llvmpipe"], cpu["engine"], cpu["other"]);
+    }
+    if (scripted && o.hover_disk >= 0 && status == 0) {
+      // The last frame's tooltip: the pick, the tooltip and the mouse path end to end.
+      if (app.hovered_disk() == o.hover_disk) {
+        std::printf("ratchet-viewer: tooltip over disk %d:\n%s\n", o.hover_disk, app.hover_text().c_str());
+      } else {
+        std::fprintf(stderr, "error: the pointer on disk %d raised %s\n", o.hover_disk,
+                     app.hovered_disk() < 0 ? "no tooltip" : ("disk " + std::to_string(app.hovered_disk()) + "'s tooltip").c_str());
+        status = 1;
+      }
     }
     if (scripted && !o.screenshot.empty() && status == 0) {
       std::FILE* f = std::fopen(o.screenshot.c_str(), "rb");
