@@ -123,6 +123,11 @@ int drive(Simulation& sim, RunOutput& out, int target, bool quiet, const RunHook
     std::fprintf(stderr, "outputs so far are intact in %s (last checkpoint: %s)\n", out.dir().c_str(),
                  out.checkpoint_path().c_str());
     return 3;
+  } catch (const std::runtime_error& e) {  // an output could not be written (full disk, ...)
+    progress.done();
+    std::fprintf(stderr, "error: %s\nthe last checkpoint %s and the rows before it are intact: fix the cause, then "
+                 "continue with `ratchet resume %s`\n", e.what(), out.checkpoint_path().c_str(), out.dir().c_str());
+    return 1;
   }
   progress.done();
   // Also mid-cycle (SIGINT): the checkpoint holds the cycle's partial

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -10,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "ratchet/durable_file.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/vtk.h"
 
@@ -24,20 +27,21 @@ double now_s() {
 
 [[noreturn]] void io_fail(const std::string& what, const std::string& path) {
   throw std::runtime_error("cannot " + what + " '" + path + "': " + std::strerror(errno) +
-                           " (check the directory exists, is writable and the disk is not full)");
+                           " (check that the directory exists and is writable and that the disk is not full)");
 }
 
-void write_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) io_fail("write", tmp);
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0;
-  std::fclose(f);
-  if (!ok) {
-    std::remove(tmp.c_str());
-    io_fail("write", tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) io_fail("move into place", path);
+void write_atomic(const std::string& path, const std::string& text) { write_file_durably(path, text, "file"); }
+
+// Fault injection for the crash tests (tests/faults/): RATCHET_TEST_KILL=row:N
+// SIGKILLs the process right after cycle N's row reached cycles.csv, before
+// its checkpoint; checkpoint:N right after that checkpoint is in place.
+void fault_point(const char* where, int cycle) {
+  static const char* spec = std::getenv("RATCHET_TEST_KILL");
+  if (!spec) return;
+  const std::string s = spec, w = where;
+  if (s.size() > w.size() + 1 && s.compare(0, w.size(), w) == 0 && s[w.size()] == ':' &&
+      std::atoi(s.c_str() + w.size() + 1) == cycle)
+    std::raise(SIGKILL);
 }
 
 constexpr const char* kSeriesHeader = "t,sigma1,sigma2,sigma1_wall,sigma2_wall,eps1,eps2,gamma,q,sliding,kinetic\n";
@@ -108,9 +112,14 @@ RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool 
 }
 
 RunOutput RunOutput::reopen(const std::string& dir) {
-  if (!fs::exists(fs::path(dir) / "checkpoint.bin"))
+  if (!fs::exists(fs::path(dir) / "checkpoint.bin")) {
+    if (fs::exists(fs::path(dir) / "scene.json"))
+      throw std::invalid_argument("'" + dir + "' has no checkpoint.bin: its run stopped before the first one (during "
+                                  "the preparation); start it again with `ratchet run " + dir + "/scene.json --out " +
+                                  dir + " --force`");
     throw std::invalid_argument("'" + dir + "' has no checkpoint.bin: it is not a run directory (start one with "
                                 "`ratchet run SCENE --out " + dir + "`)");
+  }
   RunOutput o;
   o.dir_ = dir;
   o.wall_start_ = now_s();
@@ -143,8 +152,10 @@ void RunOutput::open_appending() {
 }
 
 void RunOutput::flush() {
-  if (std::fflush(series_) != 0) io_fail("write", dir_ + "/series.csv");
-  if (std::fflush(cycles_) != 0) io_fail("write", dir_ + "/cycles.csv");
+  // ferror too: a write that failed inside an earlier fprintf (its buffer
+  // full) is reported here, not lost.
+  if (std::fflush(series_) != 0 || std::ferror(series_)) io_fail("write", dir_ + "/series.csv");
+  if (std::fflush(cycles_) != 0 || std::ferror(cycles_)) io_fail("write", dir_ + "/cycles.csv");
 }
 
 void RunOutput::prepared(const Simulation& sim) { checkpoint(sim); }
@@ -162,14 +173,19 @@ void RunOutput::cycle(const CycleRecord& c) {
                c.b_l, c.b_u, c.sliding_mean, c.sliding_peak, c.phi, c.z, c.work, c.d_kinetic, c.d_elastic,
                c.friction, c.viscous, c.imbalance);
   flush();
+  fault_point("row", c.cycle);
 }
 
 void RunOutput::checkpoint(const Simulation& sim) {
-  flush();
+  // The rows first, on disk: the checkpoint records their length, and resume
+  // cuts the files back to it (never forward).
+  sync_stream(series_, dir_ + "/series.csv");
+  sync_stream(cycles_, dir_ + "/cycles.csv");
   std::map<std::string, std::int64_t> meta;
   meta["series.csv.bytes"] = file_size(series_);
   meta["cycles.csv.bytes"] = file_size(cycles_);
   sim.save_checkpoint(checkpoint_path(), meta);
+  fault_point("checkpoint", sim.cycle());
 }
 
 void RunOutput::vtk(const Simulation& sim) {

@@ -8,3 +8,13 @@ target_compile_definitions(ratchet_tests PRIVATE
   RATCHET_CLI="$<TARGET_FILE:ratchet>")
 add_dependencies(ratchet_tests ratchet)
 gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS engine)
+
+# Crash and full-disk behaviour of the ratchet CLI (tests/faults/*.sh): random
+# SIGKILLs with resumes, fault points between a row and its checkpoint,
+# unwritable directories, /dev/full and a tiny tmpfs.
+foreach(fault kill_resume bad_output)
+  add_test(NAME faults_${fault}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/${fault}.sh $<TARGET_FILE:ratchet>
+                   ${CMAKE_CURRENT_BINARY_DIR}/faults_${fault})
+  set_tests_properties(faults_${fault} PROPERTIES TIMEOUT 300 LABELS faults)
+endforeach()

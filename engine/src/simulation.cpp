@@ -13,6 +13,7 @@
 
 #include "io/binary.h"
 #include "observe/cycle_analysis.h"
+#include "ratchet/durable_file.h"
 #include "ratchet/scene_io.h"
 #include "world.h"
 
@@ -371,7 +372,8 @@ static void begin_cycle(Simulation::Impl& m, const Scene& sc) {
 
 static void end_cycle_fields(Simulation::Impl& m, const Scene& sc) {
   const Disks& d = m.world.disks;
-  if (sc.output.fields) {
+  // Sizes checked: the viewer may switch fields on mid-cycle (no start positions yet).
+  if (sc.output.fields && m.x_start.size() == d.size() && m.y_start.size() == d.size()) {
     m.field_dx.resize(d.size());
     m.field_dy.resize(d.size());
     for (std::size_t i = 0; i < d.size(); ++i) {
@@ -670,42 +672,47 @@ void Simulation::save_checkpoint(const std::string& path, const std::map<std::st
   }
   b.put(fnv1a(b.buf.data(), b.buf.size()));
 
-  // Atomic: a crash leaves the previous checkpoint intact.
-  const std::string tmp = path + ".tmp";
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw std::runtime_error("cannot write checkpoint '" + tmp + "': " + std::strerror(errno));
-    const bool ok = std::fwrite(b.buf.data(), 1, b.buf.size(), f) == b.buf.size() && std::fflush(f) == 0;
-    const int err = errno;
-    std::fclose(f);
-    if (!ok) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write checkpoint '" + tmp + "': " + std::strerror(err));
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot move checkpoint into place at '" + path + "': " + std::strerror(errno));
+  write_file_durably(path, b.buf, "checkpoint");
 }
 
 Simulation Simulation::load_checkpoint(const std::string& path, std::map<std::string, std::int64_t>* meta) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("cannot open checkpoint '" + path + "': " + std::strerror(errno));
   std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  const std::string what = "checkpoint '" + path + "'";
-  if (data.size() < 8 + 4 + 8 || !std::equal(kMagic, kMagic + 8, data.data()))
-    throw std::runtime_error(what + " is not a Ratchet checkpoint");
-  std::uint64_t stored;
-  std::memcpy(&stored, data.data() + data.size() - 8, 8);
-  if (fnv1a(data.data(), data.size() - 8) != stored)
-    throw std::runtime_error(what + " is truncated or corrupted (checksum mismatch); use an earlier checkpoint");
+  if (f.bad()) throw std::runtime_error("cannot read checkpoint '" + path + "': " + std::strerror(errno));
+  return load_checkpoint_data(data, "checkpoint '" + path + "'", meta);
+}
+
+Simulation Simulation::load_checkpoint_data(const std::string& data, const std::string& what,
+                                            std::map<std::string, std::int64_t>* meta) {
+  if (data.size() < 8 + 4 + 8 + 8 || !std::equal(kMagic, kMagic + 8, data.data()))
+    throw std::runtime_error(what + " is not a Ratchet checkpoint (or is truncated to " + std::to_string(data.size()) +
+                             " bytes)");
+  // The header first: a file of another version is named as such, even when
+  // its layout (or its checksum) differs from ours.
   BinaryReader b(data, what);
   for (int k = 0; k < 8; ++k) b.get<char>();
   const auto format = b.get<std::uint32_t>();
-  const std::string version = b.get_str();
-  if (format != kCheckpointFormat || version != RATCHET_VERSION)
-    throw std::runtime_error(what + " was written by Ratchet " + version + " (format " + std::to_string(format) +
-                             "); this is Ratchet " RATCHET_VERSION " (format " + std::to_string(kCheckpointFormat) +
-                             "): resume it with the version that wrote it");
+  std::string version = "?";
+  {
+    BinaryReader peek = b;
+    const auto len = peek.get<std::uint64_t>();
+    if (len <= 64 && len <= data.size() - peek.pos()) version = data.substr(peek.pos(), len);
+  }
+  const bool same_version = format == kCheckpointFormat && version == RATCHET_VERSION;
+  const std::string other = " was written by Ratchet " + version + " (checkpoint format " + std::to_string(format) +
+                            "); this is Ratchet " RATCHET_VERSION " (format " + std::to_string(kCheckpointFormat) +
+                            ")";
+  std::uint64_t stored;
+  std::memcpy(&stored, data.data() + data.size() - 8, 8);
+  if (fnv1a(data.data(), data.size() - 8) != stored) {
+    if (!same_version) throw std::runtime_error(what + other + ", or it is damaged: resume it with the version that "
+                                                "wrote it, or use an intact checkpoint");
+    throw std::runtime_error(what + " is truncated or corrupted (checksum mismatch); nothing was loaded: use an "
+                             "intact copy, or start the run again");
+  }
+  if (!same_version) throw std::runtime_error(what + other + ": resume it with the version that wrote it");
+  b.get_str();
   Simulation s;
   s.scene_ = parse_scene(b.get_str(), what);
   Impl& m = *s.impl_;
@@ -777,10 +784,50 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::map<std::st
   }
   if (b.pos() != data.size() - 8) b.fail("unexpected data after the end");
 
+  // The checksum proves the bytes are the ones written; these checks that
+  // they describe a state this code can continue (a hand-edited or crafted
+  // file must not reach the physics half-consistent).
+  auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(d.r[i] > 0) || !(d.inv_m[i] > 0) || !(d.inv_I[i] > 0) || !std::isfinite(d.r[i]) ||
+        !std::isfinite(d.inv_m[i]) || !std::isfinite(d.inv_I[i]))
+      b.fail("disk " + std::to_string(i) + " has a non-positive radius, mass or inertia");
+  using Doubles = const std::vector<double>*;
+  for (Doubles v : std::initializer_list<Doubles>{&d.x, &d.y, &d.phi, &d.vx, &d.vy, &d.w, &blob})
+    if (!finite(*v)) b.fail("the state holds a non-finite number");
+  for (int k = 0; k < 2; ++k)
+    if (!(w.walls.L[k] > 0) || !std::isfinite(w.walls.L[k]) || !std::isfinite(w.walls.v[k]) ||
+        !(w.walls.mass[k] > 0) || !std::isfinite(w.walls.mass[k]) || !(m.L0[k] > 0) || !std::isfinite(m.L0[k]))
+      b.fail("the walls' state is invalid");
+  for (std::size_t k = 1; k < w.contacts.pairs.size(); ++k) {
+    const Pair &p = w.contacts.pairs[k - 1], &q = w.contacts.pairs[k];
+    if (p.i > q.i || (p.i == q.i && p.j >= q.j)) b.fail("the contact list is not sorted");
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (int e = w.contacts.incident_start[i]; e < w.contacts.incident_start[i + 1]; ++e) {
+      const Pair& p = w.contacts.pairs[static_cast<std::size_t>(w.contacts.incident[e])];
+      if (p.i != static_cast<int>(i) && p.j != static_cast<int>(i)) b.fail("the contact index is inconsistent");
+    }
+  if (m.cycle < 0 || static_cast<std::size_t>(m.cycle) != m.records.size())
+    b.fail("its cycle count does not match its cycle records");
+  if (!m.prepared && (m.cycle != 0 || m.cycle_step != 0)) b.fail("an unprepared sample cannot be mid-loading");
+  for (const auto* v : {&m.x_start, &m.y_start, &m.field_dx, &m.field_dy})
+    if (!v->empty() && v->size() != n) b.fail("per-disk field arrays have the wrong length");
+  for (const auto& e : m.embedded)
+    if (e.i < 0 || e.j <= e.i || e.j >= static_cast<int>(n))
+      b.fail("an embedded contact names a disk that does not exist");
+
   m.density = s.scene_.particles.density;
   m.r_mean = std::accumulate(d.r.begin(), d.r.end(), 0.0) / static_cast<double>(n);
   s.scales_ = scales_for(s.scene_, d.r);
   if (s.scales_.dt != dt) b.fail("its time step does not match its scene (written by another build?)");
+  if (m.cycle_step < 0 || m.cycle_step >= s.scales_.steps_per_cycle)
+    b.fail("its step within the cycle is outside the cycle");
+  if (m.cycle_step > 0) {  // mid-cycle: the cycle's own records must be there
+    if (m.samples.empty()) b.fail("a cycle in progress has no samples");
+  }
   configure_world(w, s.scene_, s.scales_);
   w.ledger = m.prepared && s.scene_.output.energy;
   // Recreate the integrator without touching the state, then restore its own.

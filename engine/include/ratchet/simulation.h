@@ -85,7 +85,12 @@ class Simulation {
   // Bit-exact checkpoints. `meta` is carried through untouched (the CLI stores
   // its output file sizes there).
   void save_checkpoint(const std::string& path, const std::map<std::string, std::int64_t>& meta = {}) const;
+  // Throws std::runtime_error naming the file and the problem for anything but
+  // a complete checkpoint of this version: a loaded Simulation is whole.
   static Simulation load_checkpoint(const std::string& path, std::map<std::string, std::int64_t>* meta = nullptr);
+  // The same from the file's bytes; `origin` starts the messages (fuzzing, tests).
+  static Simulation load_checkpoint_data(const std::string& bytes, const std::string& origin,
+                                         std::map<std::string, std::int64_t>* meta = nullptr);
 
   // A hash of the complete dynamic state, for determinism checks.
   std::uint64_t state_hash() const;
@@ -113,6 +118,8 @@ struct PackingFile {
   std::vector<double> x, y, r;
 };
 PackingFile read_packing(const std::string& path);
+// The same from the file's text; `origin` names it in messages.
+PackingFile read_packing_text(const std::string& text, const std::string& origin);
 void write_packing(const std::string& path, const Snapshot& snapshot);
 
 }  // namespace ratchet

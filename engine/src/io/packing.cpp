@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ratchet/durable_file.h"
 #include "ratchet/simulation.h"
 
 namespace ratchet {
@@ -15,6 +16,13 @@ namespace ratchet {
 PackingFile read_packing(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw std::invalid_argument("cannot open packing file '" + path + "': " + std::strerror(errno));
+  std::stringstream text;
+  text << f.rdbuf();
+  return read_packing_text(text.str(), path);
+}
+
+PackingFile read_packing_text(const std::string& text, const std::string& path) {
+  std::istringstream f(text);
   PackingFile p;
   std::string line;
   int lineno = 0;
@@ -27,14 +35,15 @@ PackingFile read_packing(const std::string& path) {
     if (line.compare(first, 3, "box") == 0) {
       std::string word;
       in >> word >> p.box_w >> p.box_h;
-      if (!in || !(p.box_w > 0) || !(p.box_h > 0))
-        throw std::invalid_argument(path + ":" + std::to_string(lineno) + ": expected 'box Lx Ly' with Lx, Ly > 0");
+      if (!in || !(p.box_w > 0) || !(p.box_h > 0) || !std::isfinite(p.box_w) || !std::isfinite(p.box_h))
+        throw std::invalid_argument(path + ":" + std::to_string(lineno) +
+                                    ": expected 'box Lx Ly' with finite Lx, Ly > 0");
       continue;
     }
     double x, y, r;
     if (!(in >> x >> y >> r) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(r))
       throw std::invalid_argument(path + ":" + std::to_string(lineno) + ": expected 'x y r' (three numbers), got '" +
-                                  line + "'");
+                                  (line.size() > 60 ? line.substr(0, 60) + "..." : line) + "'");
     if (!(r > 0))
       throw std::invalid_argument(path + ":" + std::to_string(lineno) + ": radius " + std::to_string(r) +
                                   " must be positive");
@@ -46,19 +55,22 @@ PackingFile read_packing(const std::string& path) {
   }
   if (p.r.empty()) throw std::invalid_argument("packing file '" + path + "' holds no disks");
   if (p.box_w == 0.0) p.box_w = xmax, p.box_h = ymax;
+  if (!(p.box_w > 0) || !(p.box_h > 0) || !std::isfinite(p.box_w) || !std::isfinite(p.box_h))
+    throw std::invalid_argument("packing file '" + path + "': its disks do not span a box of positive finite size; "
+                                "give one with a first line 'box Lx Ly'");
   return p;
 }
 
 void write_packing(const std::string& path, const Snapshot& s) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write packing '" + tmp + "': " + std::strerror(errno));
-  std::fprintf(f, "box %.17g %.17g\n", s.box_w, s.box_h);
-  for (std::size_t i = 0; i < s.r.size(); ++i) std::fprintf(f, "%.17g %.17g %.17g\n", s.x[i], s.y[i], s.r[i]);
-  const bool ok = std::fflush(f) == 0;
-  std::fclose(f);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot write packing '" + path + "': " + std::strerror(errno));
+  std::string text;
+  char row[128];
+  std::snprintf(row, sizeof row, "box %.17g %.17g\n", s.box_w, s.box_h);
+  text += row;
+  for (std::size_t i = 0; i < s.r.size(); ++i) {
+    std::snprintf(row, sizeof row, "%.17g %.17g %.17g\n", s.x[i], s.y[i], s.r[i]);
+    text += row;
+  }
+  write_file_durably(path, text, "packing");
 }
 
 }  // namespace ratchet

@@ -1,0 +1,212 @@
+// Damaged inputs are refused whole: checkpoints of another version, truncated
+// or bit-flipped; packing files that are malformed; and the regressions the
+// fuzzers (fuzz/) found. Nothing half-loaded ever reaches the physics.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/binary.h"
+#include "ratchet/scene_io.h"
+#include "ratchet/simulation.h"
+
+using namespace ratchet;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A small sample a few steps into its first cycle (no preparation: fast).
+std::string checkpoint_bytes() {
+  static const std::string bytes = [] {
+    Scene s;
+    s.name = "reliability";
+    s.particles.count = 30;
+    s.loading.t0 = 50;
+    s.analysis.samples_per_cycle = 20;
+    s.output.series_per_cycle = 10;
+    s.output.fields = true;
+    s.output.contact_displacements = true;
+    Simulation sim(s);
+    sim.skip_preparation();
+    for (int k = 0; k < 37; ++k) sim.step();
+    const std::string path = ::testing::TempDir() + "/ratchet_reliability.ckpt";
+    sim.save_checkpoint(path, {{"cycles.csv.bytes", 12}});
+    return slurp(path);
+  }();
+  return bytes;
+}
+
+void reseal(std::string& bytes) {  // a correct checksum over modified content
+  const std::uint64_t h = fnv1a(bytes.data(), bytes.size() - 8);
+  std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+}
+
+std::string refusal(const std::string& bytes) {
+  try {
+    Simulation::load_checkpoint_data(bytes, "checkpoint 'x'");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Checkpoint, IntactBytesLoadAndResumeTheSameState) {
+  const std::string bytes = checkpoint_bytes();
+  std::map<std::string, std::int64_t> meta;
+  Simulation a = Simulation::load_checkpoint_data(bytes, "a", &meta);
+  Simulation b = Simulation::load_checkpoint_data(bytes, "b");
+  EXPECT_EQ(meta.at("cycles.csv.bytes"), 12);
+  EXPECT_EQ(a.step_in_cycle(), 37);
+  a.run_cycle();
+  b.run_cycle();
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+}
+
+TEST(Checkpoint, EveryTruncationIsRefused) {
+  const std::string bytes = checkpoint_bytes();
+  // Every length up to the header's end, then a spread of lengths across the file.
+  for (std::size_t len = 0; len < bytes.size(); len += (len < 64 ? 1 : 1 + bytes.size() / 97)) {
+    const std::string msg = refusal(bytes.substr(0, len));
+    EXPECT_TRUE(msg.find("truncated") != std::string::npos) << len << ": " << msg;
+    EXPECT_EQ(msg.rfind("checkpoint 'x'", 0), 0u) << msg;
+  }
+}
+
+TEST(Checkpoint, EveryBitFlipIsRefused) {
+  const std::string bytes = checkpoint_bytes();
+  // FNV-1a over the whole file catches any single-bit change; the sampled
+  // positions include the header, the scene text, the state and the sum.
+  for (std::size_t pos = 0; pos < bytes.size(); pos += 1 + bytes.size() / 301) {
+    for (int bit : {0, 7}) {
+      std::string bad = bytes;
+      bad[pos] = static_cast<char>(bad[pos] ^ (1 << bit));
+      const std::string msg = refusal(bad);
+      const bool named = msg.find("corrupted") != std::string::npos || msg.find("damaged") != std::string::npos ||
+                         msg.find("not a Ratchet checkpoint") != std::string::npos;
+      EXPECT_TRUE(named) << "byte " << pos << " bit " << bit << ": " << msg;
+    }
+  }
+}
+
+TEST(Checkpoint, AnotherVersionIsRefusedByName) {
+  const std::string bytes = checkpoint_bytes();
+  const std::string version = RATCHET_VERSION;
+  const std::size_t at = bytes.find(version);
+  ASSERT_EQ(at, 8u + 4u + 8u);  // magic, format, length, then the version text
+  std::string other = bytes;
+  other.replace(at, version.size(), std::string(version.size(), '9'));
+  reseal(other);
+  std::string msg = refusal(other);
+  EXPECT_NE(msg.find("written by Ratchet " + std::string(version.size(), '9')), std::string::npos) << msg;
+  EXPECT_NE(msg.find("resume it with the version that wrote it"), std::string::npos) << msg;
+  // Another format number: named even though the checksum would not match a
+  // layout this version does not know.
+  std::string format = bytes;
+  format[8] = static_cast<char>(format[8] + 1);
+  msg = refusal(format);
+  EXPECT_NE(msg.find("checkpoint format 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("damaged"), std::string::npos) << msg;
+  reseal(format);
+  EXPECT_NE(refusal(format).find("resume it with the version"), std::string::npos);
+}
+
+TEST(Checkpoint, ConsistentChecksumButImpossibleStateIsRefused) {
+  // A resealed file (hand-edited, or written by a broken build) must still
+  // describe a state the engine can continue. Patch the step-in-cycle counter,
+  // the last int64 before the cycle records, to lie beyond the cycle.
+  Scene s;
+  s.particles.count = 30;
+  s.loading.t0 = 50;
+  s.analysis.samples_per_cycle = 20;
+  s.output.series_per_cycle = 10;
+  Simulation sim(s);
+  sim.skip_preparation();
+  for (int k = 0; k < 3; ++k) sim.step();
+  const std::string path = ::testing::TempDir() + "/ratchet_reliability_state.ckpt";
+  sim.save_checkpoint(path);
+  const std::string bytes = slurp(path);
+  // The file ends with: ... cycle (int32), cycle_step (int64), records
+  // (count 0), samples (count ns, 3 doubles each), 8 doubles of cycle
+  // energies and peaks, six empty arrays (counts 0), meta (count 0), checksum.
+  const std::size_t tail = 8 * 8 + 6 * 8 + 8 + 8;
+  std::size_t at = std::string::npos;
+  for (std::uint64_t ns = 1; ns < 4; ++ns) {
+    const std::size_t samples_at = bytes.size() - tail - 24 * ns - 8;
+    std::uint64_t count;
+    std::memcpy(&count, bytes.data() + samples_at, 8);
+    if (count == ns) at = samples_at - 8 - 8 - 4;
+  }
+  ASSERT_NE(at, std::string::npos);
+  long long step_in_file;
+  std::memcpy(&step_in_file, bytes.data() + at + 4, 8);
+  ASSERT_EQ(step_in_file, 3);
+  for (long long bad_step : {-1LL, sim.scales().steps_per_cycle, 1LL << 40}) {
+    std::string bad = bytes;
+    std::memcpy(bad.data() + at + 4, &bad_step, 8);
+    reseal(bad);
+    EXPECT_NE(refusal(bad).find("outside the cycle"), std::string::npos) << bad_step;
+  }
+  for (int bad_cycle : {-1, 1, 1000}) {  // no records, so the cycle count must be 0
+    std::string bad = bytes;
+    std::memcpy(bad.data() + at, &bad_cycle, 4);
+    reseal(bad);
+    EXPECT_NE(refusal(bad).find("cycle count does not match"), std::string::npos) << bad_cycle;
+  }
+}
+
+TEST(Checkpoint, MissingFileIsNamed) {
+  try {
+    Simulation::load_checkpoint("/nonexistent/checkpoint.bin");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open checkpoint '/nonexistent/checkpoint.bin'"), std::string::npos);
+  }
+}
+
+TEST(PackingText, MalformedFilesAreRefusedWithTheLine) {
+  struct Case {
+    const char* text;
+    const char* message;
+  } cases[] = {
+      {"", "holds no disks"},
+      {"# only a comment\n", "holds no disks"},
+      {"0.1 0.2\n", "f:1: expected 'x y r'"},
+      {"0.1 0.2 zero\n", "f:1: expected 'x y r'"},
+      {"box 1 1\n0.1 0.2 nan\n", "f:2: expected 'x y r'"},
+      {"0.1 0.2 -0.01\n", "must be positive"},
+      {"box -1 1\n0.5 0.5 0.1\n", "f:1: expected 'box Lx Ly'"},
+      {"box inf 1\n0.5 0.5 0.1\n", "f:1: expected 'box Lx Ly'"},
+      {"box 1e308 1\n0.5 0.5 1e-300\n", ""},  // huge but finite: accepted
+      {"-5 -5 0.1\n", "positive finite size"},
+      {"1e308 1 1e308\n", "positive finite size"},  // x + r overflows
+  };
+  for (const auto& c : cases) {
+    std::string msg;
+    try {
+      read_packing_text(c.text, "f");
+    } catch (const std::invalid_argument& e) {
+      msg = e.what();
+    }
+    if (*c.message == 0) EXPECT_EQ(msg, "") << c.text;
+    else EXPECT_NE(msg.find(c.message), std::string::npos) << c.text << " -> " << msg;
+  }
+  // A long bad line is quoted cut short, not whole.
+  std::string msg;
+  try {
+    read_packing_text(std::string(5000, 'x') + "\n", "f");
+  } catch (const std::invalid_argument& e) {
+    msg = e.what();
+  }
+  EXPECT_LT(msg.size(), 200u) << msg;
+}
