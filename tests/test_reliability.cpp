@@ -210,3 +210,26 @@ TEST(PackingText, MalformedFilesAreRefusedWithTheLine) {
   }
   EXPECT_LT(msg.size(), 200u) << msg;
 }
+
+TEST(Checkpoint, SampleSavedBeforeItsPreparationLoads) {
+  // Found by fuzz/make_checkpoint_seeds under UBSan: saving before prepare()
+  // dereferenced the integrator that did not exist yet (the viewer's Save).
+  Scene s;
+  s.particles.count = 6;
+  s.loading.t0 = 20;
+  s.analysis.samples_per_cycle = 16;
+  s.output.series_per_cycle = 16;
+  Simulation sim(s);
+  const std::string path = ::testing::TempDir() + "/ratchet_unprepared.ckpt";
+  sim.save_checkpoint(path);
+  Simulation back = Simulation::load_checkpoint(path);
+  EXPECT_FALSE(back.prepared());
+  EXPECT_EQ(back.state_hash(), sim.state_hash());
+  back.skip_preparation();
+  sim.skip_preparation();
+  for (int k = 0; k < 50; ++k) {
+    back.step();
+    sim.step();
+  }
+  EXPECT_EQ(back.state_hash(), sim.state_hash());
+}

@@ -641,8 +641,9 @@ void Simulation::save_checkpoint(const std::string& path, const std::map<std::st
   b.put_vec(w.contacts.incident_start);
   b.put_vec(w.contacts.incident);
   b.put(static_cast<std::int32_t>(w.integrator_kind()));
-  b.put(w.law.dt);
-  b.put_vec(w.integrator().save());
+  b.put(w.has_integrator() ? w.law.dt : scales_.dt);
+  // No integrator yet before the preparation starts: an empty state.
+  b.put_vec(w.has_integrator() ? w.integrator().save() : std::vector<double>{});
   b.put(w.drag);
   b.put(w.energy);
   b.put(w.time);
@@ -740,12 +741,17 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   w.contacts.builds = b.get<std::int64_t>();
   w.contacts.incident_start = b.get_vec<int>();
   w.contacts.incident = b.get_vec<int>();
-  if (w.contacts.incident_start.size() != n + 1 || w.contacts.incident.size() != 2 * w.contacts.pairs.size() ||
-      w.contacts.ref_x.size() != n || w.contacts.ref_y.size() != n)
+  // Either never built (a sample saved before its first step) or complete.
+  const bool never_built = w.contacts.incident_start.empty() && w.contacts.incident.empty() &&
+                           w.contacts.pairs.empty() && w.contacts.walls.empty() && w.contacts.ref_x.empty() &&
+                           w.contacts.ref_y.empty();
+  if (!never_built && (w.contacts.incident_start.size() != n + 1 ||
+                       w.contacts.incident.size() != 2 * w.contacts.pairs.size() || w.contacts.ref_x.size() != n ||
+                       w.contacts.ref_y.size() != n))
     b.fail("contact list arrays are inconsistent");
   for (int v : w.contacts.incident)
     if (v < 0 || v >= static_cast<int>(w.contacts.pairs.size())) b.fail("contact index out of range");
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n && !never_built; ++i)
     if (w.contacts.incident_start[i] > w.contacts.incident_start[i + 1] || w.contacts.incident_start[0] != 0 ||
         w.contacts.incident_start[n] != static_cast<int>(w.contacts.incident.size()))
       b.fail("contact index ranges are inconsistent");
@@ -799,13 +805,19 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
     if (!finite(*v)) b.fail("the state holds a non-finite number");
   for (int k = 0; k < 2; ++k)
     if (!(w.walls.L[k] > 0) || !std::isfinite(w.walls.L[k]) || !std::isfinite(w.walls.v[k]) ||
-        !(w.walls.mass[k] > 0) || !std::isfinite(w.walls.mass[k]) || !(m.L0[k] > 0) || !std::isfinite(m.L0[k]))
+        !(w.walls.mass[k] > 0) || !std::isfinite(w.walls.mass[k]) ||
+        (m.prepared && (!(m.L0[k] > 0) || !std::isfinite(m.L0[k]))))
       b.fail("the walls' state is invalid");
+  // Where a running state can be (the bound of check_state).
+  const double span = 10.0 * std::max(w.walls.L[0], w.walls.L[1]);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(std::fabs(d.x[i]) < span && std::fabs(d.y[i]) < span))
+      b.fail("disk " + std::to_string(i) + " is outside the box");
   for (std::size_t k = 1; k < w.contacts.pairs.size(); ++k) {
     const Pair &p = w.contacts.pairs[k - 1], &q = w.contacts.pairs[k];
     if (p.i > q.i || (p.i == q.i && p.j >= q.j)) b.fail("the contact list is not sorted");
   }
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n && !never_built; ++i)
     for (int e = w.contacts.incident_start[i]; e < w.contacts.incident_start[i + 1]; ++e) {
       const Pair& p = w.contacts.pairs[static_cast<std::size_t>(w.contacts.incident[e])];
       if (p.i != static_cast<int>(i) && p.j != static_cast<int>(i)) b.fail("the contact index is inconsistent");
@@ -830,9 +842,12 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   }
   configure_world(w, s.scene_, s.scales_);
   w.ledger = m.prepared && s.scene_.output.energy;
-  // Recreate the integrator without touching the state, then restore its own.
-  w.start(kind, dt, /*prime=*/false);
-  w.integrator().load(blob);
+  // Recreate the integrator without touching the state, then restore its own
+  // (none for a sample saved before its preparation began).
+  if (m.prepared || !blob.empty()) {
+    w.start(kind, dt, /*prime=*/false);
+    w.integrator().load(blob);
+  }
   return s;
 }
 

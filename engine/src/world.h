@@ -49,6 +49,7 @@ class World {
   TimeIntegrator& integrator() { return *integrator_; }
   const TimeIntegrator& integrator() const { return *integrator_; }
   Integrator integrator_kind() const { return kind_; }
+  bool has_integrator() const { return integrator_ != nullptr; }  // false until the first start()
 
   // State functions for the ledger and for rest detection.
   double kinetic_energy() const;       // disks (translation + rotation) + walls
