@@ -1,0 +1,35 @@
+# The engine's OpenMP force loops under ThreadSanitizer. GCC's libgomp is not
+# instrumented (TSan would report its internal barriers as races), so this is
+# a project of its own built with clang against LLVM's libomp, whose OMPT tool
+# Archer (libarcher.so, from libomp-14-dev) tells TSan about OpenMP's
+# synchronisation. scripts/tsan.sh builds and runs it:
+#   CXX=clang++-14 cmake -S tests/tsan -B build-tsan -G Ninja && ninja -C build-tsan
+cmake_minimum_required(VERSION 3.25)
+project(ratchet_tsan LANGUAGES CXX)
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "the TSan build of the OpenMP path needs clang and libomp: configure with CXX=clang++-14")
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+get_filename_component(RATCHET_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+file(STRINGS "${RATCHET_ROOT}/CMakeLists.txt" _project REGEX "^project\\(ratchet VERSION")
+string(REGEX MATCH "VERSION ([0-9.]+)" _ "${_project}")
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${RATCHET_ROOT}/engine/src/*.cpp)
+add_library(ratchet_engine_tsan STATIC ${ENGINE_SOURCES})
+target_include_directories(ratchet_engine_tsan PUBLIC ${RATCHET_ROOT}/engine/include PRIVATE ${RATCHET_ROOT}/engine/src)
+target_link_libraries(ratchet_engine_tsan PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(ratchet_engine_tsan PUBLIC RATCHET_VERSION="${CMAKE_MATCH_1}")
+target_compile_options(ratchet_engine_tsan PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
+target_link_options(ratchet_engine_tsan PUBLIC -fsanitize=thread)
+
+add_executable(omp_forces_tsan omp_forces_tsan.cpp)
+target_link_libraries(omp_forces_tsan PRIVATE ratchet_engine_tsan)
+target_compile_definitions(omp_forces_tsan PRIVATE RATCHET_SOURCE_DIR="${RATCHET_ROOT}")
