@@ -6,3 +6,11 @@ if(TARGET ratchet_headless_render)
   add_executable(ratchet-render-bench render_bench.cpp)
   target_link_libraries(ratchet-render-bench PRIVATE ratchet_headless_render ratchet_engine CLI11::CLI11)
 endif()
+
+# Soak: invariants over a long cyclic run (bench/soak.sh: 1000 cycles); a short
+# variant runs in ctest.
+add_executable(ratchet-soak soak.cpp)
+target_link_libraries(ratchet-soak PRIVATE ratchet_engine)
+target_compile_definitions(ratchet-soak PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+add_test(NAME soak_short COMMAND ratchet-soak --cycles 20 --t0 300)
+set_tests_properties(soak_short PROPERTIES TIMEOUT 300 LABELS "soak")

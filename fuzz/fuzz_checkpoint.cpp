@@ -33,8 +33,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     double area = 0.0;
     for (double r : snap.r) area += 3.14159 * r * r;
     if (sim.prepared() && snap.r.size() <= 64 && snap.box_w * snap.box_h < 1e3 * area) {
+      // A crafted state may blow up at once; check_state stops it at the next
+      // sample, but the steps until then rebuild a grid stretched to its cap
+      // (slow, not wrong): stop watching as soon as the box runs away.
+      auto runaway = [&] {
+        const ratchet::SeriesSample q = sim.sample();
+        const ratchet::Snapshot b = sim.snapshot(false);
+        return !(b.box_w > 1e-2 * snap.box_w && b.box_w < 1e2 * snap.box_w && b.box_h > 1e-2 * snap.box_h &&
+                 b.box_h < 1e2 * snap.box_h) || !(q.kinetic < 1e300);
+      };
       try {
-        for (int k = 0; k < 100; ++k)
+        for (int k = 0; k < 100 && !runaway(); ++k)
           if (sim.step()) break;
       } catch (const ratchet::RunError&) {
       }

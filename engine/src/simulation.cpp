@@ -494,6 +494,9 @@ const std::vector<EmbeddedContactDisplacement>& Simulation::contact_displacement
 }
 std::int64_t Simulation::total_steps() const { return impl_->world.steps; }
 std::int64_t Simulation::contact_rebuilds() const { return impl_->world.contacts.builds; }
+std::size_t Simulation::contact_history_size() const {
+  return impl_->world.contacts.pairs.size() + impl_->world.contacts.walls.size();
+}
 int Simulation::threads() const { return impl_->world.threads; }
 void Simulation::set_threads(int t, int min_pairs) {
   scene_.integration.threads = t;

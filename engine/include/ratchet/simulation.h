@@ -96,6 +96,8 @@ class Simulation {
   std::uint64_t state_hash() const;
   std::int64_t total_steps() const;
   std::int64_t contact_rebuilds() const;
+  // Candidate pairs and wall contacts holding a tangential history (soak: must stay bounded).
+  std::size_t contact_history_size() const;
   int threads() const;
   // min_pairs: the smallest contact list run in parallel (tests set 0 to
   // exercise the threaded path on small packings).
