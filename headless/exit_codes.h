@@ -1,7 +1,8 @@
 // The exit codes of every ratchet subcommand, in one place:
-//   2  bad input (scene, packing, arguments): nothing was run,
+//   2  bad input (scene, packing, arguments, a checkpoint or run directory
+//      that cannot be continued): nothing was run,
 //   3  the run itself failed (NaN, blow-up, no rest reached),
-//   1  anything else (I/O, a missing library).
+//   1  anything else (I/O: an unwritable directory, a full disk; a missing library).
 #pragma once
 
 #include <cstdio>

@@ -25,11 +25,23 @@ using namespace ratchet;
 
 namespace {
 
+// CLI11's NonNegativeNumber prints its bound as a 300-digit double.
+const CLI::Range kCount(0, 100000000, "a count in [0, 100000000]");
+const CLI::Range kPositiveCount(1, 100000000, "a count in [1, 100000000]");
+
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted = true; }
 
 Scene scene_from_args(const std::string& arg, const std::vector<std::string>& sets) {
-  Scene s = load_scene(find_scene(arg, RATCHET_ASSETS_DIR));
+  const std::string path = find_scene(arg, RATCHET_ASSETS_DIR);
+  char magic[8] = {};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  const bool checkpoint = f && std::fread(magic, 1, 8, f) == 8 && std::string(magic, 8) == "RATCHCKP";
+  if (f) std::fclose(f);
+  if (checkpoint)
+    throw SceneError("'" + path + "' is a checkpoint, not a scene: continue its run with `ratchet resume DIR`, or "
+                     "start from its packing with a scene that sets particles.packing = \"" + path + "\"");
+  Scene s = load_scene(path);
   for (const auto& a : sets) apply_override(s, a);
   return s;
 }
@@ -159,7 +171,7 @@ int main(int argc, char** argv) {
   std::string snapshot_view = "dashboard", snapshot_size = "1024x1024";
   auto frame_options = [&](CLI::App* c) {
     c->add_option("--snapshot-every", snapshot_every, "write DIR/frames/<view>_NNNNNN.png every K cycles (OSMesa)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(kCount);
     c->add_option("--snapshot-view", snapshot_view, "frames: disks | contacts | vortex | loop | dashboard (default)");
     c->add_option("--snapshot-size", snapshot_size, "frames: WxH in pixels (default 1024x1024)");
   };
@@ -167,11 +179,11 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "prepare a sample and load it cyclically");
   run->add_option("scene", scene_arg, "scene file or shipped scene name (ratcheting, shakedown, collapse, two_disks)")
       ->required();
-  run->add_option("--cycles", cycles, "loading cycles (overrides loading.cycles)")->check(CLI::NonNegativeNumber);
+  run->add_option("--cycles", cycles, "loading cycles (overrides loading.cycles)")->check(kCount);
   run->add_option("--out", out_dir, "output directory (default out/<scene name>)");
   run->add_option("--set", sets, "override a scene key: section.key=value")->take_all();
   run->add_option("--threads", threads, "threads for the force loop")->check(CLI::Range(1, 256));
-  run->add_option("--vtk-every", vtk_every, "write VTK files every K cycles")->check(CLI::NonNegativeNumber);
+  run->add_option("--vtk-every", vtk_every, "write VTK files every K cycles")->check(kCount);
   run->add_flag("--quiet", quiet, "no progress display");
   run->add_flag("--force", force, "overwrite an existing run in the output directory");
   frame_options(run);
@@ -179,7 +191,7 @@ int main(int argc, char** argv) {
   auto* resume = app.add_subcommand("resume", "continue a run from its last checkpoint, bit-exactly");
   resume->add_option("dir", out_dir, "the run's output directory")->required();
   resume->add_option("--cycles", cycles, "more cycles to run (default: up to loading.cycles)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kCount);
   resume->add_option("--threads", threads, "threads for the force loop")->check(CLI::Range(1, 256));
   resume->add_flag("--quiet", quiet, "no progress display");
   frame_options(resume);
@@ -194,8 +206,8 @@ int main(int argc, char** argv) {
   bench->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
   bench->add_option("--packing", bench_packing, "x y r packing to time (e.g. from shared/anchors/lammps/run.sh)");
   bench->add_option("--set", sets, "override a scene key")->take_all();
-  bench->add_option("--steps", bench_steps, "steps per repeat")->check(CLI::PositiveNumber);
-  bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(CLI::PositiveNumber);
+  bench->add_option("--steps", bench_steps, "steps per repeat")->check(kPositiveCount);
+  bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(kPositiveCount);
   bench->add_option("--threads", threads, "threads")->check(CLI::Range(1, 256));
 
 #ifdef RATCHET_HAVE_SNAPSHOT
@@ -203,7 +215,12 @@ int main(int argc, char** argv) {
   CLI::App* snap = add_snapshot_command(app, snap_opts);
 #endif
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every malformed command line is bad input (2).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 #ifdef RATCHET_HAVE_SNAPSHOT
   if (snap->parsed()) return run_snapshot(snap_opts);
 #endif
@@ -281,7 +298,14 @@ int main(int argc, char** argv) {
     if (resume->parsed()) {
       std::map<std::string, std::int64_t> meta;
       RunOutput out = RunOutput::reopen(out_dir);
-      Simulation sim = Simulation::load_checkpoint(out.checkpoint_path(), &meta);
+      // A checkpoint or CSV that cannot be continued is bad input (2): nothing is run.
+      Simulation sim = [&] {
+        try {
+          return Simulation::load_checkpoint(out.checkpoint_path(), &meta);
+        } catch (const std::runtime_error& e) {
+          throw std::invalid_argument(e.what());
+        }
+      }();
       make_frames(sim.scene());
       out.truncate_to(meta);
       const RunHooks hooks = frame_hooks(out_dir, false, sim.time(), quiet);

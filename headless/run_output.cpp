@@ -131,13 +131,15 @@ void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta) {
   // rows written after it are recomputed, bit for bit.
   for (const char* name : {"series.csv", "cycles.csv"}) {
     const auto it = meta.find(std::string(name) + ".bytes");
-    if (it == meta.end()) throw std::runtime_error("checkpoint has no size for " + std::string(name));
+    if (it == meta.end())
+      throw std::invalid_argument("checkpoint has no size for " + std::string(name) +
+                                  ": it was not written by `ratchet run`; start the run again");
     const fs::path p = fs::path(dir_) / name;
     std::error_code ec;
     const auto size = fs::file_size(p, ec);
     if (ec || size < static_cast<std::uintmax_t>(it->second))
-      throw std::runtime_error("'" + p.string() + "' is shorter than when the checkpoint was written: it was " +
-                               "changed or damaged; start the run again");
+      throw std::invalid_argument("'" + p.string() + "' is shorter than when the checkpoint was written: it was " +
+                                  "changed or damaged; start the run again");
     fs::resize_file(p, static_cast<std::uintmax_t>(it->second), ec);
     if (ec) throw std::runtime_error("cannot truncate '" + p.string() + "': " + ec.message());
   }

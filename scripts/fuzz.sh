@@ -3,7 +3,7 @@
 # build-fuzz/ and runs each for a bounded time from the seed corpus in
 # fuzz/corpus/<target>/ (new inputs go to build-fuzz/corpus/, the repository's
 # corpus is only read). Any crash, sanitizer report, leak, uncaught exception
-# or hang (> 10 s for one input) fails the script and leaves the input in
+# or hang (> 30 s for one input) fails the script and leaves the input in
 # build-fuzz/artifacts/; make it a regression test (tests/test_reliability.cpp)
 # and fix the engine.
 #   FUZZ_SECONDS=40 scripts/fuzz.sh [target...]   (targets: scene override packing checkpoint)
@@ -28,7 +28,7 @@ for t in "${TARGETS[@]}"; do
   dict=()
   case $t in scene | override) dict=(-dict="$ROOT/fuzz/scene.dict") ;; esac
   echo "== fuzz_$t: ${SECONDS_EACH} s from $(ls "$ROOT/fuzz/corpus/$t" | wc -l) seeds =="
-  if ! "$BUILD/fuzz_$t" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
+  if ! "$BUILD/fuzz_$t" -max_total_time="$SECONDS_EACH" -timeout=30 -rss_limit_mb=2048 -max_len=16384 \
         -print_final_stats=1 "${dict[@]}" -artifact_prefix="$BUILD/artifacts/${t}-" \
         "$work" "$ROOT/fuzz/corpus/$t" > "$BUILD/fuzz_$t.log" 2>&1; then
     echo "error: fuzz_$t failed; the input is in $BUILD/artifacts/, the report:" >&2

@@ -282,3 +282,37 @@ TEST(Determinism, IdenticalRunsPrintIdenticalStateHash) {
   EXPECT_EQ(slurp(tmp / "a" / "cycles.csv"), slurp(tmp / "b" / "cycles.csv"));
   EXPECT_NE(hash_of(tmp / "a"), hash_of(tmp / "c"));
 }
+
+TEST(CliInput, BadCommandLinesAndDamagedRunsExitTwoWithAMessage) {
+  auto rc_of = [](const std::string& args, std::string* err) {
+    const std::string log = ::testing::TempDir() + "/ratchet_reliability_rc.log";
+    const int rc = std::system((std::string(RATCHET_CLI) + " " + args + " > " + log + " 2>&1").c_str());
+    *err = slurp(log);
+    return WEXITSTATUS(rc);
+  };
+  std::string err;
+  EXPECT_EQ(2, rc_of("run ratcheting --bogus", &err));
+  EXPECT_NE(err.find("--bogus"), std::string::npos) << err;
+  EXPECT_EQ(2, rc_of("run ratcheting --threads 0", &err));
+  EXPECT_EQ(2, rc_of("run ratcheting --cycles -3", &err));
+  EXPECT_NE(err.find("not in range 0 to 100000000"), std::string::npos) << err;  // not a 300-digit bound
+  EXPECT_EQ(2, rc_of("", &err));
+  EXPECT_EQ(0, rc_of("--help", &err));
+  EXPECT_EQ(0, rc_of("--version", &err));
+  // A checkpoint where a scene is expected is named as such.
+  const std::string ckpt = ::testing::TempDir() + "/ratchet_reliability_as_scene.ckpt";
+  {
+    std::ofstream(ckpt, std::ios::binary) << checkpoint_bytes();
+  }
+  EXPECT_EQ(2, rc_of("run " + ckpt + " --quiet", &err));
+  EXPECT_NE(err.find("is a checkpoint, not a scene"), std::string::npos) << err;
+  // A run directory whose checkpoint is damaged: refused, nothing run (2).
+  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_reliability_damaged";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string bytes = checkpoint_bytes();
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 4);
+  std::ofstream(dir / "checkpoint.bin", std::ios::binary) << bytes;
+  EXPECT_EQ(2, rc_of("resume " + dir.string() + " --quiet", &err));
+  EXPECT_NE(err.find("nothing was loaded"), std::string::npos) << err;
+}
