@@ -316,3 +316,25 @@ TEST(CliInput, BadCommandLinesAndDamagedRunsExitTwoWithAMessage) {
   EXPECT_EQ(2, rc_of("resume " + dir.string() + " --quiet", &err));
   EXPECT_NE(err.find("nothing was loaded"), std::string::npos) << err;
 }
+
+TEST(FuzzRegression, StepsPerCycleOverflowIsRefused) {
+  // fuzz_checkpoint (UBSan): radii 10^-150 apart made the steps per cycle
+  // infinite and its conversion to an integer undefined. The same through a
+  // packing file, the path users take.
+  std::string bytes = slurp(RATCHET_SOURCE_DIR "/tests/data/fuzz/checkpoint_steps_per_cycle_overflow");
+  ASSERT_FALSE(bytes.empty());
+  bytes.append(8, '\0');
+  reseal(bytes);
+  EXPECT_THROW(Simulation::load_checkpoint_data(bytes, "fuzz"), std::exception);
+  const std::string packing = ::testing::TempDir() + "/ratchet_tiny_disk.xyr";
+  std::ofstream(packing) << "box 1 1\n0.25 0.5 0.2\n0.75 0.5 1e-160\n";
+  Scene s;
+  s.particles.count = 2;
+  s.particles.packing = packing;
+  try {
+    (void)Simulation::time_scales(s);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("far too small against the mean"), std::string::npos) << e.what();
+  }
+}

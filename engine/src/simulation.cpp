@@ -134,7 +134,19 @@ TimeScales scales_for(const Scene& sc, const std::vector<double>& radii) {
   const long long a = sc.analysis.samples_per_cycle, b = sc.output.series_per_cycle;
   const long long unit = std::lcm(std::lcm(a, b), 2LL);
   const double period = sc.loading.t0 * t.t_s;
-  t.steps_per_cycle = static_cast<long long>(std::ceil(period / dt / static_cast<double>(unit))) * unit;
+  const double units = std::ceil(period / dt / static_cast<double>(unit));
+  // Radii of wildly different sizes (a packing file or checkpoint may hold
+  // any) make t_s, from the mean mass, huge against the smallest disk's step:
+  // refuse before the count overflows (found by fuzz_checkpoint under UBSan).
+  if (!(units * static_cast<double>(unit) <= 1e12)) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "one loading cycle (t0 = %g t_s = %.6g s) would take %.3g steps of dt = %.6g s: the smallest disk "
+                  "(radius %.6g m) is far too small against the mean one; check the radii of the packing",
+                  sc.loading.t0, period, units * static_cast<double>(unit), dt, rmin);
+    throw std::invalid_argument(msg);
+  }
+  t.steps_per_cycle = static_cast<long long>(units) * unit;
   t.dt = period / static_cast<double>(t.steps_per_cycle);
   return t;
 }
