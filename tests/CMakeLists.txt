@@ -12,3 +12,12 @@ gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 L
 # A single-node Slurm on localhost runs a tiny sweep through sbatch (tests/slurm/slurm_sweep.sh).
 add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ratchet>)
 set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm RUN_SERIAL TRUE)
+# Crash and full-disk behaviour of the ratchet CLI (tests/faults/*.sh): random
+# SIGKILLs with resumes, fault points between a row and its checkpoint,
+# unwritable directories, /dev/full and a tiny tmpfs.
+foreach(fault kill_resume bad_output)
+  add_test(NAME faults_${fault}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/${fault}.sh $<TARGET_FILE:ratchet>
+                   ${CMAKE_CURRENT_BINARY_DIR}/faults_${fault})
+  set_tests_properties(faults_${fault} PROPERTIES TIMEOUT 300 LABELS faults)
+endforeach()
