@@ -6,3 +6,9 @@ if(TARGET ratchet_headless_render)
   add_executable(ratchet-render-bench render_bench.cpp)
   target_link_libraries(ratchet-render-bench PRIVATE ratchet_headless_render ratchet_engine CLI11::CLI11)
 endif()
+
+# The cost of each optional measurement when on, and that it is nothing when
+# off (bench/features.sh prints the ratios).
+add_executable(ratchet-features-bench features_bench.cpp)
+target_link_libraries(ratchet-features-bench PRIVATE ratchet_engine benchmark::benchmark)
+target_compile_definitions(ratchet-features-bench PRIVATE RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
