@@ -310,13 +310,15 @@ int run_bench(const Scene& scene, int steps, int repeats) {
   for (int k = 0; k < std::min(steps, 200); ++k) sim.step();  // warm-up
   std::vector<double> rates;
   for (int rep = 0; rep < repeats; ++rep) {
+    const std::int64_t builds0 = sim.contact_rebuilds();
     const double t0 = now_s();
     for (int k = 0; k < steps; ++k) sim.step();
     const double dt = now_s() - t0;
     rates.push_back(steps / dt);
-    std::printf("ratchet N=%d integrator=%s threads=%d repeat=%d steps/s=%.1f particle-steps/s=%.4g\n",
+    // Rebuilds tell a settled packing (few) from one still rearranging (many).
+    std::printf("ratchet N=%d integrator=%s threads=%d repeat=%d steps/s=%.1f particle-steps/s=%.4g rebuilds=%lld\n",
                 scene.particles.count, to_string(scene.integration.integrator), sim.threads(), rep + 1, steps / dt,
-                steps / dt * scene.particles.count);
+                steps / dt * scene.particles.count, static_cast<long long>(sim.contact_rebuilds() - builds0));
   }
   std::sort(rates.begin(), rates.end());
   const double med = rates[rates.size() / 2];

@@ -54,102 +54,152 @@ void World::compute_forces() {
     else if (law.law == TangentialLaw::classic) pair_forces<true, false, TangentialLaw::classic>();
     else pair_forces<true, false, TangentialLaw::objective>();
   }
-  gather();
+  if (drag > 0.0) drag_forces();
   if (ledger) wall_forces<true>();
   else wall_forces<false>();
 }
 
+// One pair's forces at the current state; updates the pair's history and
+// records. Returns false when the pair does not touch (nothing to add).
 template <bool Friction, bool Ledger, TangentialLaw Law>
-void World::pair_forces() {
-  const int np = static_cast<int>(contacts.pairs.size());
-  pair_out_.resize(np);
-  if (Ledger) pair_diss_.assign(2 * static_cast<std::size_t>(np), 0.0);
-  Pair* pairs = contacts.pairs.data();
+static inline bool pair_force(Pair& p, const Disks& disks, const ContactLaw& law, double& fx, double& fy, double& ti,
+                              double& tj, double& viscous, double& friction) {
+  const int i = p.i, j = p.j;
   const double* x = disks.x.data();
   const double* y = disks.y.data();
   const double* r = disks.r.data();
+  const double dx = x[i] - x[j], dy = y[i] - y[j];
+  const double d2 = dx * dx + dy * dy;
+  const double rs = r[i] + r[j];
+  if (d2 >= rs * rs) {
+    p.touching = p.sliding = 0;
+    p.xi = p.fn = p.ft = 0.0;
+    return false;
+  }
   const double* vx = disks.vx.data();
   const double* vy = disks.vy.data();
   const double* w = disks.w.data();
   const double* im = disks.inv_m.data();
   const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = law.dt;
+  const double d = std::sqrt(d2);
+  double nx = 1.0, ny = 0.0;
+  if (d > 0.0) {
+    nx = dx / d;
+    ny = dy / d;
+  }
+  const Lens g = lens(r[i], r[j], d);
+  const double fn_e = kn * g.area / rs;
+  const double meff = 1.0 / (im[i] + im[j]);
+  const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j];
+  const double vn = vrx * nx + vry * ny;
+  const double fn = fn_e - meff * gn * vn;
+  fx = fn * nx;
+  fy = fn * ny;
+  ti = tj = 0.0;
+  double ft = 0.0;
+  if constexpr (Ledger) viscous = friction = 0.0;
+  if constexpr (Friction) {
+    const double tx = -ny, ty = nx;
+    // Branch lengths and the centre-line arm: see docs/model.md, "tangential variants".
+    double bi, bj, s;
+    if constexpr (Law == TangentialLaw::classic) {
+      bi = g.a_i;
+      bj = g.a_j;
+      s = 1.0;
+    } else {
+      bi = r[i];
+      bj = r[j];
+      s = g.inside ? 1.0 : std::min(rs / d, 2.0);
+    }
+    const double vt = s * (vrx * tx + vry * ty) - bi * w[i] - bj * w[j];
+    if (p.touching) {
+      if constexpr (Law == TangentialLaw::classic) p.xi *= nx * p.nx + ny * p.ny;
+    } else {
+      p.xi = 0.0;
+    }
+    bool sliding;
+    double slip;
+    const double ft_e = tangential_update(p.xi, vt, dt, kt, mu * fn_e, sliding, slip);
+    ft = ft_e - meff * gt * vt;
+    p.sliding = sliding;
+    p.nx = nx;
+    p.ny = ny;
+    fx += s * ft * tx;
+    fy += s * ft * ty;
+    ti = -bi * ft;
+    tj = -bj * ft;
+    if constexpr (Ledger) {
+      viscous += meff * gt * vt * vt * dt;
+      friction = std::fabs(ft_e * slip);
+    }
+  }
+  if constexpr (Ledger) viscous += meff * gn * vn * vn * dt;
+  p.touching = 1;
+  p.fn = fn;
+  p.ft = ft;
+  return true;
+}
+
+// Two loops with the same sums. Serial: each touching pair's forces are
+// added to its disks as they are computed, in ascending pair order, and the
+// ledger summed in the same order. Parallel: per-pair records, then gathered
+// per disk over its touching pairs in ascending pair order (gather()) and the
+// ledger summed serially. For any disk both add the same terms in the same
+// order from 0, so the results are bit-identical for any thread count; the
+// serial loop saves the records' stores and the gather's indirect loads.
+template <bool Friction, bool Ledger, TangentialLaw Law>
+void World::pair_forces() {
+  const int np = static_cast<int>(contacts.pairs.size());
+  Pair* pairs = contacts.pairs.data();
+  const bool parallel = threads > 1 && np >= parallel_min_pairs;
+  if (!parallel) {
+    const std::size_t n = disks.size();
+    double* fx = disks.fx.data();
+    double* fy = disks.fy.data();
+    double* tq = disks.tq.data();
+    std::fill_n(fx, n, 0.0);
+    std::fill_n(fy, n, 0.0);
+    std::fill_n(tq, n, 0.0);
+    for (int k = 0; k < np; ++k) {
+      Pair& p = pairs[k];
+      double f_x, f_y, ti, tj, v, f;
+      if (!pair_force<Friction, Ledger, Law>(p, disks, law, f_x, f_y, ti, tj, v, f)) continue;
+      fx[p.i] += f_x;
+      fy[p.i] += f_y;
+      tq[p.i] += ti;
+      fx[p.j] -= f_x;
+      fy[p.j] -= f_y;
+      tq[p.j] += tj;
+      if constexpr (Ledger) {
+        energy.viscous += v;
+        energy.friction += f;
+      }
+    }
+    return;
+  }
+  pair_out_.resize(np);
+  if (Ledger) pair_diss_.assign(2 * static_cast<std::size_t>(np), 0.0);
   PairOut* out = pair_out_.data();
   double* diss = pair_diss_.data();
-
-  const bool parallel = threads > 1 && np >= parallel_min_pairs;
-#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int k = 0; k < np; ++k) {
-    Pair& p = pairs[k];
-    const int i = p.i, j = p.j;
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
-    const double d2 = dx * dx + dy * dy;
-    const double rs = r[i] + r[j];
-    if (d2 >= rs * rs) {
-      p.touching = p.sliding = 0;
-      p.xi = p.fn = p.ft = 0.0;
-      out[k] = {0.0, 0.0, 0.0, 0.0};
-      continue;
-    }
-    const double d = std::sqrt(d2);
-    double nx = 1.0, ny = 0.0;
-    if (d > 0.0) {
-      nx = dx / d;
-      ny = dy / d;
-    }
-    const Lens g = lens(r[i], r[j], d);
-    const double fn_e = kn * g.area / rs;
-    const double meff = 1.0 / (im[i] + im[j]);
-    const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j];
-    const double vn = vrx * nx + vry * ny;
-    const double fn = fn_e - meff * gn * vn;
-    double fx = fn * nx, fy = fn * ny, ti = 0.0, tj = 0.0, ft = 0.0;
-    if constexpr (Friction) {
-      const double tx = -ny, ty = nx;
-      // Branch lengths and the centre-line arm: see docs/model.md, "tangential variants".
-      double bi, bj, s;
-      if constexpr (Law == TangentialLaw::classic) {
-        bi = g.a_i;
-        bj = g.a_j;
-        s = 1.0;
-      } else {
-        bi = r[i];
-        bj = r[j];
-        s = g.inside ? 1.0 : std::min(rs / d, 2.0);
-      }
-      const double vt = s * (vrx * tx + vry * ty) - bi * w[i] - bj * w[j];
-      if (p.touching) {
-        if constexpr (Law == TangentialLaw::classic) p.xi *= nx * p.nx + ny * p.ny;
-      } else {
-        p.xi = 0.0;
-      }
-      bool sliding;
-      double slip;
-      const double ft_e = tangential_update(p.xi, vt, dt, kt, mu * fn_e, sliding, slip);
-      ft = ft_e - meff * gt * vt;
-      p.sliding = sliding;
-      p.nx = nx;
-      p.ny = ny;
-      fx += s * ft * tx;
-      fy += s * ft * ty;
-      ti = -bi * ft;
-      tj = -bj * ft;
+    double f_x, f_y, ti, tj, v, f;
+    if (pair_force<Friction, Ledger, Law>(pairs[k], disks, law, f_x, f_y, ti, tj, v, f)) {
+      out[k] = {f_x, f_y, ti, tj};
       if constexpr (Ledger) {
-        diss[2 * k] += meff * gt * vt * vt * dt;
-        diss[2 * k + 1] = std::fabs(ft_e * slip);
+        diss[2 * k] = v;
+        diss[2 * k + 1] = f;
       }
     }
-    if constexpr (Ledger) diss[2 * k] += meff * gn * vn * vn * dt;
-    p.touching = 1;
-    p.fn = fn;
-    p.ft = ft;
-    out[k] = {fx, fy, ti, tj};
   }
   if constexpr (Ledger) {
-    for (int k = 0; k < np; ++k) {  // serial: the same sum for any thread count
+    for (int k = 0; k < np; ++k) {  // serial, touching pairs only: the serial loop's sum
+      if (!pairs[k].touching) continue;
       energy.viscous += diss[2 * k];
       energy.friction += diss[2 * k + 1];
     }
   }
+  gather();
 }
 
 void World::gather() {
@@ -162,13 +212,13 @@ void World::gather() {
   double* fy = disks.fy.data();
   double* tq = disks.tq.data();
   // Per disk, contributions in ascending pair order: identical sums for any
-  // thread count.
-  const bool parallel = threads > 1 && static_cast<int>(contacts.pairs.size()) >= parallel_min_pairs;
-#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+  // thread count (and the serial loop's).
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int a = 0; a < n; ++a) {
     double sx = 0.0, sy = 0.0, st = 0.0;
     for (int q = start[a]; q < start[a + 1]; ++q) {
       const int k = inc[q];
+      if (!pairs[k].touching) continue;
       if (pairs[k].i == a) {
         sx += out[k].fx;
         sy += out[k].fy;
@@ -183,16 +233,21 @@ void World::gather() {
     fy[a] = sy;
     tq[a] = st;
   }
-  if (drag > 0.0) {
-    for (int a = 0; a < n; ++a) {
-      const double m = 1.0 / disks.inv_m[a], I = 1.0 / disks.inv_I[a];
-      fx[a] -= drag * m * disks.vx[a];
-      fy[a] -= drag * m * disks.vy[a];
-      tq[a] -= drag * I * disks.w[a];
-      if (ledger)
-        energy.drag += drag * (m * (disks.vx[a] * disks.vx[a] + disks.vy[a] * disks.vy[a]) +
-                               I * disks.w[a] * disks.w[a]) * law.dt;
-    }
+}
+
+void World::drag_forces() {
+  const int n = static_cast<int>(disks.size());
+  double* fx = disks.fx.data();
+  double* fy = disks.fy.data();
+  double* tq = disks.tq.data();
+  for (int a = 0; a < n; ++a) {
+    const double m = 1.0 / disks.inv_m[a], I = 1.0 / disks.inv_I[a];
+    fx[a] -= drag * m * disks.vx[a];
+    fy[a] -= drag * m * disks.vy[a];
+    tq[a] -= drag * I * disks.w[a];
+    if (ledger)
+      energy.drag += drag * (m * (disks.vx[a] * disks.vx[a] + disks.vy[a] * disks.vy[a]) +
+                             I * disks.w[a] * disks.w[a]) * law.dt;
   }
 }
 

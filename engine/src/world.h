@@ -61,7 +61,8 @@ class World {
   void pair_forces();
   template <bool Ledger>
   void wall_forces();
-  void gather();
+  void gather();       // parallel path only
+  void drag_forces();
   std::unique_ptr<TimeIntegrator> integrator_;
   Integrator kind_ = Integrator::gear5;
   struct PairOut {
