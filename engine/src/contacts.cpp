@@ -46,50 +46,71 @@ void ContactList::rebuild(const Disks& d, const Walls& w) {
     ix = index(d.x[i], xmin, nx);
     iy = index(d.y[i], ymin, ny);
   };
-  cell_head_.assign(static_cast<std::size_t>(nx) * ny, -1);
-  cell_next_.assign(n, -1);
-  // Insert in descending order so each cell lists its disks ascending.
-  for (int i = n - 1; i >= 0; --i) {
-    int ix, iy;
-    cell_of(i, ix, iy);
-    const int c = iy * nx + ix;
-    cell_next_[i] = cell_head_[c];
-    cell_head_[c] = i;
-  }
-
-  scratch_pairs_.clear();
-  std::size_t row_begin = 0;
+  // Counting sort of the disks by cell (ascending index within a cell), with
+  // copies of x, y, r in that order: the candidate scan then reads
+  // contiguous memory instead of chasing a linked list through the disks.
+  const std::size_t ncell = static_cast<std::size_t>(nx) * ny;
+  cell_start_.assign(ncell + 1, 0);
+  cell_of_.resize(n);
   for (int i = 0; i < n; ++i) {
     int ix, iy;
     cell_of(i, ix, iy);
-    row_begin = scratch_pairs_.size();
-    for (int oy = -1; oy <= 1; ++oy) {
-      const int jy = iy + oy;
-      if (jy < 0 || jy >= ny) continue;
-      for (int ox = -1; ox <= 1; ++ox) {
-        const int jx = ix + ox;
-        if (jx < 0 || jx >= nx) continue;
-        for (int j = cell_head_[jy * nx + jx]; j >= 0; j = cell_next_[j]) {
-          if (j <= i) continue;
-          const double dx = d.x[i] - d.x[j], dy = d.y[i] - d.y[j];
-          const double reach = d.r[i] + d.r[j] + skin_;
-          if (dx * dx + dy * dy < reach * reach) {
-            Pair p;
-            p.i = i;
-            p.j = j;
-            scratch_pairs_.push_back(p);
-          }
-        }
+    cell_of_[i] = iy * nx + ix;
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_disk_.resize(n);
+  cell_x_.resize(n);
+  cell_y_.resize(n);
+  cell_r_.resize(n);
+  {
+    std::vector<int>& fill = cell_fill_;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (int i = 0; i < n; ++i) {
+      const int s = fill[cell_of_[i]]++;
+      cell_disk_[s] = i;
+      cell_x_[s] = d.x[i];
+      cell_y_[s] = d.y[i];
+      cell_r_[s] = d.r[i];
+    }
+  }
+
+  // New rows in ascending (i, j) order, each merged with the old list as it
+  // is made (both sorted by (i, j)) so surviving pairs keep their history.
+  scratch_pairs_.clear();
+  std::size_t k = 0;
+  const int* cs = cell_start_.data();
+  const int* cd = cell_disk_.data();
+  const double* cx = cell_x_.data();
+  const double* cy = cell_y_.data();
+  const double* cr = cell_r_.data();
+  std::vector<int>& row = row_;
+  for (int i = 0; i < n; ++i) {
+    const int c = cell_of_[i];
+    const int iy = c / nx, ix = c - iy * nx;
+    const double xi = d.x[i], yi = d.y[i], ri = d.r[i];
+    row.clear();
+    for (int jy = std::max(iy - 1, 0); jy <= std::min(iy + 1, ny - 1); ++jy) {
+      // The stencil's cells in one grid row are adjacent in the sorted order.
+      const int c0 = jy * nx + std::max(ix - 1, 0), c1 = jy * nx + std::min(ix + 1, nx - 1);
+      for (int s = cs[c0]; s < cs[c1 + 1]; ++s) {
+        const double dx = xi - cx[s], dy = yi - cy[s];
+        const double reach = ri + cr[s] + skin_;
+        if (dx * dx + dy * dy < reach * reach && cd[s] > i) row.push_back(cd[s]);
       }
     }
-    std::sort(scratch_pairs_.begin() + static_cast<std::ptrdiff_t>(row_begin), scratch_pairs_.end(),
-              [](const Pair& a, const Pair& b) { return a.j < b.j; });
-  }
-  // Carry history: both lists are sorted by (i, j).
-  std::size_t k = 0;
-  for (Pair& p : scratch_pairs_) {
-    while (k < pairs.size() && (pairs[k].i < p.i || (pairs[k].i == p.i && pairs[k].j < p.j))) ++k;
-    if (k < pairs.size() && pairs[k].i == p.i && pairs[k].j == p.j) p = pairs[k];
+    std::sort(row.begin(), row.end());  // a handful of partners
+    for (int j : row) {
+      while (k < pairs.size() && (pairs[k].i < i || (pairs[k].i == i && pairs[k].j < j))) ++k;
+      if (k < pairs.size() && pairs[k].i == i && pairs[k].j == j) {
+        scratch_pairs_.push_back(pairs[k]);
+      } else {
+        Pair p;
+        p.i = i;
+        p.j = j;
+        scratch_pairs_.push_back(p);
+      }
+    }
   }
   pairs.swap(scratch_pairs_);
 

@@ -52,7 +52,8 @@ class ContactList {
 
  private:
   double skin_ = 0.0;
-  std::vector<int> cell_head_, cell_next_;
+  std::vector<int> cell_start_, cell_of_, cell_disk_, cell_fill_, row_;
+  std::vector<double> cell_x_, cell_y_, cell_r_;
   std::vector<Pair> scratch_pairs_;
   std::vector<WallContact> scratch_walls_;
 };
