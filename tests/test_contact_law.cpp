@@ -122,3 +122,38 @@ TEST(LensArea, ElasticEnergyIsTheIntegralOfTheForce) {
   }
   EXPECT_EQ(normal_elastic_energy(ri, rj, ri + rj, kn), 0.0);
 }
+
+// The segment series of contact_law.h over both of its ranges (u < 0.15 with
+// 10 terms, u < 0.4 with 19) against the same series summed to 40 terms in
+// long double, which is in turn checked against the angle formula in long
+// double where that formula's cancellation is mild (u >= 0.2).
+TEST(LensArea, SegmentSeriesIsExactToRoundOffOverBothRanges) {
+  auto reference = [](long double u) {
+    long double c = 2.0L / 3.0L, sum = 0.0L, p = 1.0L;
+    for (int k = 0; k < 40; ++k) {
+      sum += c * p;
+      p *= u * u;
+      c *= (2.0L * k + 1.0L) * (2.0L * k + 3.0L) / ((2.0L * k + 2.0L) * (2.0L * k + 5.0L));  // c_{k+1}/c_k
+    }
+    return u * u * u * sum;
+  };
+  for (long double u : {0.2L, 0.3L, 0.39L}) {
+    const long double angle = std::asin(u) - u * std::sqrt(1.0L - u * u);
+    EXPECT_NEAR((double)(reference(u) / angle), 1.0, 1e-17) << (double)u;
+  }
+  const double R = 0.013;
+  double worst = 0.0;
+  for (int s = 1; s < 4000; ++s) {
+    const double u = 0.4 * s / 4000.0;
+    const double h = u * R, a = std::sqrt(R * R - h * h);
+    const long double want = (long double)R * R * reference((long double)h / R);
+    worst = std::max(worst, std::fabs((double)(segment(R, h, a) / want - 1.0L)));
+  }
+  // Round-off, not truncation: u = h / R is rounded (half an ulp), u^3 triples
+  // that, and four products and the sum add theirs: ~4 ulps (the 10-term
+  // Horner form this replaced measured 5.1e-16 here).
+  EXPECT_LT(worst, 1e-15);
+  // Continuity where the series hands over to the angle formula.
+  const double h1 = 0.4 * R * (1 - 1e-12), h2 = 0.4 * R * (1 + 1e-12);
+  EXPECT_NEAR(segment(R, h1, std::sqrt(R * R - h1 * h1)) / segment(R, h2, std::sqrt(R * R - h2 * h2)), 1.0, 1e-10);
+}

@@ -36,20 +36,37 @@ inline double segment_unit(double x) {
 
 // Area of the segment of a circle of radius R cut by a chord of half-length
 // h at distance a from the centre (a > 0: the smaller segment), as R^2 f(u)
-// with u = h / R and f(u) = asin(u) - u sqrt(1 - u^2). For u < 0.15 (overlaps
-// below ~1 % of R, nearly every contact) the series
-//   f(u) = sum_k 2 C(2k,k) / 4^k u^(2k+3) / (2k+3)
-// to k = 9 is exact to double precision (the next term is < 1e-18 of the sum)
-// and avoids atan2 and sin; beyond, the angle formula.
+// with u = h / R and f(u) = asin(u) - u sqrt(1 - u^2), from the series
+//   f(u) = u^3 sum_k c_k u^(2k),  c_k = 2 C(2k,k) / (4^k (2k+3)),
+// where it is exact to double precision: 10 terms for u < 0.15 (overlaps
+// below ~1 % of R, nearly every contact at the paper's pressures; the next
+// term is < 2e-17 of the sum) and 19 for u < 0.4 (stiffer packings; < 2e-17
+// likewise). Beyond, the angle formula (two atan2 and a sin: ~10x the cost).
+// The polynomials are evaluated in Estrin's scheme: a tree of independent
+// multiply-adds instead of Horner's chain of dependent ones, which halves
+// the latency of this, the force loop's longest dependency chain.
+inline double segment_series_10(double y) {  // sum_{k<10} c_k y^k
+  const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
+  const double q0 = 2.0 / 3 + y * (1.0 / 5), q1 = 3.0 / 28 + y * (5.0 / 72), q2 = 35.0 / 704 + y * (63.0 / 1664),
+               q3 = 77.0 / 2560 + y * (429.0 / 17408), q4 = 6435.0 / 311296 + y * (12155.0 / 688128);
+  return (q0 + y2 * q1) + y4 * (q2 + y2 * q3) + y8 * q4;
+}
+inline double segment_series_19(double y) {  // sum_{k<19} c_k y^k
+  const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, y16 = y8 * y8;
+  const double q0 = 2.0 / 3 + y * (1.0 / 5), q1 = 3.0 / 28 + y * (5.0 / 72), q2 = 35.0 / 704 + y * (63.0 / 1664),
+               q3 = 77.0 / 2560 + y * (429.0 / 17408), q4 = 6435.0 / 311296 + y * (12155.0 / 688128),
+               q5 = 46189.0 / 3014656 + y * (88179.0 / 6553600),
+               q6 = 676039.0 / 56623104 + y * (1300075.0 / 121634816),
+               q7 = 5014575.0 / 520093696 + y * (3231615.0 / 369098752),
+               q8 = 60108039.0 / 7516192768 + y * (583401555.0 / 79456894976) + y2 * (756261275.0 / 111669149696);
+  const double r0 = q0 + y2 * q1, r1 = q2 + y2 * q3, r2 = q4 + y2 * q5, r3 = q6 + y2 * q7;
+  return (r0 + y4 * r1) + y8 * (r2 + y4 * r3) + y16 * q8;
+}
 inline double segment(double R, double h, double a) {
   const double u = h / R;
-  if (a > 0.0 && u < 0.15) {
-    const double u2 = u * u;
-    constexpr double c[10] = {2.0 / 3,     1.0 / 5,       3.0 / 28,        5.0 / 72,         35.0 / 704,
-                              63.0 / 1664, 77.0 / 2560,   429.0 / 17408,   6435.0 / 311296,  12155.0 / 688128};
-    double p = c[9];
-    for (int k = 8; k >= 0; --k) p = p * u2 + c[k];
-    return R * R * u * u2 * p;
+  if (a > 0.0 && u < 0.4) {
+    const double y = u * u;
+    return R * R * u * y * (u < 0.15 ? segment_series_10(y) : segment_series_19(y));
   }
   return R * R * segment_unit(2.0 * std::atan2(h, a));
 }
