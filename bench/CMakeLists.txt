@@ -14,3 +14,9 @@ target_link_libraries(ratchet-soak PRIVATE ratchet_engine)
 target_compile_definitions(ratchet-soak PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME soak_short COMMAND ratchet-soak --cycles 20 --t0 300)
 set_tests_properties(soak_short PROPERTIES TIMEOUT 300 LABELS "soak")
+
+# The cost of each optional measurement when on, and that it is nothing when
+# off (bench/features.sh prints the ratios).
+add_executable(ratchet-features-bench features_bench.cpp)
+target_link_libraries(ratchet-features-bench PRIVATE ratchet_engine benchmark::benchmark)
+target_compile_definitions(ratchet-features-bench PRIVATE RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,7 @@
 #include "run_output.h"
 
 #include <algorithm>
+#include <ctime>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
@@ -304,27 +305,41 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
   write_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
 }
 
+// Process CPU time (all threads): on a shared machine it is the figure that
+// does not depend on what else runs (cpu-particle-steps/s); wall time is what
+// a user waits.
+static double cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 int run_bench(const Scene& scene, int steps, int repeats) {
   Simulation sim(scene);
   sim.skip_preparation();
   for (int k = 0; k < std::min(steps, 200); ++k) sim.step();  // warm-up
-  std::vector<double> rates;
+  std::vector<double> rates, cpu_rates;
   for (int rep = 0; rep < repeats; ++rep) {
     const std::int64_t builds0 = sim.contact_rebuilds();
-    const double t0 = now_s();
+    const double t0 = now_s(), c0 = cpu_s();
     for (int k = 0; k < steps; ++k) sim.step();
-    const double dt = now_s() - t0;
+    const double dt = now_s() - t0, dc = cpu_s() - c0;
     rates.push_back(steps / dt);
+    cpu_rates.push_back(steps / dc);
     // Rebuilds tell a settled packing (few) from one still rearranging (many).
-    std::printf("ratchet N=%d integrator=%s threads=%d repeat=%d steps/s=%.1f particle-steps/s=%.4g rebuilds=%lld\n",
+    std::printf("ratchet N=%d integrator=%s threads=%d repeat=%d steps/s=%.1f particle-steps/s=%.4g "
+                "cpu-particle-steps/s=%.4g rebuilds=%lld\n",
                 scene.particles.count, to_string(scene.integration.integrator), sim.threads(), rep + 1, steps / dt,
-                steps / dt * scene.particles.count, static_cast<long long>(sim.contact_rebuilds() - builds0));
+                steps / dt * scene.particles.count, steps / dc * scene.particles.count,
+                static_cast<long long>(sim.contact_rebuilds() - builds0));
   }
   std::sort(rates.begin(), rates.end());
-  const double med = rates[rates.size() / 2];
-  std::printf("MEDIAN ratchet N=%d integrator=%s threads=%d steps/s=%.1f particle-steps/s=%.4g\n",
+  std::sort(cpu_rates.begin(), cpu_rates.end());
+  const double med = rates[rates.size() / 2], cmed = cpu_rates[cpu_rates.size() / 2];
+  std::printf("MEDIAN ratchet N=%d integrator=%s threads=%d steps/s=%.1f particle-steps/s=%.4g "
+              "cpu-particle-steps/s=%.4g\n",
               scene.particles.count, to_string(scene.integration.integrator), sim.threads(), med,
-              med * scene.particles.count);
+              med * scene.particles.count, cmed * scene.particles.count);
   return 0;
 }
 

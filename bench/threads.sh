@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Thread scaling of the force loops: `ratchet bench` with 1 and 2 threads,
+# interleaved, on the same packing; prints wall-clock and CPU-time rates and
+# the ratios. On a machine others share, the wall ratio understates what two
+# free cores give; the CPU ratio (CPU seconds per step with 2 threads over
+# 1 thread) is the parallel overhead: with two free cores the speed-up is at
+# most 2 / that ratio. State the machine's load with any figure from here.
+# usage: bench/threads.sh PACKING.xyr [ROUNDS=5] [STEPS=1000]
+#   env: RATCHET (default ./build/headless/ratchet), INTEGRATOR (gear5), CPUS (taskset list, default 0,1)
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
+P=$1; ROUNDS=${2:-5}; STEPS=${3:-1000}; INTEGRATOR=${INTEGRATOR:-gear5}; CPUS=${CPUS:-0,1}
+one() {
+  taskset -c "$CPUS" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" \
+    --steps "$STEPS" --repeats 1 --threads "$1" | grep '^MEDIAN'
+}
+w1=(); w2=(); c1=(); c2=()
+for r in $(seq "$ROUNDS"); do
+  for t in 1 2; do
+    line=$(one "$t")
+    w=$(sed -n 's/.* particle-steps\/s=\([0-9.e+]*\).*/\1/p' <<<"$line")
+    c=$(sed -n 's/.*cpu-particle-steps\/s=\([0-9.e+]*\).*/\1/p' <<<"$line")
+    echo "round $r threads $t wall particle-steps/s=$w cpu particle-steps/s=$c"
+    if [ "$t" = 1 ]; then w1+=("$w"); c1+=("$c"); else w2+=("$w"); c2+=("$c"); fi
+  done
+done
+med() { printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END{print v[int((NR+1)/2)]}'; }
+W1=$(med "${w1[@]}"); W2=$(med "${w2[@]}"); C1=$(med "${c1[@]}"); C2=$(med "${c2[@]}")
+echo "MEDIAN wall 1 thread=$W1 2 threads=$W2 speed-up=$(awk -v a="$W1" -v b="$W2" 'BEGIN{printf "%.2f", b/a}')"
+echo "MEDIAN cpu  1 thread=$C1 2 threads=$C2 cpu-per-step ratio (2T/1T)=$(awk -v a="$C1" -v b="$C2" 'BEGIN{printf "%.2f", a/b}') bound on speed-up with 2 free cores=$(awk -v a="$C1" -v b="$C2" 'BEGIN{printf "%.2f", 2*b/a}')"
