@@ -102,14 +102,24 @@ class Gear5 final : public TimeIntegrator {
   }
 
   void predict_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v) const {
-    const std::size_t n = x.size();
-    double* r1 = r[1].data();
-    double* r2 = r[2].data();
-    double* r3 = r[3].data();
-    double* r4 = r[4].data();
-    const double* r5 = r[5].data();
-    const double inv_dt = 1.0 / dt_;
-    for (std::size_t i = 0; i < n; ++i) {
+    predict_kernel(static_cast<int>(x.size()), x.data(), r[1].data(), r[2].data(), r[3].data(), r[4].data(),
+                   r[5].data(), v.data(), 1.0 / dt_);
+  }
+
+  void correct_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v, const std::vector<double>& f,
+                   const std::vector<double>& inv_mass, double h2) const {
+    correct_kernel(static_cast<int>(x.size()), x.data(), r[1].data(), r[2].data(), r[3].data(), r[4].data(),
+                   r[5].data(), v.data(), f.data(), inv_mass.data(), h2, 1.0 / dt_, c_.data());
+  }
+
+  // The loops over every disk, every step. Restrict-qualified parameters
+  // (GCC honours restrict on parameters, not on local pointers): without
+  // them the eight arrays need more run-time alias checks than GCC makes,
+  // and the loops stay scalar.
+  static void predict_kernel(int n, double* __restrict x, double* __restrict r1, double* __restrict r2,
+                             double* __restrict r3, double* __restrict r4, const double* __restrict r5,
+                             double* __restrict v, double inv_dt) {
+    for (int i = 0; i < n; ++i) {
       x[i] += r1[i] + r2[i] + r3[i] + r4[i] + r5[i];
       r1[i] += 2 * r2[i] + 3 * r3[i] + 4 * r4[i] + 5 * r5[i];
       r2[i] += 3 * r3[i] + 6 * r4[i] + 10 * r5[i];
@@ -119,19 +129,20 @@ class Gear5 final : public TimeIntegrator {
     }
   }
 
-  void correct_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v, const std::vector<double>& f,
-                   const std::vector<double>& inv_mass, double h2) const {
-    const std::size_t n = x.size();
-    const double inv_dt = 1.0 / dt_;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double delta = h2 * f[i] * inv_mass[i] - r[2][i];
-      x[i] += c_[0] * delta;
-      r[1][i] += c_[1] * delta;
-      r[2][i] += delta;  // c2 = 1
-      r[3][i] += c_[3] * delta;
-      r[4][i] += c_[4] * delta;
-      r[5][i] += c_[5] * delta;
-      v[i] = r[1][i] * inv_dt;
+  static void correct_kernel(int n, double* __restrict x, double* __restrict r1, double* __restrict r2,
+                             double* __restrict r3, double* __restrict r4, double* __restrict r5,
+                             double* __restrict v, const double* __restrict f, const double* __restrict inv_mass,
+                             double h2, double inv_dt, const double* __restrict c) {
+    const double c0 = c[0], c1 = c[1], c3 = c[3], c4 = c[4], c5 = c[5];
+    for (int i = 0; i < n; ++i) {
+      const double delta = h2 * f[i] * inv_mass[i] - r2[i];
+      x[i] += c0 * delta;
+      r1[i] += c1 * delta;
+      r2[i] += delta;  // c2 = 1
+      r3[i] += c3 * delta;
+      r4[i] += c4 * delta;
+      r5[i] += c5 * delta;
+      v[i] = r1[i] * inv_dt;
     }
   }
 

@@ -30,12 +30,7 @@ class Verlet final : public TimeIntegrator {
   void predict(Disks& d, Walls& w) override {
     const double h = 0.5 * dt_;
     const std::size_t n = d.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      d.vx[i] += h * ax_[i];
-      d.vy[i] += h * ay_[i];
-      d.x[i] += dt_ * d.vx[i];
-      d.y[i] += dt_ * d.vy[i];
-    }
+    drift(static_cast<int>(n), d.x.data(), d.y.data(), d.vx.data(), d.vy.data(), ax_.data(), ay_.data(), h, dt_);
     if (rotations_)
       for (std::size_t i = 0; i < n; ++i) {
         d.w[i] += h * al_[i];
@@ -50,12 +45,8 @@ class Verlet final : public TimeIntegrator {
   void correct(Disks& d, Walls& w) override {
     const double h = 0.5 * dt_;
     const std::size_t n = d.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      ax_[i] = d.fx[i] * d.inv_m[i];
-      ay_[i] = d.fy[i] * d.inv_m[i];
-      d.vx[i] += h * ax_[i];
-      d.vy[i] += h * ay_[i];
-    }
+    kick(static_cast<int>(n), d.vx.data(), d.vy.data(), ax_.data(), ay_.data(), d.fx.data(), d.fy.data(),
+         d.inv_m.data(), h);
     if (rotations_)
       for (std::size_t i = 0; i < n; ++i) {
         al_[i] = d.tq[i] * d.inv_I[i];
@@ -87,6 +78,28 @@ class Verlet final : public TimeIntegrator {
   }
 
  private:
+  // Restrict-qualified parameters (GCC honours restrict on parameters only)
+  // let these loops over every disk vectorise.
+  static void drift(int n, double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
+                    const double* __restrict ax, const double* __restrict ay, double h, double dt) {
+    for (int i = 0; i < n; ++i) {
+      vx[i] += h * ax[i];
+      vy[i] += h * ay[i];
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+    }
+  }
+  static void kick(int n, double* __restrict vx, double* __restrict vy, double* __restrict ax, double* __restrict ay,
+                   const double* __restrict fx, const double* __restrict fy, const double* __restrict inv_m,
+                   double h) {
+    for (int i = 0; i < n; ++i) {
+      ax[i] = fx[i] * inv_m[i];
+      ay[i] = fy[i] * inv_m[i];
+      vx[i] += h * ax[i];
+      vy[i] += h * ay[i];
+    }
+  }
+
   std::vector<double> ax_, ay_, al_;
   double aw_[2] = {0.0, 0.0};
 };
