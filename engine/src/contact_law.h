@@ -45,21 +45,23 @@ inline double segment_unit(double x) {
 // The polynomials are evaluated in Estrin's scheme: a tree of independent
 // multiply-adds instead of Horner's chain of dependent ones, which halves
 // the latency of this, the force loop's longest dependency chain.
-inline double segment_series_10(double y) {  // sum_{k<10} c_k y^k
-  const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
-  const double q0 = 2.0 / 3 + y * (1.0 / 5), q1 = 3.0 / 28 + y * (5.0 / 72), q2 = 35.0 / 704 + y * (63.0 / 1664),
-               q3 = 77.0 / 2560 + y * (429.0 / 17408), q4 = 6435.0 / 311296 + y * (12155.0 / 688128);
+template <class T>
+inline T segment_series_10(T y) {  // sum_{k<10} c_k y^k
+  const T y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
+  const T q0 = 2.0 / 3 + y * (1.0 / 5), q1 = 3.0 / 28 + y * (5.0 / 72), q2 = 35.0 / 704 + y * (63.0 / 1664),
+          q3 = 77.0 / 2560 + y * (429.0 / 17408), q4 = 6435.0 / 311296 + y * (12155.0 / 688128);
   return (q0 + y2 * q1) + y4 * (q2 + y2 * q3) + y8 * q4;
 }
-inline double segment_series_19(double y) {  // sum_{k<19} c_k y^k
-  const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, y16 = y8 * y8;
-  const double q0 = 2.0 / 3 + y * (1.0 / 5), q1 = 3.0 / 28 + y * (5.0 / 72), q2 = 35.0 / 704 + y * (63.0 / 1664),
+template <class T>
+inline T segment_series_19(T y) {  // sum_{k<19} c_k y^k
+  const T y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, y16 = y8 * y8;
+  const T q0 = 2.0 / 3 + y * (1.0 / 5), q1 = 3.0 / 28 + y * (5.0 / 72), q2 = 35.0 / 704 + y * (63.0 / 1664),
                q3 = 77.0 / 2560 + y * (429.0 / 17408), q4 = 6435.0 / 311296 + y * (12155.0 / 688128),
                q5 = 46189.0 / 3014656 + y * (88179.0 / 6553600),
                q6 = 676039.0 / 56623104 + y * (1300075.0 / 121634816),
                q7 = 5014575.0 / 520093696 + y * (3231615.0 / 369098752),
                q8 = 60108039.0 / 7516192768 + y * (583401555.0 / 79456894976) + y2 * (756261275.0 / 111669149696);
-  const double r0 = q0 + y2 * q1, r1 = q2 + y2 * q3, r2 = q4 + y2 * q5, r3 = q6 + y2 * q7;
+  const T r0 = q0 + y2 * q1, r1 = q2 + y2 * q3, r2 = q4 + y2 * q5, r3 = q6 + y2 * q7;
   return (r0 + y4 * r1) + y8 * (r2 + y4 * r3) + y16 * q8;
 }
 inline double segment(double R, double h, double a) {
@@ -71,7 +73,15 @@ inline double segment(double R, double h, double a) {
   return R * R * segment_unit(2.0 * std::atan2(h, a));
 }
 
-inline Lens lens(double ri, double rj, double d) {
+// Two doubles in one SSE2 register (GCC/Clang vector extension): the lens's
+// two segments share every step of the series, so they are summed side by
+// side, lane by lane the same operations as segment() (bit-identical when
+// both take the same range).
+typedef double Double2 __attribute__((vector_size(16)));
+
+// Always inlined: it runs once per contact per step, and as a call it
+// returns its four fields through memory.
+[[gnu::always_inline]] inline Lens lens(double ri, double rj, double d) {
   Lens g;
   const double rs = ri + rj;
   if (d >= rs) return g;
@@ -89,6 +99,18 @@ inline Lens lens(double ri, double rj, double d) {
   const double h = 0.5 * std::sqrt(p > 0.0 ? p : 0.0) / d;  // half chord
   g.a_i = (d * d + ri * ri - rj * rj) / (2.0 * d);
   g.a_j = d - g.a_i;
+  if (g.a_i > 0.0 && g.a_j > 0.0) {
+    const Double2 R = {ri, rj};
+    const Double2 u = h / R;
+    const double umax = u[0] > u[1] ? u[0] : u[1];
+    if (umax < 0.4) {
+      const Double2 y = u * u;
+      // Both in the range of the larger: exact to round-off either way.
+      const Double2 seg = R * R * u * y * (umax < 0.15 ? segment_series_10(y) : segment_series_19(y));
+      g.area = seg[0] + seg[1];
+      return g;
+    }
+  }
   g.area = segment(ri, h, g.a_i) + segment(rj, h, g.a_j);
   return g;
 }
