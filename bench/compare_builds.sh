@@ -5,18 +5,24 @@
 # usage: bench/compare_builds.sh RATCHET_A RATCHET_B [ROUNDS=5] -- BENCH_ARGS...
 #   e.g. bench/compare_builds.sh /tmp/base/ratchet build/headless/ratchet 5 -- \
 #          ratcheting --packing /tmp/lammps-anchor/dense_4000.xyr --steps 2000 --repeats 1 --threads 1
+#   env: METRIC=cpu compares CPU-time rates (cpu-particle-steps/s; both builds
+#        must print it), which depend less on what else the machine runs.
 set -euo pipefail
 A=$1; B=$2; shift 2
+METRIC=${METRIC:-wall}
 ROUNDS=5
 if [ "${1:-}" != "--" ]; then ROUNDS=$1; shift; fi
 [ "${1:-}" = "--" ] && shift
-rate() { "$1" bench "${@:2}" | sed -n 's/^MEDIAN.* steps\/s=\([0-9.e+]*\).*/\1/p'; }
+rate() {
+  if [ "$METRIC" = cpu ]; then "$1" bench "${@:2}" | sed -n 's/^MEDIAN.*cpu-particle-steps\/s=\([0-9.e+]*\).*/\1/p'
+  else "$1" bench "${@:2}" | sed -n 's/^MEDIAN.* steps\/s=\([0-9.e+]*\).*/\1/p'; fi
+}
 ra=(); rb=()
 for k in $(seq "$ROUNDS"); do
   a=$(rate "$A" "$@"); b=$(rate "$B" "$@")
-  echo "round $k: A steps/s=$a B steps/s=$b"
+  echo "round $k: A $METRIC rate=$a B $METRIC rate=$b"
   ra+=("$a"); rb+=("$b")
 done
 med() { printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END{print v[int((NR+1)/2)]}'; }
 ma=$(med "${ra[@]}"); mb=$(med "${rb[@]}")
-echo "MEDIAN A steps/s=$ma B steps/s=$mb ratio B/A=$(awk -v a="$ma" -v b="$mb" 'BEGIN{printf "%.3f", b/a}')"
+echo "MEDIAN ($METRIC) A=$ma B=$mb ratio B/A=$(awk -v a="$ma" -v b="$mb" 'BEGIN{printf "%.3f", b/a}')"

@@ -96,8 +96,9 @@ typedef double Double2 __attribute__((vector_size(16)));
   }
   // Heron: 16 * (triangle area)^2 with sides d, ri, rj; each factor >= 0 here.
   const double p = (rs - d) * (d + ri - rj) * (d - ri + rj) * (d + rs);
-  const double h = 0.5 * std::sqrt(p > 0.0 ? p : 0.0) / d;  // half chord
-  g.a_i = (d * d + ri * ri - rj * rj) / (2.0 * d);
+  const double inv_2d = 0.5 / d;  // one division for both: the divider is the force loop's bottleneck
+  const double h = std::sqrt(p > 0.0 ? p : 0.0) * inv_2d;  // half chord
+  g.a_i = (d * d + ri * ri - rj * rj) * inv_2d;
   g.a_j = d - g.a_i;
   if (g.a_i > 0.0 && g.a_j > 0.0) {
     const Double2 R = {ri, rj};

@@ -84,8 +84,9 @@ static inline bool pair_force(Pair& p, const Disks& disks, const ContactLaw& law
   const double d = std::sqrt(d2);
   double nx = 1.0, ny = 0.0;
   if (d > 0.0) {
-    nx = dx / d;
-    ny = dy / d;
+    const double inv_d = 1.0 / d;  // one division, not two: the divider is a bottleneck here
+    nx = dx * inv_d;
+    ny = dy * inv_d;
   }
   const Lens g = lens(r[i], r[j], d);
   const double fn_e = kn * g.area / rs;
