@@ -26,8 +26,10 @@ for n in "${sizes[@]}"; do
   lam_cpu=$(for r in $(seq "$REPEATS"); do
       awk -v n="$n" '/^Loop time of/ {t=$4; s=$9} /% CPU use/ {c=$1} END {printf "%.6g\n", s/t*n/(c/100)}' \
         "$LAMMPS_WORK/prod_${n}_1_$r.log"; done | sort -g | awk '{v[NR]=$1} END{print v[int((NR+1)/2)]}')
-  # Our steps per repeat: enough for ~2 s of work at ~10 M particle-steps/s.
-  ours_steps=$(( 20000000 / n )); [ "$ours_steps" -ge 100 ] || ours_steps=100
+  # Our steps per repeat: LAMMPS's, so that both time the same stretch of the
+  # run from the same start (our engine relaxes the packing at first; fewer
+  # steps at large N would time that transient only).
+  ours_steps=$STEPS
   packings=("file:$LAMMPS_WORK/dense_$n.xyr")
   if [ "$SORT" = 1 ]; then
     python3 "$ROOT/bench/sort_packing.py" "$LAMMPS_WORK/dense_$n.xyr" "$LAMMPS_WORK/dense_${n}_morton.xyr"

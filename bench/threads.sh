@@ -6,10 +6,13 @@
 # 1 thread) is the parallel overhead: with two free cores the speed-up is at
 # most 2 / that ratio. State the machine's load with any figure from here.
 # usage: bench/threads.sh PACKING.xyr [ROUNDS=5] [STEPS=1000]
-#   env: RATCHET (default ./build/headless/ratchet), INTEGRATOR (gear5), CPUS (taskset list, default 0,1)
+#   env: RATCHET (default ./build/headless/ratchet), INTEGRATOR (gear5), CPUS (taskset list, default 0,1),
+#        OMP_WAIT_POLICY (default passive here: waiting threads sleep instead of spinning, so the CPU
+#        time is the work's, not a spinning barrier's; set active to see libgomp's default)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 P=$1; ROUNDS=${2:-5}; STEPS=${3:-1000}; INTEGRATOR=${INTEGRATOR:-gear5}; CPUS=${CPUS:-0,1}
 one() {
   taskset -c "$CPUS" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" \
