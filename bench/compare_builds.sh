@@ -6,7 +6,9 @@
 #   e.g. bench/compare_builds.sh /tmp/base/ratchet build/headless/ratchet 5 -- \
 #          ratcheting --packing /tmp/lammps-anchor/dense_4000.xyr --steps 2000 --repeats 1 --threads 1
 #   env: METRIC=cpu compares CPU-time rates (cpu-particle-steps/s; both builds
-#        must print it), which depend less on what else the machine runs.
+#        must print it), which depend less on what else the machine runs;
+#        METRIC=user compares 1 / (user CPU seconds of the whole process), for
+#        builds that do not print CPU rates (includes start-up: use long runs).
 set -euo pipefail
 A=$1; B=$2; shift 2
 METRIC=${METRIC:-wall}
@@ -14,7 +16,10 @@ ROUNDS=5
 if [ "${1:-}" != "--" ]; then ROUNDS=$1; shift; fi
 [ "${1:-}" = "--" ] && shift
 rate() {
-  if [ "$METRIC" = cpu ]; then "$1" bench "${@:2}" | sed -n 's/^MEDIAN.*cpu-particle-steps\/s=\([0-9.e+]*\).*/\1/p'
+  if [ "$METRIC" = user ]; then
+    local t; t=$( { /usr/bin/time -f '%U' "$1" bench "${@:2}" > /dev/null; } 2>&1 | tail -1)
+    awk -v t="$t" 'BEGIN{printf "%.6g\n", 1/t}'
+  elif [ "$METRIC" = cpu ]; then "$1" bench "${@:2}" | sed -n 's/^MEDIAN.*cpu-particle-steps\/s=\([0-9.e+]*\).*/\1/p'
   else "$1" bench "${@:2}" | sed -n 's/^MEDIAN.* steps\/s=\([0-9.e+]*\).*/\1/p'; fi
 }
 ra=(); rb=()
