@@ -4,12 +4,14 @@
 //   ratchet-soak [--cycles N] [--t0 T] [--csv FILE]   (bench/soak.sh runs 1000 cycles)
 // Invariants, each a failure (exit 1) when broken:
 //   - every CycleRecord field and every disk/wall state value is finite;
-//   - the energy ledger closes: |imbalance| / dissipation <= 1e-2 in every cycle
-//     and its median over the run <= 1e-3. Quiet cycles close to ~1e-4; a
-//     rearrangement event (a burst of sliding, elastic energy released) raises
-//     the integration error of its cycle to ~2e-3 (measured: cycle 28 of this
-//     run, first tried with a 1e-3 per-cycle bound). A bookkeeping error (a
-//     missing or double-counted term) is of the order of the term, >= 1e-2;
+//   - the energy ledger closes and does not drift: |imbalance| / dissipation
+//     <= 1e-2 in every cycle (a bookkeeping error, a term missing or counted
+//     twice, is of the order of the term: >= 1e-2), and its median over the
+//     last tenth of the run at most 1.5 x its median over the second tenth
+//     (after the compaction transient). The closure itself is the
+//     integrator's accuracy and depends on the loading rate (docs/reliability.md:
+//     1.2e-4 at t0 = 300, 1.2e-3 at t0 = 100); a first version demanded a
+//     median <= 1e-3 and failed at t0 = 100 with a flat 1.2e-3;
 //   - the walls stay bounded: each box side within [0.5, 2] x its value after preparation;
 //   - no contact-history leak: the candidate pairs + wall contacts stay below
 //     3 x the disk count (a dense 2D packing has ~2-3 pairs per disk within the skin);
@@ -32,8 +34,14 @@ using namespace ratchet;
 
 namespace {
 
-constexpr double kLedgerBound = 1e-2;        // any cycle
-constexpr double kLedgerMedianBound = 1e-3;  // the run's median
+constexpr double kLedgerBound = 1e-2;  // any cycle
+constexpr double kLedgerDrift = 1.5;   // median of the last tenth / median of the second tenth
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
 
 long rss_kb() {
   std::ifstream f("/proc/self/statm");
@@ -132,18 +140,23 @@ int main(int argc, char** argv) {
   const long growth = rss_ref ? rss_max_after - rss_ref : 0;
   if (growth > 4096) fail(cycles, "resident memory grew by more than 4 MB after the first tenth (kB)",
                           static_cast<double>(growth));
-  std::sort(ledgers.begin(), ledgers.end());
-  const double ledger_median = ledgers.empty() ? 0.0 : ledgers[ledgers.size() / 2];
-  if (!(ledger_median <= kLedgerMedianBound))
-    fail(cycles, "median energy imbalance / dissipation above 1e-3", ledger_median);
+  const std::size_t tenth = std::max<std::size_t>(1, ledgers.size() / 10);
+  const double ledger_median = median(ledgers);
+  const double second_tenth = median(std::vector<double>(ledgers.begin() + std::min(tenth, ledgers.size()),
+                                                         ledgers.begin() + std::min(2 * tenth, ledgers.size())));
+  const double last_tenth = median(std::vector<double>(ledgers.end() - std::min(tenth, ledgers.size()), ledgers.end()));
+  if (ledgers.size() >= 20 && !(last_tenth <= kLedgerDrift * second_tenth))
+    fail(cycles, "the energy imbalance drifts: last tenth's median / second tenth's above 1.5",
+         last_tenth / second_tenth);
   std::printf("soak: %d cycles, %lld steps, %zu disks (t0 = %g t_s)\n", sim.cycle(),
               static_cast<long long>(sim.total_steps()), n, t0);
   std::printf("  RSS: %ld kB at start, %ld kB after cycle %d, at most %ld kB after it (growth %ld kB)\n", rss_first,
               rss_ref, std::max(1, cycles / 10), rss_max_after, growth);
   std::printf("  contact history entries: %zu .. %zu (N = %zu); contact rebuilds %lld\n", hist_min, hist_max, n,
               static_cast<long long>(sim.contact_rebuilds()));
-  std::printf("  |energy imbalance| / dissipation per cycle: median %.3e (bound %.0e), worst %.3e (bound %.0e)\n",
-              ledger_median, kLedgerMedianBound, worst_ledger, kLedgerBound);
+  std::printf("  |energy imbalance| / dissipation per cycle: median %.3e, worst %.3e (bound %.0e); median of the "
+              "second tenth %.3e, of the last tenth %.3e (drift bound x%.1f)\n",
+              ledger_median, worst_ledger, kLedgerBound, second_tenth, last_tenth, kLedgerDrift);
   std::printf("  box sides relative to the prepared box: %.5f .. %.5f\n", box_lo, box_hi);
   std::printf("  gamma_P after the last cycle: %.6e; state hash %016llx\n", sim.cycles().back().gamma_p,
               static_cast<unsigned long long>(sim.state_hash()));

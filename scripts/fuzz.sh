@@ -16,7 +16,8 @@ TARGETS=("$@")
 CXX_FUZZ=${CXX_FUZZ:-clang++-14}
 command -v "$CXX_FUZZ" >/dev/null || { echo "error: $CXX_FUZZ not found (scripts/setup.sh installs clang-14)" >&2; exit 1; }
 
-CXX=$CXX_FUZZ cmake -S "$ROOT/fuzz" -B "$BUILD" -G Ninja > "$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 1; }
+mkdir -p "$BUILD"
+CXX=$CXX_FUZZ cmake -S "$ROOT/fuzz" -B "$BUILD" -G Ninja > "$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log"; exit 1; }
 cmake --build "$BUILD" -j "$(nproc)"
 mkdir -p "$BUILD/artifacts"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}

@@ -17,7 +17,7 @@ row() {  # row CLASS WHAT -- command...
   msg=$(grep -m1 -E "error|Error|ERROR|interrupted|^[A-Z].*: " err.log || head -1 err.log)
   [ -n "$msg" ] || msg=$(head -1 out.log)
   msg=${msg//|/\\|}
-  printf '| %s | %s | %s | `%s` |\n' "$cls" "$what" "$rc" "$msg"
+  printf '| %s | %s | %s | `` %s `` |\n' "$cls" "$what" "$rc" "$msg"
 }
 scene() { printf '%s' "$1" > scene.json; }
 
@@ -94,7 +94,7 @@ row run "preparation does not reach rest" -- "$R" run two_disks --quiet --set pr
 # SIGINT: the run stops at the next step, checkpoints mid-cycle, says how to go on.
 "$R" run ratcheting --quiet --set loading.t0=3000 --set loading.cycles=2 --out int >out.log 2>err.log & pid=$!
 while [ ! -f int/checkpoint.bin ]; do sleep 0.1; done; sleep 0.5; kill -INT $pid; wait $pid; rc=$?
-printf '| signal | SIGINT during a cycle | %s | `%s` |\n' "$rc" "$(grep -m1 continue err.log)"
+printf '| signal | SIGINT during a cycle | %s | `` %s `` |\n' "$rc" "$(grep -m1 continue err.log)"
 "$R" run ratcheting --quiet --set loading.t0=3000 --set loading.cycles=2 --out kill >/dev/null 2>&1 & pid=$!
 while [ ! -f kill/checkpoint.bin ]; do sleep 0.1; done; sleep 0.5; kill -KILL $pid; wait $pid; rc=$?
 row signal "SIGKILL, then resume (prints where it restarts)" -- "$R" resume kill --quiet --cycles 1

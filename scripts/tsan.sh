@@ -6,8 +6,9 @@
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${TSAN_BUILD_DIR:-$ROOT/build-tsan}
-CXX=${CXX_TSAN:-clang++-14} cmake -S "$ROOT/tests/tsan" -B "$BUILD" -G Ninja > "$BUILD.configure.log" 2>&1 \
-  || { cat "$BUILD.configure.log"; exit 1; }
+mkdir -p "$BUILD"
+CXX=${CXX_TSAN:-clang++-14} cmake -S "$ROOT/tests/tsan" -B "$BUILD" -G Ninja > "$BUILD/configure.log" 2>&1 \
+  || { cat "$BUILD/configure.log"; exit 1; }
 cmake --build "$BUILD" -j "$(nproc)"
 ARCHER=${ARCHER:-/usr/lib/llvm-14/lib/libarcher.so}
 [ -f "$ARCHER" ] || { echo "error: $ARCHER missing (apt-get install libomp-14-dev)" >&2; exit 1; }
