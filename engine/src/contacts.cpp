@@ -31,9 +31,20 @@ void ContactList::rebuild(const Disks& d, const Walls& w) {
     ymax = std::max(ymax, d.y[i]);
   }
   const double cell = 2.0 * rmax + skin_;
-  // Cap the grid so that a disk that escaped far cannot make it huge.
-  const int nx = static_cast<int>(std::clamp((xmax - xmin) / cell + 1.0, 1.0, 4096.0));
-  const int ny = static_cast<int>(std::clamp((ymax - ymin) / cell + 1.0, 1.0, 4096.0));
+  // Cap the grid so that a disk that escaped far cannot make it huge: at
+  // most 4096 cells a side and 16 N + 4096 in all (a packing needs about N
+  // / 4). Disks beyond the cap share the last row or column, which keeps the
+  // search correct and only slows it for the escaped disk. (The fuzzer found
+  // a blown-up state filling a 4096^2 grid at every rebuild.)
+  double fx = std::clamp((xmax - xmin) / cell + 1.0, 1.0, 4096.0);
+  double fy = std::clamp((ymax - ymin) / cell + 1.0, 1.0, 4096.0);
+  const double max_cells = 16.0 * n + 4096.0;
+  if (fx * fy > max_cells) {
+    if (fx >= fy) fx = std::max(1.0, std::min(fx, max_cells / fy));
+    else fy = std::max(1.0, std::min(fy, max_cells / fx));
+    if (fx * fy > max_cells) fx = fy = std::floor(std::sqrt(max_cells));
+  }
+  const int nx = static_cast<int>(fx), ny = static_cast<int>(fy);
   // Cells of width `cell`: every partner of a disk lies in the 3x3 block
   // around it (clamping at the grid's edge only merges far cells).
   // Clamped as doubles before the cast: a NaN or huge coordinate (a run

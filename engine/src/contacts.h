@@ -49,6 +49,7 @@ class ContactList {
   // Reference state of the last build (saved in checkpoints for bit-exact resume).
   std::vector<double> ref_x, ref_y;
   double ref_L[2] = {0.0, 0.0};
+  std::size_t grid_cells() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }  // of the last build
 
  private:
   double skin_ = 0.0;

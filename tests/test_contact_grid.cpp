@@ -1,0 +1,51 @@
+// The contact search's cell grid stays bounded when a disk escapes far from
+// the box (a run about to fail its state check, or a fuzzed checkpoint), and
+// the pairs it finds are still every pair within the skin.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "contacts.h"
+
+using namespace ratchet;
+
+namespace {
+std::set<std::pair<int, int>> brute_force(const Disks& d, double skin) {
+  std::set<std::pair<int, int>> out;
+  for (int i = 0; i < static_cast<int>(d.size()); ++i)
+    for (int j = i + 1; j < static_cast<int>(d.size()); ++j)
+      if (std::hypot(d.x[i] - d.x[j], d.y[i] - d.y[j]) < d.r[i] + d.r[j] + skin) out.insert({i, j});
+  return out;
+}
+}  // namespace
+
+TEST(ContactGrid, EscapedDiskKeepsTheGridSmallAndThePairsRight) {
+  Disks d;
+  const int n = 200;
+  d.resize(n);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < n; ++i) {
+    d.r[i] = 0.02 + 0.01 * u(rng);
+    d.x[i] = u(rng);
+    d.y[i] = u(rng);
+  }
+  // Two disks far away, one of them next to a third, so the far cell must still find its pair.
+  d.x[0] = 1e7;
+  d.y[0] = 3e6;
+  d.x[1] = 1e7 + 0.03;
+  d.y[1] = 3e6;
+  Walls w;
+  w.L[0] = w.L[1] = 1.0;
+  ContactList c;
+  c.set_skin(0.01);
+  c.rebuild(d, w);
+  EXPECT_LE(c.grid_cells(), static_cast<std::size_t>(16 * n + 4096));
+  std::set<std::pair<int, int>> found;
+  for (const Pair& p : c.pairs) found.insert({std::min(p.i, p.j), std::max(p.i, p.j)});
+  const auto want = brute_force(d, 0.01);
+  EXPECT_TRUE(want.count({0, 1}));
+  for (const auto& p : want) EXPECT_TRUE(found.count(p)) << p.first << "-" << p.second;
+}
