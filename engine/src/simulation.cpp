@@ -16,6 +16,7 @@
 #include "observe/cycle_analysis.h"
 #include "ratchet/durable_file.h"
 #include "ratchet/scene_io.h"
+#include "run_checks.h"
 #include "world.h"
 
 namespace ratchet {
@@ -245,37 +246,25 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), impl_(std::make_uniq
   }
   configure_world(w, scene_, scales_);
   w.ledger = scene_.output.energy;
+  const DeepPair deep = deepest_overlap(k.x, k.y, k.r);
+  if (deep.i >= 0) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "particles.packing '%s': disks %d and %d (radii %g and %g m) overlap by %g m, more than the "
+                  "smaller radius (one is pushed into the other); a packing must start with overlaps below the "
+                  "smaller radius of each pair: move them apart or regenerate it with `ratchet prepare`",
+                  scene_.particles.packing.c_str(), deep.i, deep.j, k.r[deep.i], k.r[deep.j], deep.overlap);
+    throw std::invalid_argument(msg);
+  }
 }
 
 bool Simulation::prepared() const { return impl_->prepared; }
 
-static void check_state(const World& w, const char* phase) {
-  const Disks& d = w.disks;
-  const double span = 10.0 * std::max(w.walls.L[0], w.walls.L[1]);
-  for (int a = 0; a < 2; ++a) {
-    if (!std::isfinite(w.walls.L[a]) || w.walls.L[a] <= 0.0 || w.walls.L[a] > 1e3 * span) {
-      char msg[300];
-      std::snprintf(msg, sizeof msg,
-                    "%s: the %s wall blew up at step %lld (position %g m, velocity %g m/s); "
-                    "reduce integration.dt_fraction or increase walls.mass_rows",
-                    phase, a == 0 ? "right" : "top", static_cast<long long>(w.steps), w.walls.L[a], w.walls.v[a]);
-      throw RunError(msg);
-    }
-  }
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    const bool finite = std::isfinite(d.x[i]) && std::isfinite(d.y[i]) && std::isfinite(d.vx[i]) &&
-                        std::isfinite(d.vy[i]) && std::isfinite(d.w[i]);
-    const bool inside = d.x[i] > -span && d.x[i] < span && d.y[i] > -span && d.y[i] < span;
-    if (!finite || !inside) {
-      char msg[400];
-      std::snprintf(msg, sizeof msg,
-                    "%s: disk %zu (radius %g m) %s at step %lld: position (%g, %g) m, velocity (%g, %g) m/s, "
-                    "omega %g 1/s; reduce integration.dt_fraction (now dt = %g s)",
-                    phase, i, d.r[i], finite ? "left the box" : "has a non-finite state",
-                    static_cast<long long>(w.steps), d.x[i], d.y[i], d.vx[i], d.vy[i], d.w[i], w.law.dt);
-      throw RunError(msg);
-    }
-  }
+// The failure checks (run_checks.h), every ~t_s of simulated time.
+static RunLimits run_limits(const Simulation::Impl& m, const Scene& sc) {
+  RunLimits l;
+  l.kinetic_max = static_cast<double>(m.world.disks.size()) * sc.loading.p0 * sc.contact.k_n * m.r_mean * m.r_mean;
+  return l;
 }
 
 void Simulation::prepare(const std::function<bool(double)>& progress) {
@@ -297,7 +286,7 @@ void Simulation::prepare(const std::function<bool(double)>& progress) {
     w.walls.sigma[0] = w.walls.sigma[1] = p0 * ramp;
     w.step();
     if (s % check_every) continue;
-    check_state(w, "preparation");
+    check_world(w, "preparation", run_limits(m, scene_));
     const double tn = (w.time - t_begin) / ts;
     const bool quiet = w.kinetic_energy() < scene_.prep.rest_ke * ke_scale;
     const bool loaded = ramp >= 1.0 && std::fabs(m.wall_stress(0) / p0 - 1.0) < scene_.prep.rest_stress &&
@@ -454,8 +443,9 @@ bool Simulation::step() {
   m.cycle_step = k;
 
   const long long every = spc / scene_.analysis.samples_per_cycle;
+  const long long check_every = std::max(1LL, static_cast<long long>(std::llround(scales_.t_s / scales_.dt)));
+  if (k % check_every == 0) check_world(w, "cyclic loading", run_limits(m, scene_));
   if (k % every == 0) {
-    check_state(w, "cyclic loading");
     m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
   }
   if (m.sink && k % (spc / scene_.output.series_per_cycle) == 0) m.sink(sample());

@@ -1,0 +1,114 @@
+#include "run_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <numeric>
+
+#include "ratchet/simulation.h"
+
+namespace ratchet {
+
+namespace {
+
+[[noreturn]] void fail(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+void fail(const char* fmt, ...) {
+  char msg[600];
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  throw RunError(msg);
+}
+
+bool finite(double a, double b, double c) { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c); }
+
+}  // namespace
+
+void check_world(const World& w, const char* phase, const RunLimits& limits) {
+  const Disks& d = w.disks;
+  const long long step = static_cast<long long>(w.steps);
+  const double dt = w.law.dt;
+  for (int a = 0; a < 2; ++a) {
+    const char* name = a == 0 ? "right" : "top";
+    if (!finite(w.walls.L[a], w.walls.v[a], w.walls.f_disks[a]) || !std::isfinite(w.walls.sigma[a]) ||
+        w.walls.L[a] <= 0.0) {
+      fail("%s: the %s wall blew up at step %lld (position %g m, velocity %g m/s, force of the disks %g N, "
+           "applied stress %g N/m); reduce integration.dt_fraction (dt = %g s) or increase walls.mass_rows",
+           phase, name, step, w.walls.L[a], w.walls.v[a], w.walls.f_disks[a], w.walls.sigma[a], dt);
+    }
+  }
+  const double L1 = w.walls.L[0], L2 = w.walls.L[1];
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const bool state_ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]);
+    const bool force_ok = finite(d.fx[i], d.fy[i], d.tq[i]);
+    if (!state_ok || !force_ok) {
+      fail("%s: disk %zu (radius %g m) has a non-finite %s at step %lld: position (%g, %g) m, velocity (%g, %g) "
+           "m/s, omega %g 1/s, force (%g, %g) N, torque %g N m; reduce integration.dt_fraction (dt = %g s)",
+           phase, i, d.r[i], state_ok ? "force" : "state", step, d.x[i], d.y[i], d.vx[i], d.vy[i], d.w[i], d.fx[i],
+           d.fy[i], d.tq[i], dt);
+    }
+    const char* wall = d.x[i] < 0.0 ? "left" : d.x[i] > L1 ? "right" : d.y[i] < 0.0 ? "bottom" : d.y[i] > L2 ? "top"
+                                                                                                          : nullptr;
+    if (wall) {
+      fail("%s: disk %zu (radius %g m) was pushed through the %s wall at step %lld: centre (%g, %g) m in the box "
+           "[0, %g] x [0, %g] m, velocity (%g, %g) m/s; the load or the time step is too large for the contact "
+           "stiffness (lower loading.p0 or delta_sigma, or integration.dt_fraction)",
+           phase, i, d.r[i], wall, step, d.x[i], d.y[i], L1, L2, d.vx[i], d.vy[i]);
+    }
+  }
+  // Every listed pair, not only those flagged touching: the flags are those
+  // of the last force evaluation.
+  for (const Pair& p : w.contacts.pairs) {
+    const double dist = std::hypot(d.x[p.i] - d.x[p.j], d.y[p.i] - d.y[p.j]);
+    const double overlap = d.r[p.i] + d.r[p.j] - dist;
+    const double rmin = std::min(d.r[p.i], d.r[p.j]);
+    if (overlap > rmin) {
+      fail("%s: disks %d and %d (radii %g and %g m) overlap by %g m, more than the smaller radius, at step %lld "
+           "(normal force %g N): one was pushed through the other; the load or the time step is too large for the "
+           "contact stiffness (lower loading.p0 or delta_sigma, or integration.dt_fraction)",
+           phase, p.i, p.j, d.r[p.i], d.r[p.j], overlap, step, p.fn);
+    }
+  }
+  if (limits.kinetic_max > 0.0) {
+    const double ke = w.kinetic_energy();
+    if (!(ke <= limits.kinetic_max)) {
+      std::size_t worst = 0;
+      double e_worst = -1.0;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        const double e = 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
+        if (e > e_worst) e_worst = e, worst = i;
+      }
+      fail("%s: the kinetic energy blew up at step %lld: %g J, above the limit %g J (N P0 R^2); the fastest is disk "
+           "%zu (radius %g m) at (%g, %g) m with velocity (%g, %g) m/s and omega %g 1/s; reduce "
+           "integration.dt_fraction (dt = %g s)",
+           phase, step, ke, limits.kinetic_max, worst, d.r[worst], d.x[worst], d.y[worst], d.vx[worst], d.vy[worst],
+           d.w[worst], dt);
+    }
+  }
+}
+
+DeepPair deepest_overlap(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& r) {
+  // Sweep in x: only pairs closer in x than the sum of radii can overlap.
+  std::vector<int> order(x.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
+  const double rmax = r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
+  DeepPair best;
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    const int i = order[a];
+    for (std::size_t b = a + 1; b < order.size() && x[order[b]] - x[i] < r[i] + rmax; ++b) {
+      const int j = order[b];
+      const double overlap = r[i] + r[j] - std::hypot(x[i] - x[j], y[i] - y[j]);
+      if (overlap > std::min(r[i], r[j]) && overlap > best.overlap) {
+        best.i = std::min(i, j);
+        best.j = std::max(i, j);
+        best.overlap = overlap;
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace ratchet
