@@ -80,9 +80,10 @@ void expect_finite(const CycleRecord& r) {
 
 // The shipped scenes close the ledger to 6e-5 of the dissipation per cycle
 // (docs/model.md). Here, with 60 disks and a 400 t_s cycle, the cases below
-// measured at most 3e-4 (see each test); 1e-2 is the documented bound: a
-// scheme that went unstable or lost energy would miss it by orders.
-constexpr double kLedgerBound = 1e-2;
+// measured 1e-5 to 1.2e-3 (zero damping; each test prints its value); 5e-3
+// is the documented bound: a scheme that went unstable or lost energy would
+// miss it by orders.
+constexpr double kLedgerBound = 5e-3;
 
 }  // namespace
 
