@@ -176,8 +176,9 @@ long double segment_reference(long double u) {
 }
 
 // contact_law.h's segment() as shipped, and its two formulas separately
-// (R = 1, a = sqrt(1 - u^2)): the angle formula and the series, here with
-// 10 terms (the switch at u = 0.15 before this study) and 12 (now, to 0.25).
+// (R = 1, a = sqrt(1 - u^2)): the angle formula and the series, with 10
+// terms (contact_law.h, below u = 0.15) and with 12 (exact to u = 0.25: the
+// alternative measured in docs/accuracy.md).
 double by_series(double u) { return segment(1.0, u, std::sqrt(1.0 - u * u)); }
 double by_angle(double u) { return segment_unit(2.0 * std::atan2(u, std::sqrt(1.0 - u * u))); }
 template <int Terms>

@@ -42,7 +42,7 @@ if [ "$MODE" = quick ]; then
   FIRST_GEAR="0.2 0.35 0.5 0.7 0.9"
   FIRST_VERLET="0.05 0.1 0.2 0.35 0.5 0.7 0.9"
   ENS_N=200 ENS_T0=2000 ENS_CYCLES=10 ENS_SEEDS="1 2 3 4"
-  ENS_CONFIGS="gear5:0.25 gear5:0.5 verlet:0.25"
+  ENS_CONFIGS="gear5:0.25 gear5:0.5 verlet:0.25 verlet:0.5"
   RATE_T0S="1000 2000 5000 10000 20000" RATE_CYCLES=3 RATE_INTEGRATOR=gear5:0.5
 else
   FIRST_T0=20000
@@ -54,8 +54,7 @@ else
   RATE_T0S="1000 2000 5000 10000 20000 40000 100000" RATE_CYCLES=5 RATE_INTEGRATOR=gear5:0.5
 fi
 
-JOBFILE=$WORK/jobs.txt
-: > "$JOBFILE"
+JOBFILE=$WORK/jobs.$$.txt
 job() {  # name checkpoint cycles sets...: a run from a prepared checkpoint
   local name=$1 from=$2 cycles=$3
   shift 3
@@ -74,6 +73,7 @@ prepared() {  # checkpoint scene sets...: prepare once, save the checkpoint
 }
 
 if [ "$REPORT_ONLY" = 0 ]; then
+  : > "$JOBFILE"
   nice -n 10 "$ACC" impact --out "$OUT/impact.csv"
   nice -n 10 "$ACC" lens --out "$OUT/lens_error.csv" --packings "$N400" "$N1000" --dist-out "$OUT/lens_u.csv" \
     > "$OUT/lens_cost.csv"
@@ -89,6 +89,10 @@ if [ "$REPORT_ONLY" = 0 ]; then
   done
   for f in $FIRST_VERLET; do
     job "first_verlet_$f" "$C1" 1 integration.integrator=verlet integration.dt_fraction=$f
+  done
+  # The sensitivity floor: steps 1 % apart have the same truncation error.
+  for cfg in gear5:0.505 verlet:0.505 verlet:0.0505; do
+    job "perturb_${cfg%%:*}_${cfg##*:}" "$C1" 1 integration.integrator=${cfg%%:*} integration.dt_fraction=${cfg##*:}
   done
 
   # 3. Ensembles: per seed a packing prepared once (Verlet, cheaper), brought
@@ -124,6 +128,7 @@ if [ "$REPORT_ONLY" = 0 ]; then
   echo "$(wc -l < "$JOBFILE") runs to do in $WORK/runs ($JOBS at a time)"
   # Longest first (the file is in that order within each study) keeps both jobs busy.
   xargs -P "$JOBS" -I{} sh -c '{}' < "$JOBFILE"
+  rm -f "$JOBFILE"
 fi
 
 "${PYTHON:-/usr/bin/python3}" "$ROOT/scripts/accuracy_report.py" --work "$WORK" --mode "$MODE" --root "$ROOT"

@@ -185,6 +185,25 @@ if ref:
     footer(fig, f"{CMD}")
     fig.savefig(os.path.join(OUT, "first_cycle_gamma.png"), dpi=110)
     plt.close(fig)
+    # The floor: pairs of runs whose steps differ by 1 % (the same truncation
+    # error to 1-5 %), so their difference is the trajectory's sensitivity.
+    def diff(a, b):
+        ma, ca, sa = a
+        mb, cb, sb = b
+        ga = np.array([float(x["gamma"]) for x in sa])
+        gb = np.array([float(x["gamma"]) for x in sb])
+        n = min(len(ga), len(gb))
+        return (float(np.max(np.abs(ga[:n] - gb[:n])) / scale),
+                abs(float(ca[0]["gamma_p"]) / float(cb[0]["gamma_p"]) - 1),
+                abs(float(ca[0]["m_r"]) / float(cb[0]["m_r"]) - 1), abs(float(ca[0]["zeta"]) / float(cb[0]["zeta"]) - 1))
+    floor_rows = []
+    for a, b in (("perturb_gear5_0.505", "first_gear5_0.5"), ("perturb_verlet_0.505", "first_verlet_0.5"),
+                 ("perturb_verlet_0.0505", "first_verlet_0.05")):
+        ra, rb = run(a), run(b)
+        if ra and rb and ra[1] and rb[1]:
+            floor_rows.append([f"{ra[0]['integrator']} {ra[0]['dt_fraction']:.4g} against {rb[0]['dt_fraction']:.4g}"]
+                              + [fmt(v) for v in diff(ra, rb)])
+    tables["first_floor"] = md_table(["pair (dt / bound)", "γ(t)", "γ_P", "M_R", "ζ"], floor_rows)
     tables["first_ref"] = (f"Reference: Gear-5, dt = {mref['dt_fraction']:.3g} of its bound "
                            f"({mref['steps_per_cycle']} steps per cycle, {float(cref[0]['cpu_s']):.1f} s CPU): "
                            f"γ_P = {gp_ref:.6e}, M_R = {mr_ref:.2f} P0, ζ = {zeta_ref:.4f}.")
@@ -269,9 +288,10 @@ if ens:
     for s in stats.values():
         col = "C0" if s["integrator"] == "gear5" else "C3"
         mk = "o" if s["law"] == "classic" else "s"
-        axes[1].errorbar([x], [s["rate_mean"]], yerr=[s["rate_se"]], fmt=mk, color=col, capsize=3)
+        fin = lambda v: v if math.isfinite(v) else 0.0  # noqa: E731
+        axes[1].errorbar([x], [s["rate_mean"]], yerr=[fin(s["rate_se"])], fmt=mk, color=col, capsize=3)
         axes[1].plot([x] * len(s["rates"]), s["rates"], ".", color="0.6")
-        axes[2].errorbar([x], [s["m_r_mean"]], yerr=[s["m_r_se"]], fmt=mk, color=col, capsize=3)
+        axes[2].errorbar([x], [s["m_r_mean"]], yerr=[fin(s["m_r_se"])], fmt=mk, color=col, capsize=3)
         labels.append(f"{s['law'][:4]}\n{s['integrator']}\n{s['dt_fraction']}")
         x += 1
     for ax, yl in ((axes[1], f"dγ_P/dN, cycles {window[0]}–{window[1]} (mean ± s.e.; dots: seeds)"),
@@ -336,7 +356,7 @@ u = [float(r["u"]) for r in le]
 fig, ax = plt.subplots(figsize=(7, 4.2))
 for key, lab in (("rel_err_series10", "10-term series"), ("rel_err_series12", "12-term series"),
                  ("rel_err_angle", "angle formula (x − sin x)/2"),
-                 ("rel_err_contact_law", "contact_law.h as built (12 terms below u = 0.25)")):
+                 ("rel_err_contact_law", "segment() in contact_law.h (10 terms below u = 0.15)")):
     ax.loglog(u, [max(float(r[key]), 1e-19) for r in le], label=lab)
 ax.axvline(0.15, color="0.5", ls=":")
 ax.axvline(0.25, color="0.5", ls="--")

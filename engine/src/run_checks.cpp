@@ -61,14 +61,15 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
   // Every listed pair, not only those flagged touching: the flags are those
   // of the last force evaluation.
   for (const Pair& p : w.contacts.pairs) {
-    const double dist = std::hypot(d.x[p.i] - d.x[p.j], d.y[p.i] - d.y[p.j]);
-    const double overlap = d.r[p.i] + d.r[p.j] - dist;
-    const double rmin = std::min(d.r[p.i], d.r[p.j]);
-    if (overlap > rmin) {
-      fail("%s: disks %d and %d (radii %g and %g m) overlap by %g m, more than the smaller radius, at step %lld "
+    // overlap > r_min  <=>  d < r_max: no square root for the pairs that pass.
+    const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
+    const double rmin = std::min(d.r[p.i], d.r[p.j]), rmax = std::max(d.r[p.i], d.r[p.j]);
+    if (dx * dx + dy * dy < rmax * rmax) {
+      const double overlap = d.r[p.i] + d.r[p.j] - std::sqrt(dx * dx + dy * dy);
+      fail("%s: disks %d and %d (radii %g and %g m) overlap by %g m, more than the smaller radius %g m, at step %lld "
            "(normal force %g N): one was pushed through the other; the load or the time step is too large for the "
            "contact stiffness (lower loading.p0 or delta_sigma, or integration.dt_fraction)",
-           phase, p.i, p.j, d.r[p.i], d.r[p.j], overlap, step, p.fn);
+           phase, p.i, p.j, d.r[p.i], d.r[p.j], overlap, rmin, step, p.fn);
     }
   }
   if (limits.kinetic_max > 0.0) {
