@@ -44,6 +44,7 @@ if [ "$MODE" = quick ]; then
   ENS_N=200 ENS_T0=2000 ENS_CYCLES=10 ENS_SEEDS="1 2 3 4"
   ENS_CONFIGS="gear5:0.25 gear5:0.5 verlet:0.25 verlet:0.5"
   RATE_T0S="1000 2000 5000 10000 20000" RATE_CYCLES=3 RATE_INTEGRATOR=gear5:0.5
+  RATEV_T0S="1000 2000 5000 10000 20000 40000 100000" RATEV_CYCLES=2
 else
   FIRST_T0=20000
   FIRST_REF=0.05
@@ -52,6 +53,7 @@ else
   ENS_N=1000 ENS_T0=20000 ENS_CYCLES=30 ENS_SEEDS="1 2 3 4 5 6 7 8"
   ENS_CONFIGS="gear5:0.25 gear5:0.5 verlet:0.25 verlet:0.5"
   RATE_T0S="1000 2000 5000 10000 20000 40000 100000" RATE_CYCLES=5 RATE_INTEGRATOR=gear5:0.5
+  RATEV_T0S="1000 2000 5000 10000 20000 40000 100000 200000" RATEV_CYCLES=5
 fi
 
 JOBFILE=$WORK/jobs.$$.txt
@@ -123,6 +125,10 @@ if [ "$REPORT_ONLY" = 0 ]; then
     output.series_per_cycle=20
   for t0 in $RATE_T0S; do
     job "rate_t0_$t0" "$C3" $RATE_CYCLES loading.t0=$t0
+  done
+  # The same front with Verlet at 0.5 (8x cheaper per t_s), further in t0.
+  for t0 in $RATEV_T0S; do
+    job "ratev_t0_$t0" "$C3" $RATEV_CYCLES loading.t0=$t0 integration.integrator=verlet integration.dt_fraction=0.5
   done
 
   echo "$(wc -l < "$JOBFILE") runs to do in $WORK/runs ($JOBS at a time)"

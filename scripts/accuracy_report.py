@@ -238,7 +238,10 @@ if ens:
             n = np.array([int(c["cycle"]) for c in cyc])
             g = np.array([float(c["gamma_p"]) for c in cyc])
             rates.append(np.polyfit(n, g, 1)[0])
-            mrs.append(np.mean([float(c["m_r"]) for c in cyc]))
+            # M_R from the mean resilient strain: per cycle Delta sigma / gamma_R
+            # is wild when gamma_R comes near zero in a 200-disk sample.
+            dsig = float(cyc[0]["m_r"]) * float(cyc[0]["gamma_r"])
+            mrs.append(dsig / np.mean([float(c["gamma_r"]) for c in cyc]))
             gps.append(float(cy[-1]["gamma_p"]))
             cpus.append(np.mean([float(c["cpu_s"]) for c in cy]))
         if not rates:
@@ -295,7 +298,7 @@ if ens:
         labels.append(f"{s['law'][:4]}\n{s['integrator']}\n{s['dt_fraction']}")
         x += 1
     for ax, yl in ((axes[1], f"dγ_P/dN, cycles {window[0]}–{window[1]} (mean ± s.e.; dots: seeds)"),
-                   (axes[2], f"M_R / P0, cycles {window[0]}–{window[1]}")):
+                   (axes[2], f"M_R = Δσ / mean γ_R, cycles {window[0]}–{window[1]}")):
         ax.set_xticks(range(len(labels)))
         ax.set_xticklabels(labels, fontsize=7)
         ax.set_ylabel(yl, fontsize=8)
@@ -307,48 +310,83 @@ if ens:
     fig.savefig(os.path.join(OUT, "ensemble.png"), dpi=110)
     plt.close(fig)
     tables["ensemble"] = md_table(
-        ["law", "integrator", "dt / bound", "seeds", f"dγ_P/dN (cycles {window[0]}–{window[1]})", "M_R / P0",
+        ["law", "integrator", "dt / bound", "seeds", f"dγ_P/dN (cycles {window[0]}–{window[1]})", "Δσ/⟨γ_R⟩ (P0)",
          "CPU s per cycle"],
         [[s["law"], s["integrator"], s["dt_fraction"], s["seeds"], f"{fmt(s['rate_mean'])} ± {fmt(s['rate_se'], 2)}",
           f"{s['m_r_mean']:.1f} ± {s['m_r_se']:.1f}", f"{s['cpu_per_cycle']:.1f}"] for s in stats.values()])
 
 # ---------------------------------------------------------- loading rate
-rate = []
-for p in glob.glob(os.path.join(RUNS, "rate_t0_*_run.json")):
-    name = os.path.basename(p)[: -len("_run.json")]
-    r = run(name)
-    if r and r[1]:
-        rate.append(r)
-rate.sort(key=lambda r: r[0]["t0_ts"])
-if rate:
+# Every run starts from the same prepared state, so cycle 1 differs only by
+# t0 (no accumulated divergence); the last cycle is shown as well.
+def rate_series(prefix):
+    out = []
+    for p in glob.glob(os.path.join(RUNS, prefix + "*_run.json")):
+        r = run(os.path.basename(p)[: -len("_run.json")])
+        if r and r[1]:
+            out.append(r)
+    out.sort(key=lambda r: r[0]["t0_ts"])
     rows = []
-    for m, cy, _ in rate:
-        last = cy[-1]
-        rows.append(dict(t0_ts=m["t0_ts"], cycles=len(cy), m_r=float(last["m_r"]), zeta=float(last["zeta"]),
-                         rate=float(last["rate"]), gamma_p=float(last["gamma_p"]),
+    for m, cy, _ in out:
+        c1, last = cy[0], cy[-1]
+        rows.append(dict(t0_ts=m["t0_ts"], integrator=m["integrator"], dt_fraction=m["dt_fraction"], cycles=len(cy),
+                         m_r_1=float(c1["m_r"]), zeta_1=float(c1["zeta"]), dgamma_1=float(c1["rate"]),
+                         m_r_last=float(last["m_r"]), zeta_last=float(last["zeta"]), dgamma_last=float(last["rate"]),
                          cpu_per_cycle=float(np.mean([float(c["cpu_s"]) for c in cy]))))
+    return rows
+
+
+rate_sets = [(lab, rate_series(pre)) for pre, lab in (("rate_t0_", "Gear-5 0.5"), ("ratev_t0_", "Verlet 0.5"))]
+rate_sets = [(lab, rows) for lab, rows in rate_sets if rows]
+
+
+def front(rows, key, tol=0.05):
+    """Smallest t0 from which every value is within tol of the largest t0's."""
+    ref = rows[-1][key]
+    t = rows[-1]["t0_ts"]
+    for r in reversed(rows):
+        if abs(r[key] / ref - 1) > tol:
+            break
+        t = r["t0_ts"]
+    return t
+
+
+if rate_sets:
     with open(os.path.join(OUT, "loading_rate.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w = csv.DictWriter(f, fieldnames=list(rate_sets[0][1][0].keys()))
         w.writeheader()
-        w.writerows(rows)
-    top = rows[-1]
+        for _, rows in rate_sets:
+            w.writerows(rows)
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
-    for ax, key, lab in ((axes[0], "m_r", "M_R / P0"), (axes[1], "zeta", "ζ"), (axes[2], "rate", "Δγ per cycle")):
-        ax.semilogx([r["t0_ts"] for r in rows], [r[key] for r in rows], "-o")
-        ax.set_xlabel("t0 (t_s)")
-        ax.set_ylabel(f"{lab}, cycle {rows[0]['cycles']}")
-        ax.grid(True, which="both", alpha=0.3)
-    fig.suptitle(f"Loading rate: 400 disks (assets/packings/n400.xyr), Δσ = 0.2, cycle {rows[0]['cycles']} of each run")
+    for (lab, rows), col in zip(rate_sets, ("C0", "C3")):
+        for ax, key, yl in ((axes[0], "m_r", "M_R / P0"), (axes[1], "zeta", "ζ"), (axes[2], "dgamma", "Δγ_P per cycle")):
+            ax.semilogx([r["t0_ts"] for r in rows], [r[key + "_1"] for r in rows], "-o", color=col, label=f"{lab}, cycle 1")
+            ax.semilogx([r["t0_ts"] for r in rows], [r[key + "_last"] for r in rows], ":", marker=".", color=col,
+                        label=f"{lab}, cycle {rows[0]['cycles']}")
+            ax.set_xlabel("t0 (t_s)")
+            ax.set_ylabel(yl)
+            ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Loading rate: 400 disks (assets/packings/n400.xyr), Δσ = 0.2, every run from the same prepared state")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
-    footer(fig, f"{CMD}  (rate_t0_* runs: build/bench/ratchet-accuracy cycles --from <prepared n400 checkpoint> "
-                "--set loading.t0=...)")
+    footer(fig, f"{CMD}  (rate_t0_*, ratev_t0_* runs: build/bench/ratchet-accuracy cycles --from <prepared n400 "
+                "checkpoint> --set loading.t0=...)")
     fig.savefig(os.path.join(OUT, "loading_rate.png"), dpi=110)
     plt.close(fig)
+    trows = []
+    for lab, rows in rate_sets:
+        top = rows[-1]
+        for r in rows:
+            trows.append([lab, f"{r['t0_ts']:g}", f"{r['m_r_1']:.1f}", fmt(r["m_r_1"] / top["m_r_1"] - 1, 2),
+                          f"{r['zeta_1']:.3f}", fmt(r["zeta_1"] / top["zeta_1"] - 1, 2), fmt(r["dgamma_1"]),
+                          fmt(r["dgamma_1"] / top["dgamma_1"] - 1, 2), f"{r['m_r_last']:.1f}", f"{r['zeta_last']:.3f}",
+                          fmt(r["dgamma_last"]), f"{r['cpu_per_cycle']:.1f}"])
     tables["loading_rate"] = md_table(
-        ["t0 (t_s)", "M_R / P0", "rel. to largest t0", "ζ", "rel.", "Δγ per cycle", "rel.", "CPU s per cycle"],
-        [[f"{r['t0_ts']:g}", f"{r['m_r']:.2f}", fmt(r["m_r"] / top["m_r"] - 1, 2), f"{r['zeta']:.4f}",
-          fmt(r["zeta"] / top["zeta"] - 1, 2), fmt(r["rate"]), fmt(r["rate"] / top["rate"] - 1, 2),
-          f"{r['cpu_per_cycle']:.1f}"] for r in rows])
+        ["integrator", "t0 (t_s)", "M_R (cycle 1)", "rel. to largest t0", "ζ (1)", "rel.", "Δγ_P (1)", "rel.",
+         "M_R (last)", "ζ (last)", "Δγ_P (last)", "CPU s per cycle"], trows)
+    tables["rate_front"] = md_table(
+        ["integrator", "largest t0", "M_R within 5 % from", "ζ within 5 % from", "Δγ_P within 5 % from"],
+        [[lab, f"{rows[-1]['t0_ts']:g}", f"{front(rows, 'm_r_1'):g}", f"{front(rows, 'zeta_1'):g}",
+          f"{front(rows, 'dgamma_1'):g}"] for lab, rows in rate_sets])
 
 # -------------------------------------------------------------------- lens
 le = read_csv(os.path.join(OUT, "lens_error.csv"))

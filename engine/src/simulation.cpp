@@ -829,7 +829,8 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
         !(w.walls.mass[k] > 0) || !std::isfinite(w.walls.mass[k]) ||
         (m.prepared && (!(m.L0[k] > 0) || !std::isfinite(m.L0[k]))))
       b.fail("the walls' state is invalid");
-  // Where a running state can be (the bound of check_state).
+  // Where a running state can be (check_world in run_checks.h stops a run
+  // well inside this: a disk centre outside the box).
   const double span = 10.0 * std::max(w.walls.L[0], w.walls.L[1]);
   for (std::size_t i = 0; i < n; ++i)
     if (!(std::fabs(d.x[i]) < span && std::fabs(d.y[i]) < span))
