@@ -375,8 +375,9 @@ TEST(HardCases, WallDrivenFarPastThePacking) {
   std::printf("driven wall: stopped at step %lld, wall at %.4f m: %s\n", at, w.walls.L[1], msg.c_str());
   EXPECT_NE(msg.find("step"), std::string::npos);
   EXPECT_TRUE(msg.find("disks ") != std::string::npos || msg.find("disk ") != std::string::npos) << msg;
-  // It stopped before the wall had passed the packing's mid-height.
-  EXPECT_GT(w.walls.L[1], 0.0);
+  // It stopped before the wall came within one diameter of the bottom
+  // (measured: at 0.0276 m of 0.06, three rows squeezed into 1.4 diameters).
+  EXPECT_GT(w.walls.L[1], 0.02);
 }
 
 TEST(HardCases, NonFiniteValuesAreNamed) {
