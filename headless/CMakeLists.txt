@@ -1,11 +1,12 @@
-add_executable(ratchet main.cpp run_output.cpp run_vortex.cpp sweep.cpp)
+add_executable(ratchet main.cpp run_output.cpp run_vortex.cpp sweep.cpp report.cpp)
 target_link_libraries(ratchet PRIVATE ratchet_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(ratchet PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # ratchet snapshot: OSMesa context (libOSMesa opened at run time), offscreen
 # composition of the views with the viewer's renderer, PNG output.
 if(RATCHET_BUILD_GL)
-  add_library(ratchet_headless_render STATIC osmesa_context.cpp snapshot_render.cpp snapshot_cmd.cpp run_frames.cpp)
+  add_library(ratchet_headless_render STATIC osmesa_context.cpp snapshot_render.cpp snapshot_cmd.cpp run_frames.cpp
+            report_figures.cpp)
   target_include_directories(ratchet_headless_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   # Only the headers of OSMesa (GL/osmesa.h): the library itself is dlopen()ed.
   target_link_libraries(ratchet_headless_render PUBLIC ratchet_draw ratchet_imgui_gl PRIVATE ratchet_engine

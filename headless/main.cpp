@@ -15,6 +15,7 @@
 #include "ratchet/simulation.h"
 #include "exit_codes.h"
 #include "run_output.h"
+#include "report.h"
 #include "sweep.h"
 #ifdef RATCHET_HAVE_SNAPSHOT
 #include "run_frames.h"
@@ -213,6 +214,8 @@ int main(int argc, char** argv) {
 
   SweepOptions sweep_opts;
   CLI::App* sweep = add_sweep_command(app, sweep_opts);
+  ReportOptions report_opts;
+  CLI::App* report = add_report_command(app, report_opts);
 
 #ifdef RATCHET_HAVE_SNAPSHOT
   SnapshotOptions snap_opts;
@@ -226,6 +229,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (sweep->parsed()) return run_sweep(sweep_opts);
+  if (report->parsed()) return run_report(report_opts);
 #ifdef RATCHET_HAVE_SNAPSHOT
   if (snap->parsed()) return run_snapshot(snap_opts);
 #endif

@@ -284,6 +284,20 @@ RenderedImage OffscreenRenderer::render(const ViewData& d, SnapshotView view, co
   return img;
 }
 
+RenderedImage OffscreenRenderer::render_custom(const std::function<void(draw::Renderer&, RenderedImage&)>& compose) {
+  RenderedImage img;
+  img.width = impl_->gl.width();
+  img.height = impl_->gl.height();
+  img.gl_renderer = impl_->gl_renderer;
+  impl_->gl.make_current();
+  impl_->imgui.new_frame();
+  draw::clear_framebuffer(draw::Rgba{1, 1, 1, 1}, img.width, img.height);
+  compose(impl_->renderer, img);
+  impl_->imgui.render();
+  img.rgb = impl_->gl.read_rgb();
+  return img;
+}
+
 RenderedImage render_offscreen(const ViewData& d, SnapshotView view, int w, int h, const draw::DrawParams& p) {
   OffscreenRenderer r(w, h);
   return r.render(d, view, p);

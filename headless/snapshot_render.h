@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,6 +79,10 @@ class OffscreenRenderer {
   int height() const;
   // One picture; the same as render_offscreen() of the same data, every time.
   RenderedImage render(const ViewData& data, SnapshotView view, const draw::DrawParams& params);
+  // A picture composed by the caller in one frame of the same renderer and
+  // ImGui context (`ratchet report`'s figures): `compose` draws scene layers
+  // with the renderer and plots on ImGui's background draw list.
+  RenderedImage render_custom(const std::function<void(draw::Renderer&, RenderedImage&)>& compose);
 
  private:
   struct Impl;

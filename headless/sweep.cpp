@@ -93,15 +93,27 @@ Sweep expand_sweep(const std::string& text, const std::string& origin, const std
       base = load_scene(find_scene(arg, assets_dir));
     } else if (b.is_object()) {
       base = parse_scene(b.dump(), origin + ": base");
+      const fs::path pk = base.particles.packing;
+      if (!pk.empty() && pk.is_relative())
+        base.particles.packing = fs::absolute(fs::path(base_dir) / pk).lexically_normal().string();
     } else {
       throw SceneError(origin + ": 'base' must be a scene name, a scene file or a scene object");
     }
   }
+  // A relative packing in a sweep file is relative to the sweep file (as in a
+  // scene file); made absolute, as load_scene does, also in DIR/sweep.json.
+  auto resolve = [&](const std::string& key, const ojson& v) -> ojson {
+    if (key == "particles.packing" && v.is_string() && !v.get<std::string>().empty() &&
+        fs::path(v.get<std::string>()).is_relative())
+      return fs::absolute(fs::path(base_dir) / v.get<std::string>()).lexically_normal().string();
+    return v;
+  };
   auto apply = [&](Scene& s, const std::string& key, const ojson& v, const std::string& where) {
     if (v.is_array() || v.is_object() || v.is_null())
       throw SceneError(origin + ": " + where + ": the value of '" + key + "' must be a number, boolean or string");
+    const ojson value = resolve(key, v);
     try {
-      apply_override(s, key + "=" + v.dump());
+      apply_override(s, key + "=" + value.dump());
     } catch (const SceneError& e) {
       throw SceneError(origin + ": " + where + ": " + e.what());
     }
@@ -120,6 +132,12 @@ Sweep expand_sweep(const std::string& text, const std::string& origin, const std
   for (const auto& [k, v] : grid.items()) {
     if (!v.is_array() || v.empty())
       throw SceneError(origin + ": grid: '" + k + "' needs a non-empty array of values, e.g. [0.1, 0.2]");
+    // An axis of objects is a bundle: each value sets several keys together
+    // (a seed with its packing); the axis name is only a label.
+    const bool bundle = v[0].is_object();
+    for (const auto& x : v)
+      if (x.is_object() != bundle)
+        throw SceneError(origin + ": grid: '" + k + "' mixes objects and plain values: use one or the other");
     gkeys.push_back(k);
     gvals.emplace_back(v.begin(), v.end());
   }
@@ -128,10 +146,24 @@ Sweep expand_sweep(const std::string& text, const std::string& origin, const std
     for (const auto& [k, v] : entry.items())
       if (std::find(sw.keys.begin(), sw.keys.end(), k) == sw.keys.end()) sw.keys.push_back(k);
   }
-  for (const auto& k : gkeys) {
-    if (std::find(sw.keys.begin(), sw.keys.end(), k) != sw.keys.end())
-      throw SceneError(origin + ": '" + k + "' is in both list and grid: give it in one of them");
-    sw.keys.push_back(k);
+  const std::size_t list_keys = sw.keys.size();
+  for (std::size_t q = 0; q < gkeys.size(); ++q) {
+    std::vector<std::string> ks;
+    if (gvals[q][0].is_object()) {
+      for (const auto& x : gvals[q])
+        for (const auto& [k, v] : x.items())
+          if (std::find(ks.begin(), ks.end(), k) == ks.end()) ks.push_back(k);
+    } else {
+      ks.push_back(gkeys[q]);
+    }
+    for (const auto& k : ks) {
+      if (std::find(sw.keys.begin(), sw.keys.begin() + static_cast<std::ptrdiff_t>(list_keys), k) !=
+          sw.keys.begin() + static_cast<std::ptrdiff_t>(list_keys))
+        throw SceneError(origin + ": '" + k + "' is in both list and grid: give it in one of them");
+      if (std::find(sw.keys.begin(), sw.keys.end(), k) != sw.keys.end())
+        throw SceneError(origin + ": '" + k + "' is set by two grid axes: give it in one of them");
+      sw.keys.push_back(k);
+    }
   }
   std::size_t points = 1;
   for (const auto& v : gvals) points *= v.size();
@@ -156,8 +188,16 @@ Sweep expand_sweep(const std::string& text, const std::string& origin, const std
         rest /= gvals[q].size();
       }
       for (std::size_t q = 0; q < gkeys.size(); ++q) {
-        apply(r.scene, gkeys[q], gvals[q][idx[q]], where);
-        r.params[gkeys[q]] = gvals[q][idx[q]];
+        const ojson& v = gvals[q][idx[q]];
+        if (v.is_object()) {
+          for (const auto& [k, x] : v.items()) {
+            apply(r.scene, k, x, where);
+            r.params[k] = x;
+          }
+        } else {
+          apply(r.scene, gkeys[q], v, where);
+          r.params[gkeys[q]] = v;
+        }
       }
       char nm[32];
       std::snprintf(nm, sizeof nm, "_%04d", r.index);
@@ -170,6 +210,15 @@ Sweep expand_sweep(const std::string& text, const std::string& origin, const std
   sw.expanded["name"] = sw.name;
   if (j.contains("description")) sw.expanded["description"] = j["description"];
   sw.expanded["base"] = ojson::parse(scene_to_json(base));
+  for (auto& entry : list)
+    for (auto& [k, v] : entry.items()) v = resolve(k, v);
+  for (auto& [k, vals] : grid.items())
+    for (auto& v : vals) {
+      if (v.is_object())
+        for (auto& [ik, iv] : v.items()) iv = resolve(ik, iv);
+      else
+        v = resolve(k, v);
+    }
   sw.expanded["list"] = list;
   sw.expanded["grid"] = grid;
   return sw;
@@ -416,7 +465,9 @@ struct Running {
 };
 
 int execute(const Sweep& sw, const fs::path& out, const SweepOptions& o, const std::vector<int>& which) {
-  const std::string exe = self_exe();
+  // The runs execute this very binary, even when the file was rebuilt or
+  // removed while the sweep runs (a sweep never mixes two builds).
+  const std::string exe = "/proc/self/exe";
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
   std::deque<int> queue;
   int done = 0, failed = 0, skipped = 0;

@@ -83,6 +83,20 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
   ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string(), &out));
   EXPECT_NE(out.find("4 finished already"), std::string::npos) << out;
   EXPECT_EQ(before, fs::last_write_time(d / "o" / "runs" / "0002" / "cycles.csv"));
+  // The report: fits and tables always; the figures when the renderer is built in.
+  ASSERT_EQ(0, run("report " + (d / "o").string(), &out)) << out;
+  const std::string md = slurp(d / "o" / "report" / "report.md");
+  EXPECT_NE(md.find("| tangential=objective | 0.3 | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("### Fits"), std::string::npos);
+  EXPECT_GE(lines(slurp(d / "o" / "report" / "fits.csv")), 9);  // header + rate, m_r, zeta, a_h for 2 curves
+  if (out.find(" 0 figure(s)") == std::string::npos) {
+    for (const char* png : {"gamma_p.png", "loop.png", "a_h_vs_delta_sigma.png", "rate_vs_delta_sigma.png",
+                            "m_r_vs_delta_sigma.png", "zeta_vs_delta_sigma.png", "sliding.png", "vortex.png",
+                            "regime_map.png"}) {
+      EXPECT_GT(fs::file_size(d / "o" / "report" / png), 5000u) << png;
+      EXPECT_NE(md.find(std::string("![](") + png + ")"), std::string::npos) << png;
+    }
+  }
   // Another sweep into the same directory is refused.
   std::ofstream(d / "other.json") << tiny_sweep(5, R"({"loading.delta_sigma": [0.1, 0.3]})");
   EXPECT_EQ(2, run("sweep " + (d / "other.json").string() + " --out " + (d / "o").string(), &out));
@@ -174,4 +188,21 @@ TEST(Sweep, BadSweepFilesAreRefusedWithTheProblemNamed) {
   check(R"({"list": [{"contact.mu": 0.1}], "grid": {"contact.mu": [0.2]}})", "in both list and grid");
   check(R"({"base": "no_such_scene"})", "no_such_scene");
   check(R"({"grid": )", "not valid JSON");
+  check(R"({"grid": {"s": [{"particles.seed": 1}, 2]}})", "mixes objects and plain values");
+  check(R"({"grid": {"particles.seed": [1], "s": [{"particles.seed": 2}]}})", "set by two grid axes");
+}
+
+TEST(Sweep, BundleAxisSetsKeysTogether) {
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << R"({"base": {"particles": {"count": 60}},
+    "grid": {"loading.delta_sigma": [0.1, 0.2],
+             "sample": [{"particles.seed": 3, "contact.mu": 0.3}, {"particles.seed": 4, "contact.mu": 0.4}]}})";
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string() + " --dry-run", &out));
+  // The bundle is the innermost axis, its keys move together.
+  EXPECT_NE(out.find("runs/0001 {\"loading.delta_sigma\":0.1,\"particles.seed\":4,\"contact.mu\":0.4}"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("runs/0002 {\"loading.delta_sigma\":0.2,\"particles.seed\":3,\"contact.mu\":0.3}"),
+            std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
 }

@@ -1,0 +1,568 @@
+#include "report.h"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "exit_codes.h"
+#include "ratchet/simulation.h"
+
+namespace fs = std::filesystem;
+using ojson = nlohmann::ordered_json;
+
+namespace ratchet {
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot read '" + p.string() + "'");
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A CSV file with a header as columns by name.
+using Columns = std::map<std::string, std::vector<double>>;
+Columns read_csv(const fs::path& p) {
+  Columns c;
+  std::ifstream in(p);
+  if (!in) return c;
+  std::string line;
+  if (!std::getline(in, line)) return c;
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    std::string n;
+    while (std::getline(ss, n, ',')) names.push_back(n);
+  }
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::stringstream ss(line);
+    std::string v;
+    for (std::size_t k = 0; k < names.size() && std::getline(ss, v, ','); ++k) {
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      c[names[k]].push_back(end != v.c_str() ? d : NAN);
+    }
+  }
+  return c;
+}
+
+struct Run {
+  ojson row;
+  fs::path dir;
+  Columns cycles;
+  double p0 = 0, delta_sigma = 0, mu = 0, kt = 0;
+  std::string curve;      // the non-x, non-seed parameters (set per figure)
+};
+
+const std::set<std::string> kSampleKeys = {"particles.seed", "particles.packing"};
+
+double num(const ojson& row, const char* key) {
+  return row.contains(key) && row[key].is_number() ? row[key].get<double>() : NAN;
+}
+
+std::string value_text(const ojson& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v.get<double>());
+    return b;
+  }
+  return v.dump();
+}
+
+std::string fmt(double v, int prec = 3) {
+  if (!std::isfinite(v)) return "–";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+std::string pm(double v, double e, int prec = 3) {
+  if (!std::isfinite(v)) return "–";
+  return e > 0 ? fmt(v, prec) + " ± " + fmt(e, 2) : fmt(v, prec);
+}
+
+struct Quantity {
+  const char* column;   // in table rows
+  const char* label;
+  const char* file;
+};
+const Quantity kRate{"rate", "d gamma_P / dN", "rate"};
+const Quantity kMR{"m_r", "M_R / P0", "m_r"};
+const Quantity kZeta{"zeta", "zeta", "zeta"};
+const Quantity kAH{"a_h", "A_H", "a_h"};
+
+struct Axis {
+  std::string key;     // table key
+  std::string short_name;
+  std::string label;
+};
+
+// Paper values for the fits table (MODEL.md §7).
+std::string paper_value(const std::string& q, const std::string& x) {
+  if (q == "rate" && x == "loading.delta_sigma") return "exponent 3 (polygons 2.7-2.9)";
+  if (q == "rate" && x == "loading.p0") return "exponent 1";
+  if (q == "rate" && x == "contact.mu") return "exponent -2.0 ± 0.05";
+  if (q == "rate" && x == "contact.kt_over_kn") return "exponent -0.3";
+  if (q == "a_h" && x == "loading.delta_sigma") return "exponent 3";
+  if (q == "m_r" && x == "loading.p0") return "k-theta n = 0.34 ± 0.02";
+  if (q == "m_r" && x == "loading.delta_sigma") return "335.7 - 316.8 x + 229.1 x^2";
+  if (q == "zeta" && x == "loading.delta_sigma") return "0.336 - 0.208 x + 3.061 x^2";
+  if (q == "m_r" && x == "contact.kt_over_kn") return "exponent -0.28 (M_R ∝ (k_n/k_t)^0.28)";
+  if (q == "m_r" && x == "contact.mu") return "grows, saturates near mu = 0.4";
+  return "";
+}
+
+struct FitRow {
+  std::string quantity, x, curve, model, result, range, paper;
+  int n = 0;
+};
+
+}  // namespace
+
+CLI::App* add_report_command(CLI::App& app, ReportOptions& o) {
+  auto* c = app.add_subcommand("report", "figures (PNG) and fits of a sweep directory: DIR/report/");
+  c->add_option("dir", o.dir, "sweep directory (with table.json, from ratchet sweep)")->required();
+  c->add_option("--out", o.out, "report directory (default DIR/report)");
+  c->add_option("--run", o.run, "the run shown in the single-run figures (default: the first finished)");
+  c->add_option("--size", o.size, "figure size WxH (default 900x640)");
+  c->add_flag("--no-figures", o.no_figures, "only report.md and fits.csv (no OSMesa needed)");
+  c->add_flag("--quiet", o.quiet, "no messages");
+  return c;
+}
+
+int run_report(const ReportOptions& o) {
+  return with_exit_codes([&]() -> int {
+    const fs::path dir = o.dir;
+    if (!fs::exists(dir / "table.json"))
+      throw std::invalid_argument("'" + dir.string() + "' has no table.json: make it with `ratchet sweep SWEEP --out " +
+                                  dir.string() + "` (or `--collect`)");
+    const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
+    fs::create_directories(out);
+    int W = 900, H = 640;
+    if (std::sscanf(o.size.c_str(), "%dx%d", &W, &H) != 2 || W < 200 || H < 150 || W > 8192 || H > 8192)
+      throw std::invalid_argument("--size '" + o.size + "': expected WxH, e.g. 900x640 (200..8192)");
+    const ojson table = ojson::parse(slurp(dir / "table.json"));
+    std::vector<std::string> keys;
+    for (const auto& k : table["keys"]) keys.push_back(k.get<std::string>());
+
+    std::vector<Run> runs;
+    int unfinished = 0;
+    for (const auto& row : table["runs"]) {
+      if (row.value("status", "") != "finished") {
+        ++unfinished;
+        continue;
+      }
+      Run r;
+      r.row = row;
+      r.dir = dir / row["dir"].get<std::string>();
+      r.cycles = read_csv(r.dir / "cycles.csv");
+      const auto sc = nlohmann::json::parse(slurp(r.dir / "scene.json"));
+      r.p0 = sc["loading"]["p0"].get<double>();
+      r.delta_sigma = sc["loading"]["delta_sigma"].get<double>();
+      r.mu = sc["contact"]["mu"].get<double>();
+      r.kt = sc["contact"]["kt_over_kn"].get<double>();
+      runs.push_back(std::move(r));
+    }
+    if (runs.empty()) throw std::invalid_argument("no finished runs in '" + dir.string() + "' yet");
+
+    // Swept numeric axes with at least two values among the finished runs.
+    const std::vector<Axis> known = {{"loading.delta_sigma", "delta_sigma", "delta sigma / P0"},
+                                     {"loading.p0", "p0", "P0 / k_n"},
+                                     {"contact.mu", "mu", "mu"},
+                                     {"contact.kt_over_kn", "kt_over_kn", "k_t / k_n"}};
+    auto xval = [](const Run& r, const std::string& key) {
+      return key == "loading.delta_sigma" ? r.delta_sigma
+             : key == "loading.p0"        ? r.p0
+             : key == "contact.mu"        ? r.mu
+                                          : r.kt;
+    };
+    std::vector<Axis> axes;
+    for (const auto& a : known) {
+      std::set<double> v;
+      for (const auto& r : runs) v.insert(xval(r, a.key));
+      if (v.size() >= 2) axes.push_back(a);
+    }
+
+    std::vector<Figure> figures;
+    std::vector<FitRow> fits;
+    std::string md_tables;
+    std::set<int> seeds;
+    for (const auto& r : runs) seeds.insert(r.row.value("seed", 0));
+
+    for (const auto& ax : axes) {
+      // Curves: the other swept keys (not the sample's seed and packing).
+      std::map<std::string, std::vector<const Run*>> curves;
+      for (const auto& r : runs) {
+        std::string c;
+        for (const auto& k : keys) {
+          if (k == ax.key || kSampleKeys.count(k)) continue;
+          c += (c.empty() ? "" : ", ") + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
+        }
+        curves[c.empty() ? "all" : c].push_back(&r);
+      }
+      struct Point {
+        double x;
+        MeanError rate, m_r, zeta, a_h, b_l, b_u, sliding;
+        std::string regimes;
+      };
+      std::map<std::string, std::vector<Point>> pts;
+      for (const auto& [cname, rs] : curves) {
+        std::map<double, std::vector<const Run*>> byx;
+        for (const Run* r : rs) byx[xval(*r, ax.key)].push_back(r);
+        for (const auto& [x, g] : byx) {
+          Point p;
+          p.x = x;
+          auto col = [&](const char* c) {
+            std::vector<double> v;
+            for (const Run* r : g) v.push_back(num(r->row, c));
+            return mean_error(v);
+          };
+          p.rate = col("rate"), p.m_r = col("m_r"), p.zeta = col("zeta"), p.a_h = col("a_h");
+          p.b_l = col("b_l"), p.b_u = col("b_u"), p.sliding = col("sliding_mean");
+          std::map<std::string, int> reg;
+          for (const Run* r : g) reg[r->row.value("regime", "?")]++;
+          for (const auto& [n, k] : reg) p.regimes += (p.regimes.empty() ? "" : ", ") + n + " " + std::to_string(k);
+          pts[cname].push_back(p);
+        }
+      }
+      // Ensemble table.
+      md_tables += "\n### Against " + ax.label + "\n\n| curve | " + ax.short_name +
+                   " | runs | regimes | dγ_P/dN | M_R / P0 | ζ | A_H | B_L | B_U | sliding |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      for (const auto& [cname, ps] : pts)
+        for (const auto& p : ps)
+          md_tables += "| " + cname + " | " + fmt(p.x) + " | " + std::to_string(p.rate.n) + " | " + p.regimes + " | " +
+                       pm(p.rate.mean, p.rate.error) + " | " + pm(p.m_r.mean, p.m_r.error) + " | " +
+                       pm(p.zeta.mean, p.zeta.error) + " | " + pm(p.a_h.mean, p.a_h.error) + " | " +
+                       pm(p.b_l.mean, p.b_l.error) + " | " + pm(p.b_u.mean, p.b_u.error) + " | " +
+                       pm(p.sliding.mean, p.sliding.error) + " |\n";
+
+      auto figure = [&](const Quantity& q, auto get) {
+        Figure f;
+        f.file = std::string(q.file) + "_vs_" + ax.short_name + ".png";
+        f.title = std::string(q.label) + " against " + ax.label + " (mean ± s.e. over seeds)";
+        f.xlabel = ax.label;
+        f.ylabel = q.label;
+        f.y_include_zero = q.column == std::string("rate");
+        int color = 0;
+        for (const auto& [cname, ps] : pts) {
+          FigSeries s;
+          s.name = cname;
+          s.color = color;
+          s.markers = true;
+          std::vector<double> xs, ys, es;
+          for (const auto& p : ps) {
+            const MeanError& m = get(p);
+            s.x.push_back(p.x);
+            s.y.push_back(m.mean);
+            s.err.push_back(m.error);
+            xs.push_back(p.x), ys.push_back(m.mean), es.push_back(m.error);
+          }
+          // Fits: a power law for rates and A_H (also k-theta for M_R(P0)),
+          // quadratics for M_R and zeta against delta sigma.
+          FitRow fr;
+          fr.quantity = q.column;
+          fr.x = ax.key;
+          fr.curve = cname;
+          fr.paper = paper_value(q.column, ax.key);
+          // Weighted only when every point has an error from >= 2 seeds.
+          std::vector<double> sig = es;
+          for (double e : es)
+            if (!(e > 0)) sig.clear();
+          const bool poly = (q.column == std::string("m_r") || q.column == std::string("zeta")) &&
+                            ax.key == "loading.delta_sigma";
+          if (poly) {
+            const PolyFit pf = fit_polynomial(xs, ys, 2, xs.size() > 3 ? sig : std::vector<double>{});
+            fr.model = "c0 + c1 x + c2 x^2";
+            fr.n = static_cast<int>(xs.size());
+            if (pf.valid) {
+              fr.result = pm(pf.coef[0], pf.error[0]) + ", " + pm(pf.coef[1], pf.error[1]) + ", " +
+                          pm(pf.coef[2], pf.error[2]);
+              if (xs.size() == 3) fr.result += " (3 points: exact, no error)";
+              FigSeries c;
+              c.color = color;
+              c.thickness = 1.0f;
+              const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
+              for (int k = 0; k <= 50; ++k) c.x.push_back(lo + (hi - lo) * k / 50.0), c.y.push_back(pf.eval(c.x.back()));
+              f.series.push_back(c);
+            } else {
+              fr.result = "no fit: " + pf.note;
+            }
+          } else if (q.column != std::string("zeta")) {
+            PowerLawFit pf;
+            if (q.column == std::string("m_r") && ax.key == "loading.p0") {
+              std::vector<double> dss;
+              for (const auto& p : ps) (void)p, dss.push_back(NAN);
+              // theta needs each point's delta sigma: the curve holds it fixed.
+              const double ds = curves[cname].front()->delta_sigma;
+              std::fill(dss.begin(), dss.end(), ds);
+              pf = fit_k_theta(xs, dss, ys, sig);
+              fr.model = "k-theta: M_R/k_n = k (theta/k_n)^n";
+            } else if (q.column == std::string("m_r") && ax.key == "contact.kt_over_kn") {
+              pf = fit_power_law(xs, ys, sig);
+              fr.model = "power law a x^b";
+            } else {
+              pf = fit_power_law(xs, ys, sig);
+              fr.model = "power law a x^b";
+            }
+            fr.n = pf.n;
+            if (pf.valid) {
+              fr.result = "b = " + pm(pf.exponent, pf.exponent_error) + ", a = " + fmt(pf.prefactor);
+              fr.range = fmt(pf.x_min) + " .. " + fmt(pf.x_max);
+              if (pf.n == 2) fr.result += " (2 points: no error)";
+              if (!(q.column == std::string("m_r") && ax.key == "loading.p0")) {
+                FigSeries c;
+                c.color = color;
+                c.thickness = 1.0f;
+                for (int k = 0; k <= 50; ++k) {
+                  const double x = pf.x_min * std::pow(pf.x_max / pf.x_min, k / 50.0);
+                  c.x.push_back(x), c.y.push_back(pf.eval(x));
+                }
+                f.series.push_back(c);
+              }
+              f.notes.push_back(cname + ": exponent " + pm(pf.exponent, pf.exponent_error, 2));
+            } else {
+              fr.result = "no power law: " + pf.note;
+              f.notes.push_back(cname + ": " + pf.note);
+            }
+          }
+          if (!fr.model.empty()) fits.push_back(fr);
+          f.series.push_back(s);
+          ++color;
+        }
+        figures.push_back(f);
+      };
+      figure(kRate, [](const Point& p) -> const MeanError& { return p.rate; });
+      figure(kMR, [](const Point& p) -> const MeanError& { return p.m_r; });
+      figure(kZeta, [](const Point& p) -> const MeanError& { return p.zeta; });
+      if (ax.key == "loading.delta_sigma") figure(kAH, [](const Point& p) -> const MeanError& { return p.a_h; });
+    }
+
+    // B_L, B_U over all ratcheting runs, by tangential law.
+    std::string bl_md = "\n### B_L, B_U (late means, ratcheting runs)\n\n| tangential | runs | B_L | B_U | B_U > B_L in |\n|---|---|---|---|---|\n";
+    for (const char* law : {"classic", "objective"}) {
+      std::vector<double> bl, bu;
+      int bigger = 0;
+      for (const auto& r : runs)
+        if (r.row.value("tangential", "") == law && r.row.value("regime", "") == "ratcheting") {
+          bl.push_back(num(r.row, "b_l")), bu.push_back(num(r.row, "b_u"));
+          bigger += bu.back() > bl.back();
+        }
+      if (bl.empty()) continue;
+      const MeanError a = mean_error(bl), b = mean_error(bu);
+      bl_md += std::string("| ") + law + " | " + std::to_string(a.n) + " | " + pm(a.mean, a.error) + " | " +
+               pm(b.mean, b.error) + " | " + std::to_string(bigger) + " of " + std::to_string(a.n) + " |\n";
+    }
+    bl_md += "| paper | | 0.04543 | 0.05554 | (B_U > B_L) |\n";
+
+    // Regime map over (delta_sigma, mu).
+    std::vector<RegimeFigure> regime_figs;
+    std::string regime_md;
+    {
+      std::vector<RegimePoint> rp;
+      for (const auto& r : runs) rp.push_back({r.delta_sigma, r.mu, r.row.value("regime", "?"), num(r.row, "rate")});
+      const RegimeMap m = regime_map(rp);
+      regime_md = "\n### Regimes over (Δσ, μ)\n\n| μ \\ Δσ |";
+      for (double d : m.delta_sigma) regime_md += " " + fmt(d) + " |";
+      regime_md += "\n|---|";
+      for (std::size_t i = 0; i < m.delta_sigma.size(); ++i) regime_md += "---|";
+      regime_md += "\n";
+      for (std::size_t j = 0; j < m.mu.size(); ++j) {
+        regime_md += "| " + fmt(m.mu[j]) + " |";
+        for (std::size_t i = 0; i < m.delta_sigma.size(); ++i) {
+          const RegimeCell& c = m.at(i, j);
+          regime_md += " " + c.majority + " (" + std::to_string(c.shakedown) + "/" + std::to_string(c.ratcheting) +
+                       "/" + std::to_string(c.collapse) + "/" + std::to_string(c.undetermined) + ") |";
+        }
+        regime_md += "\n";
+      }
+      regime_md += "\nRuns: shakedown/ratcheting/collapse/undetermined (fewer than 4 cycles); the rule is docs/model.md#regime.\n";
+      regime_figs.push_back({"regime_map.png", "Regime by majority over runs (delta sigma, mu)", m});
+    }
+
+    // The run shown in the single-run figures.
+    const Run* rep = &runs.front();
+    if (o.run >= 0) {
+      rep = nullptr;
+      for (const auto& r : runs)
+        if (r.row["run"].get<int>() == o.run) rep = &r;
+      if (!rep) throw std::invalid_argument("--run " + std::to_string(o.run) + " is not a finished run of the table");
+    }
+    const std::string rep_name = rep->row["dir"].get<std::string>();
+    {  // gamma_P against N, every run
+      Figure f;
+      f.file = "gamma_p.png";
+      f.title = "permanent strain gamma_P against cycle N (every finished run)";
+      f.xlabel = "cycle N";
+      f.ylabel = "gamma_P";
+      f.y_include_zero = true;
+      std::map<std::string, int> color_of;
+      for (const auto& r : runs) {
+        std::string c;
+        for (const auto& k : keys)
+          if (!kSampleKeys.count(k)) c += (c.empty() ? "" : ", ") + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
+        const bool first = !color_of.count(c);
+        if (first) color_of[c] = static_cast<int>(color_of.size());
+        FigSeries s;
+        s.name = first ? c : "";
+        s.color = color_of[c];
+        s.markers = true;
+        s.x = r.cycles.count("cycle") ? r.cycles.at("cycle") : std::vector<double>{};
+        s.y = r.cycles.count("gamma_p") ? r.cycles.at("gamma_p") : std::vector<double>{};
+        f.series.push_back(s);
+      }
+      if (color_of.size() > 8) f.notes.push_back("(colours repeat after 8 conditions)");
+      figures.push_back(f);
+    }
+    std::string loop_md;
+    {  // limit loop of the representative run with the joint fit
+      const Columns series = read_csv(rep->dir / "series.csv");
+      const auto& cyc = rep->cycles;
+      const std::size_t nc = cyc.count("cycle") ? cyc.at("cycle").size() : 0;
+      if (nc >= 1 && series.count("t")) {
+        const double t_end = cyc.at("t")[nc - 1], t_begin = nc >= 2 ? cyc.at("t")[nc - 2] : 0.0;
+        const double gamma0 = nc >= 2 ? cyc.at("gamma_p")[nc - 2] : 0.0, gamma_r = cyc.at("gamma_r")[nc - 1];
+        const double P0 = rep->p0 * nlohmann::json::parse(slurp(rep->dir / "scene.json"))["contact"]["k_n"].get<double>();
+        std::vector<double> q, g, tt, sl;
+        const auto& t = series.at("t");
+        for (std::size_t k = 0; k < t.size(); ++k)
+          if (t[k] >= t_begin - 1e-12 * t_end && t[k] <= t_end * (1 + 1e-12)) {
+            q.push_back((series.at("sigma2_wall")[k] - series.at("sigma1_wall")[k]) / P0);
+            g.push_back(series.at("gamma")[k]);
+            tt.push_back((t[k] - t_begin) / (t_end - t_begin));
+            sl.push_back(series.at("sliding")[k]);
+          }
+        const LoopFit lf = fit_limit_loop(q, g, rep->delta_sigma, gamma0, gamma_r);
+        Figure f;
+        f.file = "loop.png";
+        f.title = "limit loop of " + rep_name + " (cycle " + fmt(cyc.at("cycle")[nc - 1]) + "), scaled: q* against gamma*";
+        f.xlabel = "gamma* = gamma0 + gamma_R/2 - gamma";
+        f.ylabel = "q* = delta sigma/2 - q";
+        FigSeries d;
+        d.name = "simulation (wall stresses)";
+        d.markers = true;
+        d.line = false;
+        const double half = 0.5 * rep->delta_sigma;
+        for (std::size_t k = 0; k < q.size(); ++k) d.x.push_back(gamma0 + 0.5 * gamma_r - g[k]), d.y.push_back(half - q[k]);
+        f.series.push_back(d);
+        if (lf.valid) {
+          for (int branch = 0; branch < 2; ++branch) {
+            FigSeries c;
+            c.name = branch == 0 ? "fit, loading (B_L)" : "fit, unloading (B_U)";
+            c.color = 1 + branch;
+            for (int k = 0; k <= 60; ++k) {
+              const double qs = -half + 2 * half * k / 60.0, u = half * half - qs * qs;
+              c.x.push_back(qs / lf.m_r + (branch == 0 ? lf.b_l : -lf.b_u) * u);
+              c.y.push_back(qs);
+            }
+            f.series.push_back(c);
+          }
+          f.notes.push_back("M_R = " + pm(lf.m_r, lf.m_r_error) + " P0");
+          f.notes.push_back("B_L = " + pm(lf.b_l, lf.b_l_error) + ", B_U = " + pm(lf.b_u, lf.b_u_error));
+          loop_md = "\nLimit loop of " + rep_name + " (last cycle), joint fit with M_R free: M_R = " +
+                    pm(lf.m_r, lf.m_r_error) + " P0, B_L = " + pm(lf.b_l, lf.b_l_error) + ", B_U = " +
+                    pm(lf.b_u, lf.b_u_error) + "; fitted loop area (B_L+B_U)Δσ³/6 = " + fmt(lf.a_h_model) +
+                    " against the measured A_H = " + fmt(cyc.at("a_h")[nc - 1]) + ".\n";
+        }
+        figures.push_back(f);
+        Figure s;
+        s.file = "sliding.png";
+        s.title = "fraction of sliding contacts over the last cycle of " + rep_name;
+        s.xlabel = "t / T0 within the cycle";
+        s.ylabel = "sliding fraction";
+        s.y_include_zero = true;
+        FigSeries ss;
+        ss.x = tt, ss.y = sl;
+        ss.name = "|f_t| = mu f_n";
+        s.series.push_back(ss);
+        figures.push_back(s);
+      }
+    }
+    std::vector<VortexFigure> vortex_figs;
+    std::string vortex_md;
+    if (fs::exists(rep->dir / "checkpoint.bin")) {
+      const Simulation sim = Simulation::load_checkpoint((rep->dir / "checkpoint.bin").string());
+      Snapshot s = sim.snapshot(false);
+      if (s.dx.size() == s.x.size() && !s.x.empty()) {
+        VortexFigure v;
+        v.cells = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h);
+        // The ids of the run's tracking, from its cells file of this cycle.
+        char name[64];
+        std::snprintf(name, sizeof name, "fields/cells_%06d.csv", s.cycle);
+        std::ifstream cf(rep->dir / name);
+        std::string line;
+        std::getline(cf, line);
+        for (std::size_t k = 0; k < v.cells.cells.size() && std::getline(cf, line); ++k)
+          v.cells.cells[k].id = std::atoi(line.c_str());
+        v.title = "vortex cells of " + rep_name + ", cycle " + std::to_string(s.cycle) + ": " +
+                  std::to_string(v.cells.cells.size()) + " cells (red: counter-clockwise, blue: clockwise)";
+        v.file = "vortex.png";
+        v.snapshot = std::move(s);
+        vortex_figs.push_back(std::move(v));
+      }
+      if (rep->row.contains("vortex_mean_cells") && rep->row["vortex_mean_cells"].is_number()) {
+        std::vector<double> cells, life, maxl;
+        for (const auto& r : runs)
+          if (r.row["vortex_mean_cells"].is_number()) {
+            cells.push_back(num(r.row, "vortex_mean_cells"));
+            life.push_back(num(r.row, "vortex_mean_lifetime"));
+            maxl.push_back(num(r.row, "vortex_max_lifetime"));
+          }
+        const MeanError a = mean_error(cells), b = mean_error(life);
+        vortex_md = "\n### Vortex cells\n\nOver " + std::to_string(a.n) + " runs: " + pm(a.mean, a.error) +
+                    " cells per cycle, mean lifetime " + pm(b.mean, b.error) + " cycles, longest " +
+                    fmt(*std::max_element(maxl.begin(), maxl.end())) +
+                    " cycles (lifetimes are bounded by the run length; the paper: hundreds of cycles).\n";
+      }
+    }
+
+    // fits.csv and report.md
+    {
+      std::string csv = "quantity,x,curve,model,result,range,n,paper\n";
+      auto q = [](const std::string& s) { return "\"" + s + "\""; };
+      for (const auto& f : fits)
+        csv += f.quantity + "," + f.x + "," + q(f.curve) + "," + q(f.model) + "," + q(f.result) + "," + q(f.range) +
+               "," + std::to_string(f.n) + "," + q(f.paper) + "\n";
+      std::ofstream(out / "fits.csv") << csv;
+    }
+    std::vector<std::string> written;
+    std::string fig_note;
+    if (!o.no_figures) {
+#ifdef RATCHET_HAVE_SNAPSHOT
+      written = render_report_figures(out.string(), W, H, figures, vortex_figs, regime_figs);
+#else
+      fig_note = "\n(no figures: this ratchet was built without the renderer, RATCHET_BUILD_GL=OFF)\n";
+#endif
+    }
+    std::string md = "# Report: " + table.value("sweep", std::string("sweep")) + "\n\nMade by `ratchet report " +
+                     dir.string() + "` from `table.json` (" + std::to_string(runs.size()) + " finished runs, " +
+                     std::to_string(unfinished) + " not finished). Disks: " + std::to_string(runs.front().row.value("n_disks", 0)) +
+                     "; seeds:";
+    for (int s : seeds) md += " " + std::to_string(s);
+    md += ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
+          "run's second half (summary.json), compression-positive (docs/model.md).\n";
+    md += md_tables + bl_md + regime_md + loop_md + vortex_md;
+    md += "\n### Fits\n\n| quantity | against | curve | model | result | range | points | paper |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& f : fits)
+      md += "| " + f.quantity + " | " + f.x + " | " + f.curve + " | " + f.model + " | " + f.result + " | " + f.range +
+            " | " + std::to_string(f.n) + " | " + f.paper + " |\n";
+    md += "\n### Figures\n\n";
+    for (const auto& w : written) md += "![](" + fs::path(w).filename().string() + ")\n";
+    md += fig_note;
+    std::ofstream(out / "report.md") << md;
+    if (!o.quiet)
+      std::fprintf(stderr, "report: %s/report.md, fits.csv, %zu figure(s) from %zu finished runs\n", out.c_str(),
+                   written.size(), runs.size());
+    return 0;
+  });
+}
+
+}  // namespace ratchet

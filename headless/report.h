@@ -1,0 +1,68 @@
+// `ratchet report DIR`: the figures and fits of a sweep directory (docs/reproduction.md).
+// report.cpp reads the table and the runs, fits (ratchet/fits.h) and writes
+// DIR/report/report.md and fits.csv; the figures are described as plain data
+// here and drawn by report_figures.cpp with the viewer's plot widgets and
+// renderer on OSMesa (the same path as `ratchet snapshot`).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ratchet/fits.h"
+#include "ratchet/snapshot.h"
+#include "ratchet/vortex.h"
+
+namespace CLI {
+class App;
+}
+
+namespace ratchet {
+
+struct ReportOptions {
+  std::string dir;            // sweep directory (table.json) or one run directory
+  std::string out;            // default DIR/report
+  int run = -1;               // the run shown in the single-run figures; -1: the first finished
+  std::string size = "900x640";
+  bool no_figures = false;
+  bool quiet = false;
+};
+
+CLI::App* add_report_command(CLI::App& app, ReportOptions& opts);
+int run_report(const ReportOptions& opts);
+
+// ---- figures as data --------------------------------------------------------
+
+struct FigSeries {
+  std::string name;
+  std::vector<double> x, y, err;  // err: symmetric error bars (empty: none)
+  int color = 0;                  // palette index
+  bool line = true, markers = false;
+  float thickness = 1.5f;
+};
+
+struct Figure {
+  std::string file;               // PNG name in the report directory
+  std::string title, xlabel, ylabel;
+  std::vector<FigSeries> series;
+  std::vector<std::string> notes; // legend lines (fit results)
+  bool y_include_zero = false;
+};
+
+struct VortexFigure {
+  std::string file, title;
+  Snapshot snapshot;              // with dx, dy
+  VortexCells cells;
+};
+
+struct RegimeFigure {
+  std::string file, title;
+  RegimeMap map;
+};
+
+// Draws them (OSMesa); throws when there is no OSMesa. Returns the files written.
+std::vector<std::string> render_report_figures(const std::string& out_dir, int width, int height,
+                                               const std::vector<Figure>& figures,
+                                               const std::vector<VortexFigure>& vortex,
+                                               const std::vector<RegimeFigure>& regimes);
+
+}  // namespace ratchet
