@@ -199,14 +199,26 @@ int run_report(const ReportOptions& o) {
 
     for (const auto& ax : axes) {
       // Curves: the other swept keys (not the sample's seed and packing).
+      // A curve: the tangential law, the scene's values of the other swept
+      // axes, and any other key the run sets (t0, dt checks: their own curve).
+      // Curves with a single value of x are only in the tables of their axis.
       std::map<std::string, std::vector<const Run*>> curves;
       for (const auto& r : runs) {
-        std::string c;
+        std::string c = r.row.value("tangential", "");
+        for (const auto& other : axes)
+          if (other.key != ax.key) c += ", " + other.short_name + "=" + fmt(xval(r, other.key));
         for (const auto& k : keys) {
-          if (k == ax.key || kSampleKeys.count(k)) continue;
-          c += (c.empty() ? "" : ", ") + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
+          if (k == ax.key || kSampleKeys.count(k) || k == "contact.tangential") continue;
+          if (std::any_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == k; })) continue;
+          if (r.row.contains(k) && !r.row[k].is_null())
+            c += ", " + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
         }
-        curves[c.empty() ? "all" : c].push_back(&r);
+        curves[c].push_back(&r);
+      }
+      for (auto it = curves.begin(); it != curves.end();) {
+        std::set<double> xs;
+        for (const Run* r : it->second) xs.insert(xval(*r, ax.key));
+        it = xs.size() < 2 ? curves.erase(it) : std::next(it);
       }
       struct Point {
         double x;
@@ -406,9 +418,13 @@ int run_report(const ReportOptions& o) {
       f.y_include_zero = true;
       std::map<std::string, int> color_of;
       for (const auto& r : runs) {
-        std::string c;
-        for (const auto& k : keys)
-          if (!kSampleKeys.count(k)) c += (c.empty() ? "" : ", ") + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
+        std::string c = r.row.value("tangential", "");
+        for (const auto& a : axes) c += ", " + a.short_name + "=" + fmt(xval(r, a.key));
+        for (const auto& k : keys) {
+          if (kSampleKeys.count(k) || k == "contact.tangential") continue;
+          if (std::any_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == k; })) continue;
+          if (r.row.contains(k) && !r.row[k].is_null()) c += ", " + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
+        }
         const bool first = !color_of.count(c);
         if (first) color_of[c] = static_cast<int>(color_of.size());
         FigSeries s;
@@ -500,8 +516,19 @@ int run_report(const ReportOptions& o) {
         std::ifstream cf(rep->dir / name);
         std::string line;
         std::getline(cf, line);
-        for (std::size_t k = 0; k < v.cells.cells.size() && std::getline(cf, line); ++k)
-          v.cells.cells[k].id = std::atoi(line.c_str());
+        // Only when the run found the same cells (a run made with other
+        // vortex parameters keeps its own file; the picture is then untracked).
+        std::vector<std::string> rows;
+        while (std::getline(cf, line))
+          if (!line.empty()) rows.push_back(line);
+        bool same = rows.size() == v.cells.cells.size();
+        for (std::size_t k = 0; same && k < rows.size(); ++k) {
+          double cx = 0, cy = 0;
+          int id = 0, sense = 0;
+          same = std::sscanf(rows[k].c_str(), "%d,%d,%lf,%lf", &id, &sense, &cx, &cy) == 4 &&
+                 std::abs(cx - v.cells.cells[k].cx) < 1e-9 && std::abs(cy - v.cells.cells[k].cy) < 1e-9;
+        }
+        for (std::size_t k = 0; same && k < rows.size(); ++k) v.cells.cells[k].id = std::atoi(rows[k].c_str());
         v.title = "vortex cells of " + rep_name + ", cycle " + std::to_string(s.cycle) + ": " +
                   std::to_string(v.cells.cells.size()) + " cells (red: counter-clockwise, blue: clockwise)";
         v.file = "vortex.png";

@@ -117,6 +117,7 @@ void draw_vortex(draw::Renderer& renderer, const VortexFigure& v, int w, int h, 
     const draw::Vec2d q = view.to_pixel(c.cx, c.cy);
     dl->AddCircle(ImVec2(static_cast<float>(q.x), static_cast<float>(q.y)),
                   static_cast<float>(c.radius * view.scale), c.sense > 0 ? ccw : cw, 48, 2.5f);
+    if (c.id < 0) continue;  // untracked
     char id[16];
     std::snprintf(id, sizeof id, "%d", c.id);
     dl->AddText(ImVec2(static_cast<float>(q.x) - 4, static_cast<float>(q.y) - 7), c.sense > 0 ? ccw : cw, id);
