@@ -329,7 +329,7 @@ int run_report(const ReportOptions& o) {
             if (pf.valid) {
               fr.result = "b = " + pm(pf.exponent, pf.exponent_error) + ", a = " + fmt(pf.prefactor);
               fr.range = fmt(pf.x_min) + " .. " + fmt(pf.x_max);
-              if (pf.n == 2) fr.result += " (2 points: no error)";
+              if (pf.n == 2) fr.result += pf.exponent_error > 0 ? " (2 points, errors from the seeds)" : " (2 points: no error)";
               if (!(q.column == std::string("m_r") && ax.key == "loading.p0")) {
                 FigSeries c;
                 c.color = color;

@@ -86,7 +86,7 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
   // The report: fits and tables always; the figures when the renderer is built in.
   ASSERT_EQ(0, run("report " + (d / "o").string(), &out)) << out;
   const std::string md = slurp(d / "o" / "report" / "report.md");
-  EXPECT_NE(md.find("| tangential=objective | 0.3 | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| objective | 0.3 | 1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("### Fits"), std::string::npos);
   EXPECT_GE(lines(slurp(d / "o" / "report" / "fits.csv")), 9);  // header + rate, m_r, zeta, a_h for 2 curves
   if (out.find(" 0 figure(s)") == std::string::npos) {

@@ -26,9 +26,9 @@ namespace ratchet {
 
 struct VortexParams {
   double spacing = 0.0;       // grid spacing, m; 0: the mean disk spacing sqrt(L1 L2 / N)
-  // Gaussian coarse-graining width (sd), m; 0: 3 x spacing. One spacing
-  // leaves single-disk noise dominating the vorticity of a 1000-disk packing;
-  // three (about three disk diameters) shows the swirls of ~10 disks.
+  // Gaussian coarse-graining width (sd), m; 0: = spacing (the viewer and its
+  // goldens use this). In 1000-disk packings single-disk noise then dominates
+  // the vorticity; 3 spacings show the swirls of ~10 disks (docs/reproduction.md).
   double kernel = 0.0;
   bool remove_affine = true;  // subtract the least-squares affine fit of the displacements first
   double okubo_weiss_k = 0.2; // threshold: W < -k sd(W) (Isern-Fontanet et al. 2003 use 0.2)

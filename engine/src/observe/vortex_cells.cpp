@@ -74,7 +74,7 @@ VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<do
   if (n < 3) return out;
 
   const double spacing = p.spacing > 0 ? p.spacing : std::sqrt(box_w * box_h / static_cast<double>(n));
-  const double sigma = p.kernel > 0 ? p.kernel : 3.0 * spacing;
+  const double sigma = p.kernel > 0 ? p.kernel : spacing;
   out.nx = std::max(1, static_cast<int>(std::lround(box_w / spacing)));
   out.ny = std::max(1, static_cast<int>(std::lround(box_h / spacing)));
   out.hx = box_w / out.nx;
