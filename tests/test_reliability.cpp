@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "io/binary.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
@@ -38,9 +40,14 @@ std::string checkpoint_bytes() {
     Simulation sim(s);
     sim.skip_preparation();
     for (int k = 0; k < 37; ++k) sim.step();
-    const std::string path = ::testing::TempDir() + "/ratchet_reliability.ckpt";
+    // One file per process: ctest runs each test of this suite in its own
+    // process, concurrently, and they must not write over each other.
+    const std::string path =
+        ::testing::TempDir() + "/ratchet_reliability_" + std::to_string(::getpid()) + ".ckpt";
     sim.save_checkpoint(path, {{"cycles.csv.bytes", 12}});
-    return slurp(path);
+    std::string out = slurp(path);
+    fs::remove(path);
+    return out;
   }();
   return bytes;
 }

@@ -12,7 +12,14 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # 400 disks from the shipped packing, short cycles (~0.5-1 s each on 2 cores).
 args=(ratcheting --quiet --set loading.t0=500 --set loading.cycles=10 --set output.checkpoint_every=1)
 
+t0=$(date +%s%N)
 "$R" run "${args[@]}" --out "$W/ref" 2>"$W/ref.log" || fail "reference run: $(cat "$W/ref.log")"
+# The kills' delays scale with how long the run takes on this machine (an
+# idle machine runs it in about a second, a loaded one in tens): up to 1.5x
+# the reference duration / KILLS, so that about KILLS kills land before it ends.
+ref_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+max_delay_ms=$(( ref_ms * 3 / (2 * KILLS) ))
+[ $max_delay_ms -ge 60 ] || max_delay_ms=60
 
 dir=$W/cut
 rows() { [ -f "$dir/cycles.csv" ] && echo $(( $(wc -l < "$dir/cycles.csv") - 1 )) || echo 0; }
@@ -37,16 +44,16 @@ kills=0 in_prep=0 resumes=0 recomputed_max=0
 while [ $kills -lt "$KILLS" ]; do
   rows_at_kill=$(rows)
   log=$W/start_$kills.log
-  # 0.05 .. 1.0 s after the start: lands mid-cycle, in row or checkpoint
-  # writes, or in the loading of the checkpoint itself.
-  delay=$(printf '0.%02d' $((RANDOM % 100)))
-  [ "$delay" = 0.00 ] && delay=0.05
+  # 20 ms .. max_delay_ms after the start: lands mid-cycle, in row or
+  # checkpoint writes, or in the loading of the checkpoint itself.
+  ms=$(( 20 + RANDOM % (max_delay_ms - 19) ))
+  delay=$(printf '%d.%03d' $((ms / 1000)) $((ms % 1000)))
   if [ -f "$dir/checkpoint.bin" ]; then
     "$R" resume "$dir" --quiet 2>"$log" & pid=$!
   else
     "$R" run "${args[@]}" --force --out "$dir" 2>"$log" & pid=$!
     if [ $in_prep -eq 0 ]; then
-      delay=0.3  # the first kill: during the preparation, before any checkpoint
+      delay=0.05  # the first kill: during the preparation, before any checkpoint
     else         # else from the first checkpoint on (the preparation takes seconds)
       for _ in $(seq 600); do [ -f "$dir/checkpoint.bin" ] && break; sleep 0.05; done
     fi
@@ -66,6 +73,9 @@ while [ $kills -lt "$KILLS" ]; do
   fi
   if [ -f "$W/ref/summary.json" ] && [ -f "$dir/summary.json" ]; then break; fi  # finished before the kill
 done
+# Teeth: the kills must have happened, not the run outpaced them.
+[ $kills -ge $(( (KILLS + 1) / 2 )) ] || fail "only $kills of $KILLS kills landed before the run ended (reference ${ref_ms} ms)"
+[ $resumes -ge $(( kills / 2 )) ] || fail "only $resumes resumes were checked"
 "$R" resume "$dir" --quiet 2>"$W/final.log" || fail "final resume: $(cat "$W/final.log")"
 cmp "$W/ref/cycles.csv" "$dir/cycles.csv" || fail "cycles.csv differs from the uninterrupted run"
 cmp "$W/ref/series.csv" "$dir/series.csv" || fail "series.csv differs from the uninterrupted run"
