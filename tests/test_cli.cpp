@@ -6,23 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "test_util.h"
+
 namespace fs = std::filesystem;
 
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-// Per-test file names: ctest runs these tests in parallel processes.
-std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
-int run(const std::string& args, std::string* output = nullptr) {
-  const std::string log = ::testing::TempDir() + "/ratchet_cli_" + test_name() + ".log";
-  const int rc = std::system((std::string(RATCHET_CLI) + " " + args + " > " + log + " 2>&1").c_str());
-  if (output) *output = slurp(log);
-  return WEXITSTATUS(rc);
-}
+using ratchet::test::slurp;
+using ratchet::test::test_name;
+int run(const std::string& args, std::string* output = nullptr) { return ratchet::test::run_cli(args, output, "cli"); }
 fs::path scene_file(const std::string& body) {
   const fs::path p = fs::path(::testing::TempDir()) / ("ratchet_cli_" + test_name() + ".json");
   std::ofstream(p) << body;

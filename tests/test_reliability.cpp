@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "io/binary.h"
+#include "test_util.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 
@@ -19,12 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using ratchet::test::slurp;
 
 // A small sample a few steps into its first cycle (no preparation: fast).
 std::string checkpoint_bytes() {
@@ -262,10 +258,9 @@ TEST(Determinism, ThreadCountsGiveIdenticalCycles) {
 
 namespace {
 std::string cli(const std::string& args) {
-  const std::string log = ::testing::TempDir() + "/ratchet_reliability_cli.log";
-  const int rc = std::system((std::string(RATCHET_CLI) + " " + args + " > " + log + " 2>&1").c_str());
-  EXPECT_EQ(WEXITSTATUS(rc), 0) << args << "\n" << slurp(log);
-  return slurp(log);
+  std::string out;
+  EXPECT_EQ(ratchet::test::run_cli(args, &out, "reliability"), 0) << args << "\n" << out;
+  return out;
 }
 std::string hash_of(const fs::path& run) {
   const std::string s = slurp(run / "summary.json");
@@ -291,12 +286,7 @@ TEST(Determinism, IdenticalRunsPrintIdenticalStateHash) {
 }
 
 TEST(CliInput, BadCommandLinesAndDamagedRunsExitTwoWithAMessage) {
-  auto rc_of = [](const std::string& args, std::string* err) {
-    const std::string log = ::testing::TempDir() + "/ratchet_reliability_rc.log";
-    const int rc = std::system((std::string(RATCHET_CLI) + " " + args + " > " + log + " 2>&1").c_str());
-    *err = slurp(log);
-    return WEXITSTATUS(rc);
-  };
+  auto rc_of = [](const std::string& args, std::string* err) { return ratchet::test::run_cli(args, err, "reliability"); };
   std::string err;
   EXPECT_EQ(2, rc_of("run ratcheting --bogus", &err));
   EXPECT_NE(err.find("--bogus"), std::string::npos) << err;

@@ -15,28 +15,20 @@
 #include <sstream>
 #include <thread>
 
+#include "test_util.h"
+
 namespace fs = std::filesystem;
 
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+using ratchet::test::slurp;
+using ratchet::test::test_name;
 fs::path tmpdir() {
   const fs::path p = fs::path(::testing::TempDir()) / ("ratchet_sweep_" + test_name());
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
 }
-int run(const std::string& args, std::string* output = nullptr) {
-  const std::string log = ::testing::TempDir() + "/ratchet_sweep_" + test_name() + ".log";
-  const int rc = std::system((std::string(RATCHET_CLI) + " " + args + " > " + log + " 2>&1").c_str());
-  if (output) *output = slurp(log);
-  return WEXITSTATUS(rc);
-}
+int run(const std::string& args, std::string* output = nullptr) { return ratchet::test::run_cli(args, output, "sweep"); }
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 // 60 disks, t0 = 300 t_s: a few seconds per run.
