@@ -125,7 +125,9 @@ TEST(Overlay, PickAndTooltipNameTheDiskAndItsContacts) {
     if (c.i == k || c.j == k) {
       ++lines;
       const int other = c.i == k ? c.j : c.i;
-      if (other >= 0) EXPECT_NE(t.find("disk " + std::to_string(other) + " "), std::string::npos) << t;
+      if (other >= 0) {
+        EXPECT_NE(t.find("disk " + std::to_string(other) + " "), std::string::npos) << t;
+      }
     }
   EXPECT_GE(lines, s.z[k]);  // z counts disk-disk contacts; walls add lines
   EXPECT_EQ(static_cast<int>(std::count(t.begin(), t.end(), '\n')), 2 + lines) << t;

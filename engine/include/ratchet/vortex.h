@@ -65,6 +65,12 @@ struct VortexCells {
   std::vector<VortexCell> cells;  // by decreasing |circulation|
 };
 
+// The least-squares affine part of a displacement field, u ~ (a0 + a1 x +
+// a2 y, a3 + a4 x + a5 y): the uniform deformation of the box and any rigid
+// shift. n >= 1 points; a degenerate layout gives zero gradients.
+void affine_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& dx,
+                const std::vector<double>& dy, double a[6]);
+
 // x, y: disk centres; dx, dy: their displacements over the cycle (n each);
 // the box [0, box_w] x [0, box_h]. Throws std::invalid_argument on
 // mismatched sizes or a non-positive box.

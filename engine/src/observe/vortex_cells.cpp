@@ -7,11 +7,9 @@
 #include <string>
 
 namespace ratchet {
-namespace {
 
-// Least-squares affine fit u = a + B x of both components, in centred
-// coordinates (the constant decouples and the 2x2 normal equations stay
-// well conditioned).
+// In centred coordinates: the constant decouples and the 2x2 normal
+// equations stay well conditioned.
 void affine_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& dx,
                 const std::vector<double>& dy, double a[6]) {
   const std::size_t n = x.size();
@@ -36,6 +34,8 @@ void affine_fit(const std::vector<double>& x, const std::vector<double>& y, cons
     a[3 * k + 0] = su[k] / static_cast<double>(n) - gx * xm - gy * ym;
   }
 }
+
+namespace {
 
 // Solves the symmetric 3x3 system M c = r (Cramer; M is a weighted moment
 // matrix, positive definite when the node sees points around it).

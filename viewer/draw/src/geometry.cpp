@@ -273,38 +273,7 @@ VortexField vortex_field(const Snapshot& s, const DrawParams& p) {
   VortexField f;
   if (!has_displacement(s) || s.x.size() < 3) return f;
   const std::size_t n = s.x.size();
-  // Least squares for u = a + b (x - xm) + c (y - ym): centred coordinates keep
-  // the 3x3 normal equations well conditioned.
-  const double xm = std::accumulate(s.x.begin(), s.x.end(), 0.0) / static_cast<double>(n);
-  const double ym = std::accumulate(s.y.begin(), s.y.end(), 0.0) / static_cast<double>(n);
-  double sxx = 0, sxy = 0, syy = 0, su[2] = {0, 0}, sxu[2] = {0, 0}, syu[2] = {0, 0};
-  for (std::size_t i = 0; i < n; ++i) {
-    const double X = s.x[i] - xm, Y = s.y[i] - ym;
-    const double u[2] = {s.dx[i], s.dy[i]};
-    sxx += X * X;
-    sxy += X * Y;
-    syy += Y * Y;
-    for (int k = 0; k < 2; ++k) {
-      su[k] += u[k];
-      sxu[k] += X * u[k];
-      syu[k] += Y * u[k];
-    }
-  }
-  // Centred: the constant decouples; solve the 2x2 for the gradients.
-  const double det = sxx * syy - sxy * sxy;
-  double grad[2][2] = {{0, 0}, {0, 0}};
-  if (std::abs(det) > 0) {
-    for (int k = 0; k < 2; ++k) {
-      grad[k][0] = (syy * sxu[k] - sxy * syu[k]) / det;
-      grad[k][1] = (sxx * syu[k] - sxy * sxu[k]) / det;
-    }
-  }
-  const double mean[2] = {su[0] / static_cast<double>(n), su[1] / static_cast<double>(n)};
-  for (int k = 0; k < 2; ++k) {
-    f.affine[3 * k + 1] = grad[k][0];
-    f.affine[3 * k + 2] = grad[k][1];
-    f.affine[3 * k + 0] = mean[k] - grad[k][0] * xm - grad[k][1] * ym;
-  }
+  affine_fit(s.x, s.y, s.dx, s.dy, f.affine);  // the same fit the vortex cells remove
   f.ux.resize(n);
   f.uy.resize(n);
   std::vector<double> len(n);
