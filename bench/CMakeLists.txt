@@ -24,6 +24,6 @@ target_compile_definitions(ratchet-features-bench PRIVATE RATCHET_SOURCE_DIR="${
 # The measurements of docs/accuracy.md (scripts/accuracy.sh runs it). Uses the
 # engine's internals (World, the lens formulas) as the tests do.
 add_executable(ratchet-accuracy accuracy.cpp)
-target_include_directories(ratchet-accuracy PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_include_directories(ratchet-accuracy PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(ratchet-accuracy PRIVATE ratchet_engine CLI11::CLI11)
 target_compile_definitions(ratchet-accuracy PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

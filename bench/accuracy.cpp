@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "contact_law.h"
+#include "impact_rk4.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 #include "world.h"
@@ -55,33 +56,15 @@ struct Impact {
 double disk_mass() { return kDensity * M_PI * kR * kR; }
 double t_s() { return std::sqrt(disk_mass() / kKn); }
 
-// delta'' = -k_n A(delta) / (L_c m_eff) - gamma_n delta', from first touch
-// with delta' = 2 v0, by RK4 at h = 1e-4 t_s (its error is far below every
+// RK4 at h = 1e-4 t_s (tests/impact_rk4.h; its error is far below every
 // error measured here: halving h changes nothing in 10 digits).
 Impact reference(double v0, double gamma_n) {
-  const double L = 2 * kR, m = 0.5 * disk_mass();
-  auto acc = [&](double d, double v) { return -kKn * lens_area(kR, kR, L - d) / (L * m) - gamma_n * v; };
-  double d = 0.0, v = 2 * v0, t = 0.0, peak = 0.0;
-  const double h = 1e-4 * t_s();
+  const ratchet::test::ImpactRk4 k =
+      ratchet::test::impact_rk4(kR, kKn, 0.5 * disk_mass(), v0, gamma_n, 1e-4 * t_s(), 1e4 * t_s());
   Impact r;
-  while (t < 1e4 * t_s()) {
-    const double k1d = v, k1v = acc(d, v);
-    const double k2d = v + 0.5 * h * k1v, k2v = acc(d + 0.5 * h * k1d, v + 0.5 * h * k1v);
-    const double k3d = v + 0.5 * h * k2v, k3v = acc(d + 0.5 * h * k2d, v + 0.5 * h * k2v);
-    const double k4d = v + h * k3v, k4v = acc(d + h * k3d, v + h * k3v);
-    const double dn = d + h / 6 * (k1d + 2 * k2d + 2 * k3d + k4d), vn = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
-    if (dn <= 0.0 && t > 0) {
-      // Cubic Hermite would be overkill: the crossing's linear interpolation
-      // error is O(h^2) = 1e-8 t_s.
-      const double f = d / (d - dn);
-      r.restitution = -(v + f * (vn - v)) / (2 * v0);
-      r.duration = (t + f * h) / t_s();
-      r.peak = peak / kR;
-      return r;
-    }
-    d = dn, v = vn, t += h;
-    peak = std::max(peak, d);
-  }
+  r.restitution = k.restitution;
+  r.duration = k.duration / t_s();
+  r.peak = k.peak / kR;
   return r;
 }
 

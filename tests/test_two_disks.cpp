@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "impact_rk4.h"
 #include "world_fixture.h"
 
 using namespace ratchet;
@@ -21,27 +22,11 @@ struct Impact {
   double restitution, duration, peak_overlap, energy_ratio;
 };
 
-// Reference: RK4 with a tiny step on  delta'' = -k_n A(delta)/(L_c m_eff) - gamma_n delta',
-// from delta = 0, delta' = 2 v0, to delta = 0 again (crossing refined linearly).
+// Reference: RK4 with a tiny step (tests/impact_rk4.h).
 Impact reference(double gamma_n) {
-  const double L = 2 * kR, m = meff();
-  auto acc = [&](double d, double v) { return -kKn * lens_area(kR, kR, L - d) / (L * m) - gamma_n * v; };
-  double d = 0.0, v = 2 * kV, t = 0.0, peak = 0.0;
-  const double h = contact_time_scale() * 2e-4;
-  while (t < 1000 * contact_time_scale()) {
-    const double k1d = v, k1v = acc(d, v);
-    const double k2d = v + 0.5 * h * k1v, k2v = acc(d + 0.5 * h * k1d, v + 0.5 * h * k1v);
-    const double k3d = v + 0.5 * h * k2v, k3v = acc(d + 0.5 * h * k2d, v + 0.5 * h * k2v);
-    const double k4d = v + h * k3v, k4v = acc(d + h * k3d, v + h * k3v);
-    const double dn = d + h / 6 * (k1d + 2 * k2d + 2 * k3d + k4d), vn = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
-    if (dn <= 0.0 && t > 0) {
-      const double f = d / (d - dn);
-      return {-(v + f * (vn - v)) / (2 * kV), t + f * h, peak, 0.0};
-    }
-    d = dn, v = vn, t += h;
-    peak = std::max(peak, d);
-  }
-  return {NAN, NAN, NAN, NAN};  // never released: fails the caller's checks
+  const ratchet::test::ImpactRk4 k = ratchet::test::impact_rk4(kR, kKn, meff(), kV, gamma_n, contact_time_scale() * 2e-4,
+                                                               1000 * contact_time_scale());
+  return {k.restitution, k.duration, k.peak, 0.0};  // NaN when never released: fails the caller's checks
 }
 
 Impact simulate(Integrator kind, double dt_over_scale, double gamma_n) {
