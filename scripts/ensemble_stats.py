@@ -1,0 +1,176 @@
+#!/usr/bin/python3
+"""Ensemble statistics of finished sweep runs over a window of cycles.
+
+Single trajectories of a packing under cyclic load diverge chaotically (any
+change of step, integrator or law gives a different sample of the same
+process after a few cycles; docs/accuracy.md section 3), so what can be
+compared between configurations is the distribution over packings. Per run
+this takes, over cycles A..B of its cycles.csv: the least-squares slope of
+gamma_P against N (the strain per cycle), the mean M_R and the mean zeta.
+Per group (a label given on the command line, times the tangential law):
+the mean over runs, its standard error, the standard deviation and every
+run's value. --compare LABEL_A LABEL_B adds, per law, the difference of the
+two groups' means with its standard error (Welch) and the seeds' paired
+differences where both groups ran the same seed.
+
+usage: scripts/ensemble_stats.py [--window A B] [--out DIR] [--compare A B]
+                                 LABEL=SWEEP_DIR [LABEL=SWEEP_DIR ...]
+writes DIR/ensemble_runs.csv, DIR/ensemble_groups.csv, DIR/ensemble.md and
+DIR/ensemble_gamma_p.png (gamma_P(N) of every run; the window shaded).
+A run with fewer than B cycles is used over A..(its last cycle) if that is at
+least 5 cycles, and marked partial; otherwise skipped (listed).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+
+def read_cycles(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return [{k: float(v) for k, v in r.items()} for r in rows]
+
+
+def slope(xs, ys):
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+
+
+def mean_se_sd(v):
+    n = len(v)
+    m = sum(v) / n
+    if n < 2:
+        return m, float("nan"), float("nan")
+    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (n - 1))
+    return m, sd / math.sqrt(n), sd
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--window", nargs=2, type=int, default=[10, 30], metavar=("A", "B"))
+    ap.add_argument("--out", default=".")
+    ap.add_argument("--compare", nargs=2, metavar=("LABEL_A", "LABEL_B"))
+    ap.add_argument("sweeps", nargs="+", metavar="LABEL=SWEEP_DIR")
+    a = ap.parse_args()
+    lo, hi = a.window
+    if lo < 1 or hi < lo + 1:
+        sys.exit("error: --window A B needs 1 <= A < B (cycles, counted from 1)")
+    runs, skipped = [], []
+    for spec in a.sweeps:
+        if "=" not in spec:
+            sys.exit(f"error: '{spec}': give LABEL=SWEEP_DIR (for example dt0.5=out/ensemble)")
+        label, d = spec.split("=", 1)
+        rdir = os.path.join(d, "runs")
+        if not os.path.isdir(rdir):
+            sys.exit(f"error: {d} is not a sweep directory (no runs/): run `ratchet sweep` into it first")
+        for name in sorted(os.listdir(rdir)):
+            cyc = os.path.join(rdir, name, "cycles.csv")
+            if not os.path.isfile(cyc):
+                continue
+            scene = json.load(open(os.path.join(rdir, name + ".json")))
+            rows = read_cycles(cyc)
+            last = int(rows[-1]["cycle"]) if rows else 0
+            end = min(hi, last)
+            if end - lo + 1 < 5:
+                skipped.append(f"{label}:{name} ({last} cycles)")
+                continue
+            win = [r for r in rows if lo <= r["cycle"] <= end]
+            runs.append({
+                "label": label, "run": name, "law": scene["contact"]["tangential"],
+                "seed": scene["particles"]["seed"], "integrator": scene["integration"]["integrator"],
+                "dt_fraction": scene["integration"]["dt_fraction"], "t0": scene["loading"]["t0"],
+                "cycles_from": lo, "cycles_to": end, "partial": end < hi,
+                "rate": slope([r["cycle"] for r in win], [r["gamma_p"] for r in win]),
+                "m_r": sum(r["m_r"] for r in win) / len(win),
+                "zeta": sum(r["zeta"] for r in win) / len(win),
+                "gamma_p": [(r["cycle"], r["gamma_p"]) for r in rows],
+            })
+    if not runs:
+        sys.exit("error: no run has enough cycles in the window yet")
+    os.makedirs(a.out, exist_ok=True)
+    keys = ["label", "run", "law", "seed", "integrator", "dt_fraction", "t0", "cycles_from", "cycles_to",
+            "partial", "rate", "m_r", "zeta"]
+    with open(os.path.join(a.out, "ensemble_runs.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(keys)
+        for r in runs:
+            w.writerow([r[k] for k in keys])
+    groups = {}
+    for r in runs:
+        groups.setdefault((r["label"], r["law"]), []).append(r)
+    md = [f"Cycles {lo}-{hi}: per run the least-squares slope of gamma_P against N, mean M_R and zeta; "
+          "per group mean +- standard error over the runs (sd in brackets). "
+          "A group is meant to hold one condition, its runs differing only in the packing.", "",
+          "| group | law | runs | partial | dγ_P/dN | M_R / P0 | ζ | per-run dγ_P/dN |",
+          "|---|---|---|---|---|---|---|---|"]
+    gkeys = ["label", "law", "runs", "partial", "rate_mean", "rate_se", "rate_sd", "m_r_mean", "m_r_se",
+             "m_r_sd", "zeta_mean", "zeta_se", "zeta_sd", "rates"]
+    with open(os.path.join(a.out, "ensemble_groups.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(gkeys)
+        for (label, law), rs in sorted(groups.items()):
+            rate, m_r, zeta = (mean_se_sd([r[k] for r in rs]) for k in ("rate", "m_r", "zeta"))
+            npart = sum(r["partial"] for r in rs)
+            w.writerow([label, law, len(rs), npart, *rate, *m_r, *zeta,
+                        " ".join(f"{r['rate']:.3e}" for r in rs)])
+            md.append(f"| {label} | {law} | {len(rs)} | {npart} | {rate[0]:.3g} ± {rate[1]:.2g} ({rate[2]:.2g}) | "
+                      f"{m_r[0]:.1f} ± {m_r[1]:.1f} ({m_r[2]:.1f}) | {zeta[0]:.3f} ± {zeta[1]:.3f} ({zeta[2]:.3f}) | "
+                      + " ".join(f"{r['rate']:.2e}" for r in sorted(rs, key=lambda r: r["seed"])) + " |")
+    if a.compare:
+        ga, gb = a.compare
+        md += ["", f"{gb} against {ga}, per law: difference of the means ± its standard error (Welch), "
+               "and the mean ± standard error of the paired differences over the seeds both ran.", "",
+               "| law | quantity | Δ of means | Welch t | paired Δ (seeds) |", "|---|---|---|---|---|"]
+        for law in sorted({k[1] for k in groups}):
+            A, B = groups.get((ga, law)), groups.get((gb, law))
+            if not A or not B:
+                continue
+            for q in ("rate", "m_r", "zeta"):
+                ma, sa, _ = mean_se_sd([r[q] for r in A])
+                mb, sb, _ = mean_se_sd([r[q] for r in B])
+                se = math.hypot(sa, sb)
+                sa_by_seed = {r["seed"]: r[q] for r in A}
+                unique = len(sa_by_seed) == len(A) and len({r["seed"] for r in B}) == len(B)
+                pd = [r[q] - sa_by_seed[r["seed"]] for r in B if r["seed"] in sa_by_seed] if unique else []
+                pm, pse, _ = mean_se_sd(pd) if pd else (float("nan"),) * 3
+                md.append(f"| {law} | {q} | {mb - ma:.3g} ± {se:.2g} | {(mb - ma) / se if se > 0 else float('nan'):.2f} | "
+                          f"{pm:.3g} ± {pse:.2g} ({len(pd)}) |")
+    if skipped:
+        md += ["", "Skipped (fewer than 5 cycles in the window): " + ", ".join(skipped)]
+    open(os.path.join(a.out, "ensemble.md"), "w").write("\n".join(md) + "\n")
+    print("\n".join(md))
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib missing (apt-get install python3-matplotlib): no plot", file=sys.stderr)
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    colours = {}
+    palette = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+    for r in runs:
+        key = (r["label"], r["law"])
+        c = colours.setdefault(key, palette[len(colours) % len(palette)])
+        n, g = zip(*r["gamma_p"])
+        ax.plot(n, g, color=c, lw=1, label=f"{key[0]}, {key[1]}" if key not in ax.get_legend_handles_labels()[1] else None)
+    handles, labels = [], []
+    for key, c in colours.items():
+        handles.append(plt.Line2D([], [], color=c))
+        labels.append(f"{key[0]}, {key[1]}")
+    ax.legend(handles, labels, fontsize=8)
+    ax.axvspan(lo, hi, color="0.92", zorder=0)
+    ax.set_xlabel("cycle N")
+    ax.set_ylabel("γ_P")
+    ax.set_title(f"γ_P(N) of every run; cycles {lo}-{hi} shaded")
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "ensemble_gamma_p.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main()
