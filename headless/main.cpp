@@ -16,6 +16,7 @@
 #include "exit_codes.h"
 #include "run_output.h"
 #include "report.h"
+#include "vortex_cmd.h"
 #include "sweep.h"
 #ifdef RATCHET_HAVE_SNAPSHOT
 #include "run_frames.h"
@@ -216,6 +217,8 @@ int main(int argc, char** argv) {
   CLI::App* sweep = add_sweep_command(app, sweep_opts);
   ReportOptions report_opts;
   CLI::App* report = add_report_command(app, report_opts);
+  VortexCmdOptions vortex_opts;
+  CLI::App* vortex = add_vortex_command(app, vortex_opts);
 
 #ifdef RATCHET_HAVE_SNAPSHOT
   SnapshotOptions snap_opts;
@@ -230,6 +233,7 @@ int main(int argc, char** argv) {
   }
   if (sweep->parsed()) return run_sweep(sweep_opts);
   if (report->parsed()) return run_report(report_opts);
+  if (vortex->parsed()) return run_vortex_cmd(vortex_opts);
 #ifdef RATCHET_HAVE_SNAPSHOT
   if (snap->parsed()) return run_snapshot(snap_opts);
 #endif

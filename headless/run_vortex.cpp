@@ -130,9 +130,15 @@ void RunVortex::cycle(const Simulation& sim) {
   if (!vortex_) return;
   const Snapshot s = sim.snapshot(false);
   if (s.dx.size() != s.x.size()) return;
-  VortexCells found = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h);
+  cycle(sim.cycle(), s.x, s.y, s.dx, s.dy, s.box_w, s.box_h);
+}
+
+void RunVortex::cycle(int cycle, const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<double>& dx, const std::vector<double>& dy, double box_w, double box_h) {
+  if (!vortex_) return;
+  VortexCells found = find_vortex_cells(x, y, dx, dy, box_w, box_h, params_);
   const std::size_t ended_before = tracker_.ended().size();
-  tracker_.update(sim.cycle(), found);
+  tracker_.update(cycle, found);
   std::string text = kCellsHeader;
   char row[400];
   int ccw = 0, max_age = 0;
@@ -150,14 +156,14 @@ void RunVortex::cycle(const Simulation& sim) {
     max_age = std::max(max_age, c.age);
   }
   fs::create_directories(fs::path(dir_) / "fields");
-  const std::string path = cells_path(dir_, sim.cycle());
+  const std::string path = cells_path(dir_, cycle);
   {
     std::ofstream f(path);
     if (!(f << text)) fail("write", path);
   }
   const auto n = static_cast<double>(found.cells.size());
   const std::size_t ended = tracker_.ended().size() - ended_before;
-  std::fprintf(vortex_, "%d,%zu,%d,%zu,%.9g,%.9g,%.9g,%.9g,%d,%zu\n", sim.cycle(), found.cells.size(), ccw,
+  std::fprintf(vortex_, "%d,%zu,%d,%zu,%.9g,%.9g,%.9g,%.9g,%d,%zu\n", cycle, found.cells.size(), ccw,
                found.cells.size() - static_cast<std::size_t>(ccw), n > 0 ? r_sum / n : 0.0, n > 0 ? rot_sum / n : 0.0,
                found.omega_rms, n > 0 ? age_sum / n : 0.0, max_age, ended);
   for (std::size_t k = ended_before; k < tracker_.ended().size(); ++k) {

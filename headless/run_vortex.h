@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -29,6 +30,19 @@ class RunVortex {
   void reopen(const std::string& dir, const std::map<std::string, std::int64_t>& meta, int cycle);
   bool active() const { return vortex_ != nullptr; }
   void cycle(const Simulation& sim);    // after a completed cycle with fields on
+  // The same from a cycle's saved field (`ratchet vortex` re-analyses a run):
+  // disk centres at the cycle's end, their displacements over it, the box.
+  void cycle(int cycle, const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& dx,
+             const std::vector<double>& dy, double box_w, double box_h);
+  // Detection and tracking parameters; call before create() (a run uses the defaults).
+  void set_params(const VortexParams& p, const VortexTrackParams& t) {
+    params_ = p;
+    tracker_ = VortexTracker(t);
+  }
+  void set_spacing(double spacing, double kernel) {  // m; 0: the defaults (VortexParams)
+    params_.spacing = spacing;
+    params_.kernel = kernel;
+  }
   void add_meta(std::map<std::string, std::int64_t>& meta);
   nlohmann::json summary() const;       // counts and lifetimes for summary.json
 
@@ -37,6 +51,7 @@ class RunVortex {
   std::string dir_;
   std::FILE* vortex_ = nullptr;
   std::FILE* lives_ = nullptr;
+  VortexParams params_;
   VortexTracker tracker_;
 };
 

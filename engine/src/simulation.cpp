@@ -495,6 +495,7 @@ void Simulation::run_cycle() {
 
 int Simulation::cycle() const { return impl_->cycle; }
 long long Simulation::step_in_cycle() const { return impl_->cycle_step; }
+double Simulation::loading_box(int k) const { return impl_->L0[k & 1]; }
 double Simulation::time() const { return impl_->world.time; }
 const std::vector<CycleRecord>& Simulation::cycles() const { return impl_->records; }
 Regime Simulation::regime() const { return classify(impl_->records, scene_.analysis); }

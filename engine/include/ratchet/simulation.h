@@ -60,6 +60,9 @@ class Simulation {
   void run_cycle();
   int cycle() const;                        // completed cycles
   long long step_in_cycle() const;
+  // The box side L_k0 at the start of cyclic loading (k = 0: L1, 1: L2), the
+  // reference of the strains eps_k = (L_k0 - L_k) / L_k0; 0 before it.
+  double loading_box(int k) const;
   double time() const;                      // s since cyclic loading began
   const std::vector<CycleRecord>& cycles() const;
   Regime regime() const;
