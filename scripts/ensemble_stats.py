@@ -17,8 +17,8 @@ usage: scripts/ensemble_stats.py [--window A B] [--out DIR] [--compare A B]
                                  LABEL=SWEEP_DIR [LABEL=SWEEP_DIR ...]
 writes DIR/ensemble_runs.csv, DIR/ensemble_groups.csv, DIR/ensemble.md and
 DIR/ensemble_gamma_p.png (gamma_P(N) of every run; the window shaded).
-A run with fewer than B cycles is used over A..(its last cycle) if that is at
-least 5 cycles, and marked partial; otherwise skipped (listed).
+A run with fewer than B cycles is skipped (listed); with --partial it is used
+over A..(its last cycle) if that is at least 5 cycles, and marked partial.
 """
 import argparse
 import csv
@@ -55,6 +55,7 @@ def main():
     ap.add_argument("--window", nargs=2, type=int, default=[10, 30], metavar=("A", "B"))
     ap.add_argument("--out", default=".")
     ap.add_argument("--compare", nargs=2, metavar=("LABEL_A", "LABEL_B"))
+    ap.add_argument("--partial", action="store_true", help="use runs still short of B (over A..last)")
     ap.add_argument("sweeps", nargs="+", metavar="LABEL=SWEEP_DIR")
     a = ap.parse_args()
     lo, hi = a.window
@@ -76,12 +77,13 @@ def main():
             rows = read_cycles(cyc)
             last = int(rows[-1]["cycle"]) if rows else 0
             end = min(hi, last)
-            if end - lo + 1 < 5:
+            if end - lo + 1 < 5 or (end < hi and not a.partial):
                 skipped.append(f"{label}:{name} ({last} cycles)")
                 continue
             win = [r for r in rows if lo <= r["cycle"] <= end]
+            flat = {f"{sec}.{k}": v for sec, body in scene.items() if isinstance(body, dict) for k, v in body.items()}
             runs.append({
-                "label": label, "run": name, "law": scene["contact"]["tangential"],
+                "label": label, "run": name, "flat": flat, "law": scene["contact"]["tangential"],
                 "seed": scene["particles"]["seed"], "integrator": scene["integration"]["integrator"],
                 "dt_fraction": scene["integration"]["dt_fraction"], "t0": scene["loading"]["t0"],
                 "cycles_from": lo, "cycles_to": end, "partial": end < hi,
@@ -93,7 +95,17 @@ def main():
     if not runs:
         sys.exit("error: no run has enough cycles in the window yet")
     os.makedirs(a.out, exist_ok=True)
-    keys = ["label", "run", "law", "seed", "integrator", "dt_fraction", "t0", "cycles_from", "cycles_to",
+    # Within a label, the scene keys that differ between runs (other than the
+    # packing and the law) name the condition: a sweep of several conditions
+    # gives one group per condition and law.
+    ignore = {"particles.seed", "particles.packing", "contact.tangential"}
+    for label in {r["label"] for r in runs}:
+        rs = [r for r in runs if r["label"] == label]
+        varying = sorted(k for k in set().union(*(r["flat"] for r in rs))
+                         if k not in ignore and len({json.dumps(r["flat"].get(k)) for r in rs}) > 1)
+        for r in rs:
+            r["group"] = label + "".join(f", {k.split('.', 1)[1]}={r['flat'].get(k)}" for k in varying)
+    keys = ["label", "group", "run", "law", "seed", "integrator", "dt_fraction", "t0", "cycles_from", "cycles_to",
             "partial", "rate", "m_r", "zeta"]
     with open(os.path.join(a.out, "ensemble_runs.csv"), "w", newline="") as f:
         w = csv.writer(f)
@@ -102,18 +114,18 @@ def main():
             w.writerow([r[k] for k in keys])
     groups = {}
     for r in runs:
-        groups.setdefault((r["label"], r["law"]), []).append(r)
+        groups.setdefault((r["group"], r["law"]), []).append(r)
     md = [f"Cycles {lo}-{hi}: per run the least-squares slope of gamma_P against N, mean M_R and zeta; "
           "per group mean +- standard error over the runs (sd in brackets). "
           "A group is meant to hold one condition, its runs differing only in the packing.", "",
           "| group | law | runs | partial | dγ_P/dN | M_R / P0 | ζ | per-run dγ_P/dN |",
           "|---|---|---|---|---|---|---|---|"]
-    gkeys = ["label", "law", "runs", "partial", "rate_mean", "rate_se", "rate_sd", "m_r_mean", "m_r_se",
+    gkeys = ["group", "law", "runs", "partial", "rate_mean", "rate_se", "rate_sd", "m_r_mean", "m_r_se",
              "m_r_sd", "zeta_mean", "zeta_se", "zeta_sd", "rates"]
     with open(os.path.join(a.out, "ensemble_groups.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(gkeys)
-        for (label, law), rs in sorted(groups.items()):
+        for (label, law), rs in sorted(groups.items(), key=lambda kv: (kv[0][0].split(",")[0], kv[0][0], kv[0][1])):
             rate, m_r, zeta = (mean_se_sd([r[k] for r in rs]) for k in ("rate", "m_r", "zeta"))
             npart = sum(r["partial"] for r in rs)
             w.writerow([label, law, len(rs), npart, *rate, *m_r, *zeta,
@@ -155,7 +167,7 @@ def main():
     colours = {}
     palette = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
     for r in runs:
-        key = (r["label"], r["law"])
+        key = (r["group"], r["law"])
         c = colours.setdefault(key, palette[len(colours) % len(palette)])
         n, g = zip(*r["gamma_p"])
         ax.plot(n, g, color=c, lw=1, label=f"{key[0]}, {key[1]}" if key not in ax.get_legend_handles_labels()[1] else None)
