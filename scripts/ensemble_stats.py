@@ -153,7 +153,7 @@ def main():
                 md.append(f"| {law} | {q} | {mb - ma:.3g} ± {se:.2g} | {(mb - ma) / se if se > 0 else float('nan'):.2f} | "
                           f"{pm:.3g} ± {pse:.2g} ({len(pd)}) |")
     if skipped:
-        md += ["", "Skipped (fewer than 5 cycles in the window): " + ", ".join(skipped)]
+        md += ["", "Skipped (short of the window; --partial uses them): " + ", ".join(skipped)]
     open(os.path.join(a.out, "ensemble.md"), "w").write("\n".join(md) + "\n")
     print("\n".join(md))
     try:
