@@ -198,3 +198,32 @@ TEST(Sweep, BundleAxisSetsKeysTogether) {
             std::string::npos) << out;
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 4);
 }
+
+// The shipped sweeps (docs/reproduction.md) expand, and every packing they
+// name is a shipped file: a sweep that fails after hours on a cluster because
+// of a typo or a missing packing is what this guards against.
+TEST(Sweep, ShippedSweepsExpandAndTheirPackingsExist) {
+  const fs::path dir = fs::path(RATCHET_SOURCE_DIR) / "assets" / "sweeps";
+  const fs::path out = tmpdir();
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    ++files;
+    std::string msg;
+    ASSERT_EQ(0, run("sweep " + e.path().string() + " --out " + (out / e.path().stem()).string() + " --dry-run", &msg))
+        << e.path() << ": " << msg;
+    // One line per run: "runs/NNNN {swept keys}"; packings relative to the sweep file.
+    std::stringstream lines_in(msg);
+    std::string line;
+    int runs = 0;
+    while (std::getline(lines_in, line)) {
+      if (line.rfind("runs/", 0) != 0) continue;
+      ++runs;
+      const auto keys = nlohmann::json::parse(line.substr(line.find(' ') + 1));
+      if (keys.contains("particles.packing") && !keys["particles.packing"].get<std::string>().empty())
+        EXPECT_TRUE(fs::exists(dir / keys["particles.packing"].get<std::string>())) << e.path() << ": " << line;
+    }
+    EXPECT_GT(runs, 0) << e.path();
+  }
+  EXPECT_GE(files, 5);  // quick, full, ensemble, rows, dtcheck
+}
