@@ -56,6 +56,8 @@ def main():
     ap.add_argument("--out", default=".")
     ap.add_argument("--compare", nargs=2, metavar=("LABEL_A", "LABEL_B"))
     ap.add_argument("--partial", action="store_true", help="use runs still short of B (over A..last)")
+    ap.add_argument("--exponent", action="append", default=[], metavar="KEY",
+                    help="power-law exponent of each quantity against scene KEY (e.g. contact.mu), per packing")
     ap.add_argument("sweeps", nargs="+", metavar="LABEL=SWEEP_DIR")
     a = ap.parse_args()
     lo, hi = a.window
@@ -152,6 +154,38 @@ def main():
                 pm, pse, _ = mean_se_sd(pd) if pd else (float("nan"),) * 3
                 md.append(f"| {law} | {q} | {mb - ma:.3g} ± {se:.2g} | {(mb - ma) / se if se > 0 else float('nan'):.2f} | "
                           f"{pm:.3g} ± {pse:.2g} ({len(pd)}) |")
+    # Exponents: the runs where every other row parameter is at its base
+    # value (the most common one), per law and packing the least-squares
+    # slope of log(quantity) against log(KEY), then mean +- standard error
+    # over the packings. Fitting per packing cancels the packing's own
+    # factor (the rate differs 10x between packings) if it is multiplicative.
+    row_keys = ["loading.p0", "loading.delta_sigma", "contact.mu", "contact.kt_over_kn"]
+    if a.exponent:
+        md += ["", "Power-law exponents per packing (log-log least squares over the row's values, "
+               "the other row parameters at their base), mean ± standard error over packings:", "",
+               "| against | law | quantity | exponent | per packing | values of the key |", "|---|---|---|---|---|---|"]
+    for key in a.exponent:
+        base = {}
+        for k in row_keys:
+            vals = [json.dumps(r["flat"].get(k)) for r in runs]
+            base[k] = max(set(vals), key=vals.count)
+        sel = [r for r in runs if all(json.dumps(r["flat"].get(k)) == base[k] for k in row_keys if k != key)]
+        for law in sorted({r["law"] for r in sel}):
+            for q in ("rate", "m_r", "zeta"):
+                per = []
+                xs_all = set()
+                for seed in sorted({r["seed"] for r in sel}):
+                    pts = [(r["flat"][key], r[q]) for r in sel if r["law"] == law and r["seed"] == seed]
+                    pts = [(x, y) for x, y in pts if x > 0 and y > 0]
+                    if len({x for x, _ in pts}) < 2:
+                        continue
+                    xs_all |= {x for x, _ in pts}
+                    per.append(slope([math.log(x) for x, _ in pts], [math.log(y) for _, y in pts]))
+                if not per:
+                    continue
+                m, se, _ = mean_se_sd(per)
+                md.append(f"| {key} | {law} | {q} | {m:.2f} ± {se:.2f} | " + " ".join(f"{p:.2f}" for p in per) +
+                          " | " + " ".join(f"{x:g}" for x in sorted(xs_all)) + " |")
     if skipped:
         md += ["", "Skipped (short of the window; --partial uses them): " + ", ".join(skipped)]
     open(os.path.join(a.out, "ensemble.md"), "w").write("\n".join(md) + "\n")
