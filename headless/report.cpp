@@ -309,6 +309,7 @@ int run_report(const ReportOptions& o) {
               fr.result = "no fit: " + pf.note;
             }
           } else if (q.column != std::string("zeta")) {
+            f.log_xy = true;
             PowerLawFit pf;
             if (q.column == std::string("m_r") && ax.key == "loading.p0") {
               std::vector<double> dss;

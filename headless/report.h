@@ -35,6 +35,7 @@ int run_report(const ReportOptions& opts);
 struct FigSeries {
   std::string name;
   std::vector<double> x, y, err;  // err: symmetric error bars (empty: none)
+  std::vector<double> bar_lo, bar_hi;  // error bars by their ends instead (log axes); empty: err
   int color = 0;                  // palette index
   bool line = true, markers = false;
   float thickness = 1.5f;
@@ -46,6 +47,9 @@ struct Figure {
   std::vector<FigSeries> series;
   std::vector<std::string> notes; // legend lines (fit results)
   bool y_include_zero = false;
+  // Power laws: drawn on log10 axes when every value is positive (else
+  // linear, with a note saying why).
+  bool log_xy = false;
 };
 
 struct VortexFigure {

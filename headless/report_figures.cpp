@@ -41,7 +41,41 @@ void legend(ImDrawList* dl, const pl::Frame& f, const std::vector<std::pair<std:
   }
 }
 
-void draw_figure(const Figure& fig, float W, float H, RenderedImage& img) {
+// The figure on log10 axes: values and bar ends transformed; a bar whose
+// lower end is not positive is cut at a hundredth of its value.
+Figure log_axes(const Figure& fig) {
+  Figure g = fig;
+  g.xlabel = "log10 " + fig.xlabel;
+  g.ylabel = "log10 " + fig.ylabel;
+  g.y_include_zero = false;
+  for (auto& s : g.series) {
+    s.bar_lo.clear();
+    s.bar_hi.clear();
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      const double y = s.y[k], e = k < s.err.size() && std::isfinite(s.err[k]) ? s.err[k] : 0.0;
+      if (!s.err.empty()) {
+        s.bar_lo.push_back(std::log10(y - e > 0 ? y - e : y / 100));
+        s.bar_hi.push_back(std::log10(y + e));
+      }
+      s.x[k] = std::log10(s.x[k]);
+      s.y[k] = std::log10(y);
+    }
+    s.err.clear();
+  }
+  return g;
+}
+
+bool all_positive(const Figure& fig) {
+  for (const auto& s : fig.series)
+    for (std::size_t k = 0; k < s.x.size(); ++k)
+      if (std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && !(s.x[k] > 0 && s.y[k] > 0)) return false;
+  return true;
+}
+
+void draw_figure(const Figure& fig_in, float W, float H, RenderedImage& img) {
+  const bool log = fig_in.log_xy && all_positive(fig_in);
+  Figure fig = log ? log_axes(fig_in) : fig_in;
+  if (fig_in.log_xy && !log) fig.notes.push_back("linear axes: a value is not positive");
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   pl::Axes ax;
   ax.title = fig.title;
@@ -57,6 +91,7 @@ void draw_figure(const Figure& fig, float W, float H, RenderedImage& img) {
       const double e = k < s.err.size() && std::isfinite(s.err[k]) ? s.err[k] : 0.0;
       xlo = std::min(xlo, s.x[k]), xhi = std::max(xhi, s.x[k]);
       ylo = std::min(ylo, s.y[k] - e), yhi = std::max(yhi, s.y[k] + e);
+      if (k < s.bar_lo.size()) ylo = std::min(ylo, s.bar_lo[k]), yhi = std::max(yhi, s.bar_hi[k]);
     }
   std::vector<pl::Series> series;
   if (xlo <= xhi) {
@@ -81,9 +116,11 @@ void draw_figure(const Figure& fig, float W, float H, RenderedImage& img) {
   if (!f.valid) return;
   dl->PushClipRect(ImVec2(f.x0, f.y0), ImVec2(f.x1, f.y1), true);
   for (const auto& s : fig.series)
-    for (std::size_t k = 0; k < s.err.size() && k < s.x.size(); ++k) {
-      if (!(s.err[k] > 0) || !std::isfinite(s.y[k])) continue;
-      const ImVec2 a = f.to_screen(s.x[k], s.y[k] - s.err[k]), b = f.to_screen(s.x[k], s.y[k] + s.err[k]);
+    for (std::size_t k = 0; k < std::max(s.err.size(), s.bar_lo.size()) && k < s.x.size(); ++k) {
+      const bool ends = k < s.bar_lo.size();
+      if (!std::isfinite(s.y[k]) || (ends ? !(s.bar_hi[k] > s.bar_lo[k]) : !(s.err[k] > 0))) continue;
+      const ImVec2 a = f.to_screen(s.x[k], ends ? s.bar_lo[k] : s.y[k] - s.err[k]),
+                   b = f.to_screen(s.x[k], ends ? s.bar_hi[k] : s.y[k] + s.err[k]);
       dl->AddLine(a, b, palette(s.color), 1.2f);
       dl->AddLine(ImVec2(a.x - 3, a.y), ImVec2(a.x + 3, a.y), palette(s.color), 1.2f);
       dl->AddLine(ImVec2(b.x - 3, b.y), ImVec2(b.x + 3, b.y), palette(s.color), 1.2f);
