@@ -21,9 +21,10 @@ namespace {
 int run(const std::string& args, std::string* out = nullptr) { return ratchet::test::run_cli(args, out, "vortex"); }
 
 // The ratcheting scene's 400 shipped disks, fast loading: cells in every cycle.
+// One run per test: ctest runs each test in its own process, concurrently.
 const fs::path& made_run() {
   static const fs::path dir = [] {
-    const fs::path d = fs::path(::testing::TempDir()) / "ratchet_vortex_cmd_run";
+    const fs::path d = fs::path(::testing::TempDir()) / ("ratchet_vortex_cmd_run_" + ratchet::test::test_name());
     fs::remove_all(d);
     EXPECT_EQ(0, run("run ratcheting --quiet --cycles 4 --out " + d.string() +
                      " --set loading.t0=2000 --set output.fields=true"));
