@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
 
   std::string scene_arg, out_dir, packing_out, bench_packing;
   std::vector<std::string> sets;
-  int cycles = -1, threads = 0, vtk_every = -1, bench_steps = 2000, bench_repeats = 3;
+  int cycles = -1, threads = 0, vtk_every = -1, bench_steps = 2000, bench_repeats = 3, bench_warmup = -1;
   bool quiet = false, force = false;
   int snapshot_every = 0;
   std::string snapshot_view = "dashboard", snapshot_size = "1024x1024";
@@ -212,6 +212,10 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bench_steps, "steps per repeat")->check(kPositiveCount);
   bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(kPositiveCount);
   bench->add_option("--threads", threads, "threads")->check(CLI::Range(1, 256));
+  bench->add_option("--warmup", bench_warmup,
+                    "untimed steps before the first repeat (default: min(steps, 200)); e.g. to let a packing "
+                    "from elsewhere settle before it is timed")
+      ->check(kCount);
 
   SweepOptions sweep_opts;
   CLI::App* sweep = add_sweep_command(app, sweep_opts);
@@ -353,7 +357,7 @@ int main(int argc, char** argv) {
         scene.particles.count = static_cast<int>(read_packing(bench_packing).r.size());
       }
       if (threads > 0) scene.integration.threads = threads;
-      return run_bench(scene, bench_steps, bench_repeats);
+      return run_bench(scene, bench_steps, bench_repeats, bench_warmup < 0 ? std::min(bench_steps, 200) : bench_warmup);
     }
     return 0;
   });

@@ -314,10 +314,16 @@ static double cpu_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-int run_bench(const Scene& scene, int steps, int repeats) {
+int run_bench(const Scene& scene, int steps, int repeats, int warmup) {
   Simulation sim(scene);
   sim.skip_preparation();
-  for (int k = 0; k < std::min(steps, 200); ++k) sim.step();  // warm-up
+  // Untimed: caches and the contact list warm, and a packing made elsewhere
+  // (e.g. LAMMPS's, jammed far above our P0) relaxes before it is timed.
+  const std::int64_t builds_w = sim.contact_rebuilds();
+  const double tw = now_s();
+  for (int k = 0; k < warmup; ++k) sim.step();
+  std::printf("ratchet N=%d warmup steps=%d rebuilds=%lld wall=%.2fs\n", scene.particles.count, warmup,
+              static_cast<long long>(sim.contact_rebuilds() - builds_w), now_s() - tw);
   std::vector<double> rates, cpu_rates;
   for (int rep = 0; rep < repeats; ++rep) {
     const std::int64_t builds0 = sim.contact_rebuilds();
@@ -341,9 +347,9 @@ int run_bench(const Scene& scene, int steps, int repeats) {
   std::sort(cpu_rates.begin(), cpu_rates.end());
   const double med = rates[rates.size() / 2], cmed = cpu_rates[cpu_rates.size() / 2];
   std::printf("MEDIAN ratchet N=%d integrator=%s threads=%d steps/s=%.1f particle-steps/s=%.4g "
-              "cpu-particle-steps/s=%.4g\n",
+              "cpu-particle-steps/s=%.4g warmup=%d\n",
               scene.particles.count, to_string(scene.integration.integrator), sim.threads(), med,
-              med * scene.particles.count, cmed * scene.particles.count);
+              med * scene.particles.count, cmed * scene.particles.count, warmup);
   return 0;
 }
 

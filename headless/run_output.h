@@ -44,6 +44,7 @@ class RunOutput {
 };
 
 std::string format_duration(double seconds);
-int run_bench(const Scene& scene, int steps, int repeats);
+// Times `repeats` stretches of `steps` steps after `warmup` untimed ones.
+int run_bench(const Scene& scene, int steps, int repeats, int warmup);
 
 }  // namespace ratchet

@@ -137,3 +137,20 @@ TEST(Cli, AFailedRunExitsWithThreeAndSaysWhy) {
   EXPECT_NE(out.find("did not reach rest within prep.max_time"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(tmp / "checkpoint.bin"));  // nothing pretends to be a prepared sample
 }
+
+TEST(Cli, BenchWarmupIsValidatedAndReported) {
+  std::string out;
+  ASSERT_EQ(0, run("bench ratcheting --steps 20 --repeats 1 --threads 1 --warmup 30", &out)) << out;
+  EXPECT_NE(out.find("warmup steps=30 rebuilds="), std::string::npos) << out;
+  EXPECT_NE(out.find("warmup=30\n"), std::string::npos) << out;
+  // Without the option: the previous fixed warm-up, min(steps, 200).
+  ASSERT_EQ(0, run("bench ratcheting --steps 20 --repeats 1 --threads 1", &out)) << out;
+  EXPECT_NE(out.find("warmup=20\n"), std::string::npos) << out;
+  ASSERT_EQ(0, run("bench ratcheting --steps 20 --repeats 1 --threads 1 --warmup 0", &out)) << out;
+  EXPECT_NE(out.find("warmup=0\n"), std::string::npos) << out;
+  EXPECT_EQ(2, run("bench ratcheting --steps 20 --repeats 1 --warmup -5", &out));
+  EXPECT_NE(out.find("--warmup"), std::string::npos) << out;
+  EXPECT_NE(out.find("not in range 0 to 100000000"), std::string::npos) << out;
+  EXPECT_EQ(2, run("bench ratcheting --steps 20 --repeats 1 --warmup many", &out));
+  EXPECT_NE(out.find("--warmup"), std::string::npos) << out;
+}
