@@ -80,8 +80,12 @@ inline double segment(double R, double h, double a) {
 typedef double Double2 __attribute__((vector_size(16)));
 
 // Always inlined: it runs once per contact per step, and as a call it
-// returns its four fields through memory.
-[[gnu::always_inline]] inline Lens lens(double ri, double rj, double d) {
+// returns its four fields through memory. inv_ri, inv_rj = 1 / r and inv_2d =
+// 1 / (2 d) come from the caller: the force loop keeps 1 / r per disk and has
+// 1 / d already, so the lens needs no division (the divider was the loop's
+// bottleneck).
+[[gnu::always_inline]] inline Lens lens(double ri, double rj, double d, double inv_ri, double inv_rj,
+                                        double inv_2d) {
   Lens g;
   const double rs = ri + rj;
   if (d >= rs) return g;
@@ -96,13 +100,12 @@ typedef double Double2 __attribute__((vector_size(16)));
   }
   // Heron: 16 * (triangle area)^2 with sides d, ri, rj; each factor >= 0 here.
   const double p = (rs - d) * (d + ri - rj) * (d - ri + rj) * (d + rs);
-  const double inv_2d = 0.5 / d;  // one division for both: the divider is the force loop's bottleneck
   const double h = std::sqrt(p > 0.0 ? p : 0.0) * inv_2d;  // half chord
   g.a_i = (d * d + ri * ri - rj * rj) * inv_2d;
   g.a_j = d - g.a_i;
   if (g.a_i > 0.0 && g.a_j > 0.0) {
-    const Double2 R = {ri, rj};
-    const Double2 u = h / R;
+    const Double2 R = {ri, rj}, inv_R = {inv_ri, inv_rj};
+    const Double2 u = h * inv_R;
     const double umax = u[0] > u[1] ? u[0] : u[1];
     if (umax < 0.4) {
       const Double2 y = u * u;
@@ -116,6 +119,7 @@ typedef double Double2 __attribute__((vector_size(16)));
   return g;
 }
 
+inline Lens lens(double ri, double rj, double d) { return lens(ri, rj, d, 1.0 / ri, 1.0 / rj, 0.5 / d); }
 inline double lens_area(double ri, double rj, double d) { return lens(ri, rj, d).area; }
 
 // Elastic energy stored in the normal spring at distance d:

@@ -43,7 +43,27 @@ void World::step() {
   ++steps;
 }
 
+void World::derive() {
+  const std::size_t n = disks.size(), np = contacts.pairs.size();
+  inv_r_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) inv_r_[a] = 1.0 / disks.r[a];
+  pair_meff_.resize(np);
+  pair_inv_rs_.resize(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const int i = contacts.pairs[k].i, j = contacts.pairs[k].j;
+    pair_meff_[k] = 1.0 / (disks.inv_m[i] + disks.inv_m[j]);
+    pair_inv_rs_[k] = 1.0 / (disks.r[i] + disks.r[j]);
+  }
+  derived_builds_ = contacts.builds;
+}
+
 void World::compute_forces() {
+  // Recomputed from the disks after every rebuild and in a fresh World (a
+  // loaded checkpoint): never saved, so a resumed run computes the same
+  // values as the run that saved it.
+  if (derived_builds_ != contacts.builds || pair_meff_.size() != contacts.pairs.size() ||
+      inv_r_.size() != disks.size())
+    derive();
   const bool fr = law.friction();
   if (ledger) {
     if (!fr) pair_forces<false, true, TangentialLaw::classic>();
@@ -61,9 +81,12 @@ void World::compute_forces() {
 
 // One pair's forces at the current state; updates the pair's history and
 // records. Returns false when the pair does not touch (nothing to add).
+// meff = 1 / (1/m_i + 1/m_j), inv_rs = 1 / (r_i + r_j) and inv_r (per disk)
+// are World's derived arrays (derive()).
 template <bool Friction, bool Ledger, TangentialLaw Law>
-static inline bool pair_force(Pair& p, const Disks& disks, const ContactLaw& law, double& fx, double& fy, double& ti,
-                              double& tj, double& viscous, double& friction) {
+static inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double meff, double inv_rs,
+                              const ContactLaw& law, double& fx, double& fy, double& ti, double& tj, double& viscous,
+                              double& friction) {
   const int i = p.i, j = p.j;
   const double* x = disks.x.data();
   const double* y = disks.y.data();
@@ -79,18 +102,18 @@ static inline bool pair_force(Pair& p, const Disks& disks, const ContactLaw& law
   const double* vx = disks.vx.data();
   const double* vy = disks.vy.data();
   const double* w = disks.w.data();
-  const double* im = disks.inv_m.data();
   const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = law.dt;
   const double d = std::sqrt(d2);
-  double nx = 1.0, ny = 0.0;
+  // The pair's only division (d = 0 is the "inside" case: lens() does not
+  // use inv_d there).
+  double nx = 1.0, ny = 0.0, inv_d = 0.0;
   if (d > 0.0) {
-    const double inv_d = 1.0 / d;  // one division, not two: the divider is a bottleneck here
+    inv_d = 1.0 / d;
     nx = dx * inv_d;
     ny = dy * inv_d;
   }
-  const Lens g = lens(r[i], r[j], d);
-  const double fn_e = kn * g.area / rs;
-  const double meff = 1.0 / (im[i] + im[j]);
+  const Lens g = lens(r[i], r[j], d, inv_r[i], inv_r[j], 0.5 * inv_d);
+  const double fn_e = kn * g.area * inv_rs;
   const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j];
   const double vn = vrx * nx + vry * ny;
   const double fn = fn_e - meff * gn * vn;
@@ -110,7 +133,7 @@ static inline bool pair_force(Pair& p, const Disks& disks, const ContactLaw& law
     } else {
       bi = r[i];
       bj = r[j];
-      s = g.inside ? 1.0 : std::min(rs / d, 2.0);
+      s = g.inside ? 1.0 : std::min(rs * inv_d, 2.0);
     }
     const double vt = s * (vrx * tx + vry * ty) - bi * w[i] - bj * w[j];
     if (p.touching) {
@@ -153,6 +176,9 @@ void World::pair_forces() {
   const int np = static_cast<int>(contacts.pairs.size());
   Pair* pairs = contacts.pairs.data();
   const bool parallel = threads > 1 && np >= parallel_min_pairs;
+  const double* inv_r = inv_r_.data();
+  const double* meff = pair_meff_.data();
+  const double* inv_rs = pair_inv_rs_.data();
   if (!parallel) {
     const std::size_t n = disks.size();
     double* fx = disks.fx.data();
@@ -164,7 +190,8 @@ void World::pair_forces() {
     for (int k = 0; k < np; ++k) {
       Pair& p = pairs[k];
       double f_x, f_y, ti, tj, v, f;
-      if (!pair_force<Friction, Ledger, Law>(p, disks, law, f_x, f_y, ti, tj, v, f)) continue;
+      if (!pair_force<Friction, Ledger, Law>(p, disks, inv_r, meff[k], inv_rs[k], law, f_x, f_y, ti, tj, v, f))
+        continue;
       fx[p.i] += f_x;
       fy[p.i] += f_y;
       tq[p.i] += ti;
@@ -185,7 +212,7 @@ void World::pair_forces() {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int k = 0; k < np; ++k) {
     double f_x, f_y, ti, tj, v, f;
-    if (pair_force<Friction, Ledger, Law>(pairs[k], disks, law, f_x, f_y, ti, tj, v, f)) {
+    if (pair_force<Friction, Ledger, Law>(pairs[k], disks, inv_r, meff[k], inv_rs[k], law, f_x, f_y, ti, tj, v, f)) {
       out[k] = {f_x, f_y, ti, tj};
       if constexpr (Ledger) {
         diss[2 * k] = v;

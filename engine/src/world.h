@@ -62,6 +62,7 @@ class World {
   template <bool Ledger>
   void wall_forces();
   void gather();       // parallel path only
+  void derive();       // the derived arrays below, for the current disks and pairs
   void drag_forces();
   std::unique_ptr<TimeIntegrator> integrator_;
   Integrator kind_ = Integrator::gear5;
@@ -70,6 +71,12 @@ class World {
   };
   std::vector<PairOut> pair_out_;
   std::vector<double> pair_diss_;  // [2 per pair]: viscous, friction (ledger only)
+  // Derived from the disks and the pair list, so the force loop divides once
+  // per pair instead of five times: 1 / r per disk; per pair (same index as
+  // contacts.pairs) the effective mass 1 / (1/m_i + 1/m_j) and 1 / (r_i + r_j).
+  // Valid for the contact list of build derived_builds_.
+  std::vector<double> inv_r_, pair_meff_, pair_inv_rs_;
+  std::int64_t derived_builds_ = -1;
 };
 
 }  // namespace ratchet
