@@ -4,3 +4,11 @@ add_library(ratchet_engine STATIC ${RATCHET_ENGINE_SOURCES})
 target_include_directories(ratchet_engine PUBLIC include PRIVATE src)
 target_link_libraries(ratchet_engine PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(ratchet_engine PUBLIC RATCHET_VERSION="${PROJECT_VERSION}")
+# No fused multiply-adds anywhere in the engine: the AVX2 pair loop must do the
+# scalar loop's IEEE operations exactly (bit-identical results whichever runs),
+# and results must not depend on the build's target flags.
+target_compile_options(ratchet_engine PRIVATE -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # Chosen at run time (cpu_has_avx2()); the rest of the engine stays baseline x86-64.
+  set_source_files_properties(src/pair_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+endif()

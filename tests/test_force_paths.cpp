@@ -6,6 +6,7 @@
 #include <cstring>
 #include <random>
 
+#include "pair_force.h"
 #include "world_fixture.h"
 
 namespace ratchet::testing {
@@ -65,6 +66,104 @@ TEST(ForcePaths, SerialAndParallelLoopsAgreeBitForBit) {
       EXPECT_EQ(0, std::memcmp(&s.energy, &p.energy, sizeof s.energy));
       EXPECT_GT(s.energy.friction, 0.0);
       EXPECT_GT(s.energy.viscous, 0.0);
+    }
+  }
+}
+
+void expect_same_pairs(const World& a, const World& b) {
+  ASSERT_EQ(a.contacts.pairs.size(), b.contacts.pairs.size());
+  for (std::size_t k = 0; k < a.contacts.pairs.size(); ++k) {
+    const Pair &p = a.contacts.pairs[k], &q = b.contacts.pairs[k];
+    const double pa[5] = {p.xi, p.nx, p.ny, p.fn, p.ft}, qa[5] = {q.xi, q.nx, q.ny, q.fn, q.ft};
+    EXPECT_EQ(0, std::memcmp(pa, qa, sizeof pa)) << "pair " << k;
+    EXPECT_EQ(p.touching, q.touching) << "pair " << k;
+    EXPECT_EQ(p.sliding, q.sliding) << "pair " << k;
+  }
+}
+
+// The cluster plus the cases the AVX2 loop hands to the scalar code: a disk
+// wholly inside another, two with coincident centres, and overlaps deep
+// enough for the lens's angle formula (u = h/R >= 0.4), placed so that they
+// share groups of four pairs with ordinary ones.
+World cluster_with_hard_pairs(TangentialLaw law) {
+  World w = cluster(law);
+  const int n = static_cast<int>(w.disks.size());
+  auto put = [&](int a, int b, double dx) {  // disk b at dx from disk a
+    w.disks.x[b] = w.disks.x[a] + dx;
+    w.disks.y[b] = w.disks.y[a];
+  };
+  put(20, 21, 0.6 * w.disks.r[20]);        // deep: u > 0.4 on both sides
+  put(40, 41, 0.0);                        // coincident centres (inside, d = 0)
+  w.disks.r[61] = 0.3 * w.disks.r[60];     // small disk inside a large one
+  w.disks.inv_m[61] = 1.0 / (25.0 * M_PI * w.disks.r[61] * w.disks.r[61]);
+  w.disks.inv_I[61] = 2.0 / (w.disks.r[61] * w.disks.r[61]) * w.disks.inv_m[61];
+  put(60, 61, 0.2 * w.disks.r[60]);
+  put(80, 81, 1.7 * w.disks.r[80]);        // u between 0.15 and 0.4 (the 19-term series)
+  EXPECT_LT(81, n);
+  return w;
+}
+
+// The AVX2 pair loop against the scalar one: same states, forces, contact
+// histories and ledgers bit for bit, for both tangential laws, with and
+// without the ledger and friction, over steps that make pairs touch, part,
+// stick and slide.
+TEST(ForcePaths, VectorAndScalarPairLoopsAgreeBitForBit) {
+  if (!cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU: only the scalar loop runs";
+  for (TangentialLaw law : {TangentialLaw::classic, TangentialLaw::objective}) {
+    for (int variant = 0; variant < 3; ++variant) {  // 0: ledger + friction, 1: no ledger, 2: frictionless
+      SCOPED_TRACE(::testing::Message() << to_string(law) << " variant " << variant);
+      World v = cluster_with_hard_pairs(law), s = cluster_with_hard_pairs(law);
+      for (World* w : {&v, &s}) {
+        w->ledger = variant == 0;
+        if (variant == 2) w->law.mu = w->law.mu_wall = 0.0;
+      }
+      v.simd = true;
+      s.simd = false;
+      // One evaluation on the hard configuration, then a run.
+      v.start(Integrator::verlet, 2e-6);
+      s.start(Integrator::verlet, 2e-6);
+      v.compute_forces();
+      s.compute_forces();
+      expect_same(s.disks.fx, v.disks.fx, "fx (first evaluation)");
+      expect_same(s.disks.tq, v.disks.tq, "tq (first evaluation)");
+      expect_same_pairs(s, v);
+      int touching = 0, sliding = 0, sticking = 0, apart = 0, inside = 0, deep = 0;
+      for (int k = 0; k < 300; ++k) {
+        s.step();
+        v.step();
+        for (const Pair& q : s.contacts.pairs) {
+          touching += q.touching;
+          sliding += q.touching && q.sliding;
+          sticking += q.touching && !q.sliding;
+          apart += !q.touching;
+          const double dx = s.disks.x[q.i] - s.disks.x[q.j], dy = s.disks.y[q.i] - s.disks.y[q.j];
+          const double d = std::sqrt(dx * dx + dy * dy), ri = s.disks.r[q.i], rj = s.disks.r[q.j];
+          if (d < ri + rj) {
+            if (d <= std::fabs(ri - rj)) ++inside;
+            else if (ri + rj - d > 0.3 * std::min(ri, rj)) ++deep;
+          }
+        }
+      }
+      EXPECT_GT(touching, 10000);
+      EXPECT_GT(apart, 1000);
+      if (variant < 2) {
+        EXPECT_GT(sliding, 100);
+        EXPECT_GT(sticking, 1000);
+      }
+      EXPECT_GT(inside, 0);
+      EXPECT_GT(deep, 0);
+      expect_same(s.disks.x, v.disks.x, "x");
+      expect_same(s.disks.y, v.disks.y, "y");
+      expect_same(s.disks.phi, v.disks.phi, "phi");
+      expect_same(s.disks.vx, v.disks.vx, "vx");
+      expect_same(s.disks.vy, v.disks.vy, "vy");
+      expect_same(s.disks.w, v.disks.w, "w");
+      expect_same(s.disks.fx, v.disks.fx, "fx");
+      expect_same(s.disks.fy, v.disks.fy, "fy");
+      expect_same(s.disks.tq, v.disks.tq, "tq");
+      expect_same_pairs(s, v);
+      EXPECT_EQ(0, std::memcmp(&s.energy, &v.energy, sizeof s.energy));
+      if (variant == 0) EXPECT_GT(s.energy.friction, 0.0);
     }
   }
 }

@@ -1,7 +1,11 @@
 #include "world.h"
 
+#include "pair_force.h"
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 namespace ratchet {
 
@@ -43,6 +47,14 @@ void World::step() {
   ++steps;
 }
 
+bool World::default_simd() {
+  static const bool on = [] {
+    const char* e = std::getenv("RATCHET_SIMD");
+    return cpu_has_avx2() && !(e && std::string(e) == "0");
+  }();
+  return on;
+}
+
 void World::derive() {
   const std::size_t n = disks.size(), np = contacts.pairs.size();
   inv_r_.resize(n);
@@ -79,91 +91,6 @@ void World::compute_forces() {
   else wall_forces<false>();
 }
 
-// One pair's forces at the current state; updates the pair's history and
-// records. Returns false when the pair does not touch (nothing to add).
-// meff = 1 / (1/m_i + 1/m_j), inv_rs = 1 / (r_i + r_j) and inv_r (per disk)
-// are World's derived arrays (derive()).
-template <bool Friction, bool Ledger, TangentialLaw Law>
-static inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double meff, double inv_rs,
-                              const ContactLaw& law, double& fx, double& fy, double& ti, double& tj, double& viscous,
-                              double& friction) {
-  const int i = p.i, j = p.j;
-  const double* x = disks.x.data();
-  const double* y = disks.y.data();
-  const double* r = disks.r.data();
-  const double dx = x[i] - x[j], dy = y[i] - y[j];
-  const double d2 = dx * dx + dy * dy;
-  const double rs = r[i] + r[j];
-  if (d2 >= rs * rs) {
-    p.touching = p.sliding = 0;
-    p.xi = p.fn = p.ft = 0.0;
-    return false;
-  }
-  const double* vx = disks.vx.data();
-  const double* vy = disks.vy.data();
-  const double* w = disks.w.data();
-  const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = law.dt;
-  const double d = std::sqrt(d2);
-  // The pair's only division (d = 0 is the "inside" case: lens() does not
-  // use inv_d there).
-  double nx = 1.0, ny = 0.0, inv_d = 0.0;
-  if (d > 0.0) {
-    inv_d = 1.0 / d;
-    nx = dx * inv_d;
-    ny = dy * inv_d;
-  }
-  const Lens g = lens(r[i], r[j], d, inv_r[i], inv_r[j], 0.5 * inv_d);
-  const double fn_e = kn * g.area * inv_rs;
-  const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j];
-  const double vn = vrx * nx + vry * ny;
-  const double fn = fn_e - meff * gn * vn;
-  fx = fn * nx;
-  fy = fn * ny;
-  ti = tj = 0.0;
-  double ft = 0.0;
-  if constexpr (Ledger) viscous = friction = 0.0;
-  if constexpr (Friction) {
-    const double tx = -ny, ty = nx;
-    // Branch lengths and the centre-line arm: see docs/model.md, "tangential variants".
-    double bi, bj, s;
-    if constexpr (Law == TangentialLaw::classic) {
-      bi = g.a_i;
-      bj = g.a_j;
-      s = 1.0;
-    } else {
-      bi = r[i];
-      bj = r[j];
-      s = g.inside ? 1.0 : std::min(rs * inv_d, 2.0);
-    }
-    const double vt = s * (vrx * tx + vry * ty) - bi * w[i] - bj * w[j];
-    if (p.touching) {
-      if constexpr (Law == TangentialLaw::classic) p.xi *= nx * p.nx + ny * p.ny;
-    } else {
-      p.xi = 0.0;
-    }
-    bool sliding;
-    double slip;
-    const double ft_e = tangential_update(p.xi, vt, dt, kt, mu * fn_e, sliding, slip);
-    ft = ft_e - meff * gt * vt;
-    p.sliding = sliding;
-    p.nx = nx;
-    p.ny = ny;
-    fx += s * ft * tx;
-    fy += s * ft * ty;
-    ti = -bi * ft;
-    tj = -bj * ft;
-    if constexpr (Ledger) {
-      viscous += meff * gt * vt * vt * dt;
-      friction = std::fabs(ft_e * slip);
-    }
-  }
-  if constexpr (Ledger) viscous += meff * gn * vn * vn * dt;
-  p.touching = 1;
-  p.fn = fn;
-  p.ft = ft;
-  return true;
-}
-
 // Two loops with the same sums. Serial: each touching pair's forces are
 // added to its disks as they are computed, in ascending pair order, and the
 // ledger summed in the same order. Parallel: per-pair records, then gathered
@@ -181,28 +108,13 @@ void World::pair_forces() {
   const double* inv_rs = pair_inv_rs_.data();
   if (!parallel) {
     const std::size_t n = disks.size();
-    double* fx = disks.fx.data();
-    double* fy = disks.fy.data();
-    double* tq = disks.tq.data();
-    std::fill_n(fx, n, 0.0);
-    std::fill_n(fy, n, 0.0);
-    std::fill_n(tq, n, 0.0);
-    for (int k = 0; k < np; ++k) {
-      Pair& p = pairs[k];
-      double f_x, f_y, ti, tj, v, f;
-      if (!pair_force<Friction, Ledger, Law>(p, disks, inv_r, meff[k], inv_rs[k], law, f_x, f_y, ti, tj, v, f))
-        continue;
-      fx[p.i] += f_x;
-      fy[p.i] += f_y;
-      tq[p.i] += ti;
-      fx[p.j] -= f_x;
-      fy[p.j] -= f_y;
-      tq[p.j] += tj;
-      if constexpr (Ledger) {
-        energy.viscous += v;
-        energy.friction += f;
-      }
-    }
+    std::fill_n(disks.fx.data(), n, 0.0);
+    std::fill_n(disks.fy.data(), n, 0.0);
+    std::fill_n(disks.tq.data(), n, 0.0);
+    const PairArgs a{pairs, &disks, inv_r, meff, inv_rs, &law};
+    SerialSink<Ledger> sink{disks.fx.data(), disks.fy.data(), disks.tq.data(), &energy.viscous, &energy.friction};
+    if (simd) pair_range_avx2<Friction, Ledger, Law>(a, 0, np, sink);
+    else pair_range<Friction, Ledger, Law>(a, 0, np, sink);
     return;
   }
   pair_out_.resize(np);

@@ -37,6 +37,11 @@ class World {
   // join cost more than they save (and oversubscribed cores make it worse).
   // Results do not depend on it.
   int parallel_min_pairs = 2048;
+  // The pair loop four pairs at a time in AVX2 registers (bit-identical to
+  // the scalar loop; tests switch it off to compare). On where the CPU has
+  // AVX2, unless the environment sets RATCHET_SIMD=0.
+  bool simd = default_simd();
+  static bool default_simd();
 
   // (Re)creates the integrator for the current state; call after changing
   // dt, the integrator kind, or the state by hand.

@@ -1,0 +1,150 @@
+// One pair's forces (lens-area normal force, tangential law, damping,
+// ledger terms) and the loop over a range of pairs, shared by the scalar
+// force loop (world.cpp) and its AVX2 version (pair_avx2.cpp), which falls
+// back to pair_force() for the lanes it does not handle.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "contact_law.h"
+#include "contacts.h"
+#include "disks.h"
+
+namespace ratchet {
+
+// What the pair loop reads. meff = 1 / (1/m_i + 1/m_j) and inv_rs =
+// 1 / (r_i + r_j) per pair, inv_r = 1 / r per disk: World's derived arrays.
+struct PairArgs {
+  Pair* pairs = nullptr;
+  const Disks* disks = nullptr;
+  const double* inv_r = nullptr;
+  const double* meff = nullptr;
+  const double* inv_rs = nullptr;
+  const ContactLaw* law = nullptr;
+};
+
+// One pair's forces at the current state; updates the pair's history and
+// records. Returns false when the pair does not touch (nothing to add).
+template <bool Friction, bool Ledger, TangentialLaw Law>
+inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double meff, double inv_rs,
+                       const ContactLaw& law, double& fx, double& fy, double& ti, double& tj, double& viscous,
+                       double& friction) {
+  const int i = p.i, j = p.j;
+  const double* x = disks.x.data();
+  const double* y = disks.y.data();
+  const double* r = disks.r.data();
+  const double dx = x[i] - x[j], dy = y[i] - y[j];
+  const double d2 = dx * dx + dy * dy;
+  const double rs = r[i] + r[j];
+  if (d2 >= rs * rs) {
+    p.touching = p.sliding = 0;
+    p.xi = p.fn = p.ft = 0.0;
+    return false;
+  }
+  const double* vx = disks.vx.data();
+  const double* vy = disks.vy.data();
+  const double* w = disks.w.data();
+  const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = law.dt;
+  const double d = std::sqrt(d2);
+  // The pair's only division (d = 0 is the "inside" case: lens() does not
+  // use inv_d there).
+  double nx = 1.0, ny = 0.0, inv_d = 0.0;
+  if (d > 0.0) {
+    inv_d = 1.0 / d;
+    nx = dx * inv_d;
+    ny = dy * inv_d;
+  }
+  const Lens g = lens(r[i], r[j], d, inv_r[i], inv_r[j], 0.5 * inv_d);
+  const double fn_e = kn * g.area * inv_rs;
+  const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j];
+  const double vn = vrx * nx + vry * ny;
+  const double fn = fn_e - meff * gn * vn;
+  fx = fn * nx;
+  fy = fn * ny;
+  ti = tj = 0.0;
+  double ft = 0.0;
+  if constexpr (Ledger) viscous = friction = 0.0;
+  if constexpr (Friction) {
+    const double tx = -ny, ty = nx;
+    // Branch lengths and the centre-line arm: see docs/model.md, "tangential variants".
+    double bi, bj, s;
+    if constexpr (Law == TangentialLaw::classic) {
+      bi = g.a_i;
+      bj = g.a_j;
+      s = 1.0;
+    } else {
+      bi = r[i];
+      bj = r[j];
+      s = g.inside ? 1.0 : std::min(rs * inv_d, 2.0);
+    }
+    const double vt = s * (vrx * tx + vry * ty) - bi * w[i] - bj * w[j];
+    if (p.touching) {
+      if constexpr (Law == TangentialLaw::classic) p.xi *= nx * p.nx + ny * p.ny;
+    } else {
+      p.xi = 0.0;
+    }
+    bool sliding;
+    double slip;
+    const double ft_e = tangential_update(p.xi, vt, dt, kt, mu * fn_e, sliding, slip);
+    ft = ft_e - meff * gt * vt;
+    p.sliding = sliding;
+    p.nx = nx;
+    p.ny = ny;
+    fx += s * ft * tx;
+    fy += s * ft * ty;
+    ti = -bi * ft;
+    tj = -bj * ft;
+    if constexpr (Ledger) {
+      viscous += meff * gt * vt * vt * dt;
+      friction = std::fabs(ft_e * slip);
+    }
+  }
+  if constexpr (Ledger) viscous += meff * gn * vn * vn * dt;
+  p.touching = 1;
+  p.fn = fn;
+  p.ft = ft;
+  return true;
+}
+
+// Pairs [begin, end) in ascending order; sink(k, i, j, fx, fy, ti, tj,
+// viscous, friction) receives each touching pair's contribution in that
+// order (the order every sum must keep for bit-identical results).
+template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
+inline void pair_range(const PairArgs& a, int begin, int end, Sink& sink) {
+  for (int k = begin; k < end; ++k) {
+    Pair& p = a.pairs[k];
+    double f_x, f_y, ti, tj, v, f;
+    if (pair_force<Friction, Ledger, Law>(p, *a.disks, a.inv_r, a.meff[k], a.inv_rs[k], *a.law, f_x, f_y, ti, tj, v,
+                                          f))
+      sink(k, p.i, p.j, f_x, f_y, ti, tj, v, f);
+  }
+}
+
+// The same, four pairs at a time in AVX2 registers (pair_avx2.cpp), lane by
+// lane the operations of pair_force() in its order, so bit-identical to
+// pair_range(). Only call it where cpu_has_avx2().
+template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
+void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink);
+bool cpu_has_avx2();
+
+// Adds each pair's forces to its disks as it comes (the serial loop).
+template <bool Ledger>
+struct SerialSink {
+  double *fx, *fy, *tq;
+  double *viscous, *friction;  // the ledger's sums
+  void operator()(int, int i, int j, double f_x, double f_y, double ti, double tj, double v, double f) {
+    fx[i] += f_x;
+    fy[i] += f_y;
+    tq[i] += ti;
+    fx[j] -= f_x;
+    fy[j] -= f_y;
+    tq[j] += tj;
+    if constexpr (Ledger) {
+      *viscous += v;
+      *friction += f;
+    }
+  }
+};
+
+}  // namespace ratchet
