@@ -7,16 +7,18 @@
 # most 2 / that ratio. State the machine's load with any figure from here.
 # usage: bench/threads.sh PACKING.xyr [ROUNDS=5] [STEPS=1000]
 #   env: RATCHET (default ./build/headless/ratchet), INTEGRATOR (gear5), CPUS (taskset list, default 0,1),
+#        WARMUP (untimed steps before each timed run, default 200; e.g. 20000 for LAMMPS's packings,
+#        see bench/engine_vs_lammps.sh),
 #        OMP_WAIT_POLICY (default passive here: waiting threads sleep instead of spinning, so the CPU
 #        time is the work's, not a spinning barrier's; set active to see libgomp's default)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
-P=$1; ROUNDS=${2:-5}; STEPS=${3:-1000}; INTEGRATOR=${INTEGRATOR:-gear5}; CPUS=${CPUS:-0,1}
+P=$1; ROUNDS=${2:-5}; STEPS=${3:-1000}; INTEGRATOR=${INTEGRATOR:-gear5}; CPUS=${CPUS:-0,1}; WARMUP=${WARMUP:-200}
 one() {
   taskset -c "$CPUS" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" \
-    --steps "$STEPS" --repeats 1 --threads "$1" | grep '^MEDIAN'
+    --steps "$STEPS" --repeats 1 --warmup "$WARMUP" --threads "$1" | grep '^MEDIAN'
 }
 w1=(); w2=(); c1=(); c2=()
 for r in $(seq "$ROUNDS"); do

@@ -7,7 +7,11 @@ target_compile_definitions(ratchet_tests PRIVATE
   RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RATCHET_CLI="$<TARGET_FILE:ratchet>")
 add_dependencies(ratchet_tests ratchet)
-gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS engine)
+# Passive OpenMP waits: a thread spinning at a barrier for one the shared CI
+# cores have descheduled made the threaded tests 10x slower (results do not
+# depend on it).
+gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS engine
+                     ENVIRONMENT OMP_WAIT_POLICY=passive)
 
 # A single-node Slurm on localhost runs a tiny sweep through sbatch (tests/slurm/slurm_sweep.sh).
 add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ratchet>)

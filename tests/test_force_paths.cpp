@@ -3,6 +3,7 @@
 // ledgers: results may not depend on the thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -14,11 +15,10 @@ namespace {
 
 // A jostling, overlapping cluster with friction, damping and the ledger on,
 // touching all four walls, so every branch of the force loop runs.
-World cluster(TangentialLaw law) {
+World cluster(TangentialLaw law, int side = 12) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<DiskSpec> spec;
-  const int side = 12;
   for (int a = 0; a < side; ++a)
     for (int b = 0; b < side; ++b)
       spec.push_back({0.0095 + 0.019 * a + 0.002 * (u(rng) - 0.5), 0.0095 + 0.019 * b + 0.002 * (u(rng) - 0.5),
@@ -41,21 +41,49 @@ void expect_same(const std::vector<double>& a, const std::vector<double>& b, con
   EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(double))) << what;
 }
 
+// The cluster's disks numbered at random (as in packings), so that the
+// parallel loop's shares have disks shared between threads; 24 x 24 disks
+// make ~600 pairs, two of the ledger's blocks (kLedgerBlock).
+World shuffled_cluster(TangentialLaw law) {
+  World w = cluster(law, 18);
+  std::vector<int> perm(w.disks.size());
+  for (std::size_t a = 0; a < perm.size(); ++a) perm[a] = static_cast<int>(a);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937_64(11));
+  for (auto m : {&Disks::r, &Disks::inv_m, &Disks::inv_I, &Disks::x, &Disks::y, &Disks::phi, &Disks::vx, &Disks::vy,
+                 &Disks::w}) {
+    const std::vector<double> old = w.disks.*m;
+    for (std::size_t a = 0; a < perm.size(); ++a) (w.disks.*m)[perm[a]] = old[a];
+  }
+  return w;
+}
+
 TEST(ForcePaths, SerialAndParallelLoopsAgreeBitForBit) {
   for (TangentialLaw law : {TangentialLaw::classic, TangentialLaw::objective}) {
-    for (Integrator kind : {Integrator::gear5, Integrator::verlet}) {
-      World s = cluster(law), p = cluster(law);
-      p.threads = 2;
+    for (Integrator kind : {Integrator::gear5, Integrator::verlet})
+      for (int threads : {2, 3})
+        for (bool simd : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << to_string(law) << " " << to_string(kind) << " threads " << threads
+                                        << " simd " << simd);
+      if (simd && !cpu_has_avx2()) continue;
+      World s = shuffled_cluster(law), p = shuffled_cluster(law);
+      s.simd = p.simd = simd;
+      p.threads = threads;
       p.parallel_min_pairs = 0;
       s.start(kind, 2e-6);
       p.start(kind, 2e-6);
       int touching = 0;
+      std::size_t shared = 0;
       for (int k = 0; k < 400; ++k) {
         s.step();
         p.step();
+        shared = std::max(shared, p.shared_disks());
       }
+      // Both kinds of disk occurred: shared between shares, and exclusive.
+      EXPECT_GT(shared, 0u);
+      EXPECT_LT(shared, p.disks.size() / 2);
       for (const Pair& q : s.contacts.pairs) touching += q.touching;
       EXPECT_GT(touching, 100);  // the cluster is in contact: the loops did work
+      EXPECT_GT(s.contacts.pairs.size(), 1u * kLedgerBlock);  // two ledger blocks or more
       expect_same(s.disks.x, p.disks.x, "x");
       expect_same(s.disks.y, p.disks.y, "y");
       expect_same(s.disks.phi, p.disks.phi, "phi");
@@ -163,7 +191,9 @@ TEST(ForcePaths, VectorAndScalarPairLoopsAgreeBitForBit) {
       expect_same(s.disks.tq, v.disks.tq, "tq");
       expect_same_pairs(s, v);
       EXPECT_EQ(0, std::memcmp(&s.energy, &v.energy, sizeof s.energy));
-      if (variant == 0) EXPECT_GT(s.energy.friction, 0.0);
+      if (variant == 0) {
+        EXPECT_GT(s.energy.friction, 0.0);
+      }
     }
   }
 }

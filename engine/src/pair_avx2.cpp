@@ -43,11 +43,13 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
   const ContactLaw& law = *a.law;
   const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = law.dt;
   Pair* pairs = a.pairs;
-  int k0 = begin;
-  for (; k0 + 4 <= end; k0 += 4) {
-    Pair* p = pairs + k0;
-    const int i0 = p[0].i, i1 = p[1].i, i2 = p[2].i, i3 = p[3].i;
-    const int j0 = p[0].j, j1 = p[1].j, j2 = p[2].j, j3 = p[3].j;
+  int q0 = begin;
+  for (; q0 + 4 <= end; q0 += 4) {
+    int kk[4];
+    for (int l = 0; l < 4; ++l) kk[l] = a.index ? a.index[q0 + l] : q0 + l;
+    Pair* p[4] = {pairs + kk[0], pairs + kk[1], pairs + kk[2], pairs + kk[3]};
+    const int i0 = p[0]->i, i1 = p[1]->i, i2 = p[2]->i, i3 = p[3]->i;
+    const int j0 = p[0]->j, j1 = p[1]->j, j2 = p[2]->j, j3 = p[3]->j;
     auto gi = [&](const double* v) { return V{v[i0], v[i1], v[i2], v[i3]}; };
     auto gj = [&](const double* v) { return V{v[j0], v[j1], v[j2], v[j3]}; };
     const V ri = gi(R), rj = gj(R);
@@ -57,8 +59,8 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
     const M touch = d2 < rs * rs;
     if (movemask(d2 >= rs * rs) == 0xF) {  // none touches: the list's pairs within the skin
       for (int l = 0; l < 4; ++l) {
-        p[l].touching = p[l].sliding = 0;
-        p[l].xi = p[l].fn = p[l].ft = 0.0;
+        p[l]->touching = p[l]->sliding = 0;
+        p[l]->xi = p[l]->fn = p[l]->ft = 0.0;
       }
       continue;
     }
@@ -78,14 +80,16 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
     // inside the other (so d > 0), chord between the centres, series range.
     const M fast = touch & (d < rs) & (d > vabs(ri - rj)) & (a_i > 0.0) & (a_j > 0.0) & (umax < 0.4);
     const int fmask = movemask(fast);
+    // One lane the scalar way (state and contribution).
+    auto scalar = [&](int l) {
+      Pair& q = *p[l];
+      double f_x, f_y, t_i, t_j, v, f;
+      if (pair_force<Friction, Ledger, Law>(q, ds, IR, a.meff[kk[l]], a.inv_rs[kk[l]], law, f_x, f_y, t_i, t_j, v,
+                                            f))
+        sink(kk[l], q.i, q.j, f_x, f_y, t_i, t_j, v, f);
+    };
     if (!fmask) {
-      for (int l = 0; l < 4; ++l) {
-        Pair& q = p[l];
-        double f_x, f_y, ti, tj, v, f;
-        if (pair_force<Friction, Ledger, Law>(q, ds, IR, a.meff[k0 + l], a.inv_rs[k0 + l], law, f_x, f_y, ti, tj,
-                                              v, f))
-          sink(k0 + l, q.i, q.j, f_x, f_y, ti, tj, v, f);
-      }
+      for (int l = 0; l < 4; ++l) scalar(l);
       continue;
     }
     const V yi = ui * ui, yj = uj * uj;
@@ -99,8 +103,8 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
       sj = sel(small, segment_series_10(yj), segment_series_19(yj));
     }
     const V area = ri * ri * ui * yi * si + rj * rj * uj * yj * sj;
-    const V meff = {a.meff[k0], a.meff[k0 + 1], a.meff[k0 + 2], a.meff[k0 + 3]};
-    const V inv_rs = {a.inv_rs[k0], a.inv_rs[k0 + 1], a.inv_rs[k0 + 2], a.inv_rs[k0 + 3]};
+    const V meff = {a.meff[kk[0]], a.meff[kk[1]], a.meff[kk[2]], a.meff[kk[3]]};
+    const V inv_rs = {a.inv_rs[kk[0]], a.inv_rs[kk[1]], a.inv_rs[kk[2]], a.inv_rs[kk[3]]};
     const V fn_e = kn * area * inv_rs;
     const V vrx = gi(VX) - gj(VX), vry = gi(VY) - gj(VY);
     const V vn = vrx * nx + vry * ny;
@@ -122,11 +126,12 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
         s = sel(2.0 < t, V{2.0, 2.0, 2.0, 2.0}, t);  // std::min(t, 2.0)
       }
       const V vt = s * (vrx * tx + vry * ty) - bi * gi(W) - bj * gj(W);
-      const V xi_old = {p[0].xi, p[1].xi, p[2].xi, p[3].xi};
-      const M was = {p[0].touching ? -1 : 0, p[1].touching ? -1 : 0, p[2].touching ? -1 : 0, p[3].touching ? -1 : 0};
+      const V xi_old = {p[0]->xi, p[1]->xi, p[2]->xi, p[3]->xi};
+      const M was = {p[0]->touching ? -1 : 0, p[1]->touching ? -1 : 0, p[2]->touching ? -1 : 0,
+                     p[3]->touching ? -1 : 0};
       V xi;
       if constexpr (Law == TangentialLaw::classic) {
-        const V pnx = {p[0].nx, p[1].nx, p[2].nx, p[3].nx}, pny = {p[0].ny, p[1].ny, p[2].ny, p[3].ny};
+        const V pnx = {p[0]->nx, p[1]->nx, p[2]->nx, p[3]->nx}, pny = {p[0]->ny, p[1]->ny, p[2]->ny, p[3]->ny};
         xi = sel(was, xi_old * (nx * pnx + ny * pny), zero);
       } else {
         xi = sel(was, xi_old, zero);
@@ -153,12 +158,9 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
     if constexpr (Ledger) visc += meff * gn * vn * vn * dt;
     // In pair order: state, then the contribution (scalar for uncovered lanes).
     for (int l = 0; l < 4; ++l) {
-      Pair& q = p[l];
+      Pair& q = *p[l];
       if (!(fmask >> l & 1)) {
-        double f_x, f_y, t_i, t_j, v, f;
-        if (pair_force<Friction, Ledger, Law>(q, ds, IR, a.meff[k0 + l], a.inv_rs[k0 + l], law, f_x, f_y, t_i, t_j,
-                                              v, f))
-          sink(k0 + l, q.i, q.j, f_x, f_y, t_i, t_j, v, f);
+        scalar(l);
         continue;
       }
       if constexpr (Friction) {
@@ -170,10 +172,10 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
       q.touching = 1;
       q.fn = fn[l];
       q.ft = ft[l];
-      sink(k0 + l, q.i, q.j, fx[l], fy[l], ti[l], tj[l], visc[l], fric[l]);
+      sink(kk[l], q.i, q.j, fx[l], fy[l], ti[l], tj[l], visc[l], fric[l]);
     }
   }
-  pair_range<Friction, Ledger, Law>(a, k0, end, sink);
+  pair_range<Friction, Ledger, Law>(a, q0, end, sink);
 }
 
 #define RATCHET_PAIR_AVX2(SINK)                                                                              \
@@ -181,12 +183,14 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
   template void pair_range_avx2<true, false, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&);  \
   template void pair_range_avx2<true, false, TangentialLaw::objective, SINK>(const PairArgs&, int, int, SINK&);
 RATCHET_PAIR_AVX2(SerialSink<false>)
+RATCHET_PAIR_AVX2(ChunkSink<false>)
 #undef RATCHET_PAIR_AVX2
 #define RATCHET_PAIR_AVX2(SINK)                                                                             \
   template void pair_range_avx2<false, true, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&); \
   template void pair_range_avx2<true, true, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&);  \
   template void pair_range_avx2<true, true, TangentialLaw::objective, SINK>(const PairArgs&, int, int, SINK&);
 RATCHET_PAIR_AVX2(SerialSink<true>)
+RATCHET_PAIR_AVX2(ChunkSink<true>)
 #undef RATCHET_PAIR_AVX2
 
 }  // namespace ratchet

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "contact_law.h"
 #include "contacts.h"
@@ -22,6 +23,9 @@ struct PairArgs {
   const double* meff = nullptr;
   const double* inv_rs = nullptr;
   const ContactLaw* law = nullptr;
+  // Pair indices to visit (ascending), or nullptr for all of [begin, end):
+  // a thread's share of the list (World::pair_forces).
+  const int* index = nullptr;
 };
 
 // One pair's forces at the current state; updates the pair's history and
@@ -107,12 +111,14 @@ inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double 
   return true;
 }
 
-// Pairs [begin, end) in ascending order; sink(k, i, j, fx, fy, ti, tj,
-// viscous, friction) receives each touching pair's contribution in that
-// order (the order every sum must keep for bit-identical results).
+// Pairs k = q or a.index[q] for q in [begin, end), in ascending order;
+// sink(k, i, j, fx, fy, ti, tj, viscous, friction) receives each touching
+// pair's contribution in that order (the order every sum must keep for
+// bit-identical results).
 template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
 inline void pair_range(const PairArgs& a, int begin, int end, Sink& sink) {
-  for (int k = begin; k < end; ++k) {
+  for (int q = begin; q < end; ++q) {
+    const int k = a.index ? a.index[q] : q;
     Pair& p = a.pairs[k];
     double f_x, f_y, ti, tj, v, f;
     if (pair_force<Friction, Ledger, Law>(p, *a.disks, a.inv_r, a.meff[k], a.inv_rs[k], *a.law, f_x, f_y, ti, tj, v,
@@ -128,12 +134,28 @@ template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
 void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink);
 bool cpu_has_avx2();
 
-// Adds each pair's forces to its disks as it comes (the serial loop).
+// The ledger's per-step sums go by blocks of this many pairs: each block's
+// terms summed in pair order from zero, the block sums added in block order.
+// Any thread count makes the same sums, and threads can sum blocks in
+// parallel (one chain over every pair was the parallel loop's longest serial part).
+constexpr int kLedgerBlock = 512;
+
+// Adds each pair's forces to its disks as it comes (the serial loop); call
+// flush() after the last pair.
 template <bool Ledger>
 struct SerialSink {
   double *fx, *fy, *tq;
   double *viscous, *friction;  // the ledger's sums
-  void operator()(int, int i, int j, double f_x, double f_y, double ti, double tj, double v, double f) {
+  int block_end = 0;           // of the current ledger block
+  double block_v = 0.0, block_f = 0.0;
+  void flush() {
+    if constexpr (Ledger) {
+      *viscous += block_v;
+      *friction += block_f;
+      block_v = block_f = 0.0;
+    }
+  }
+  void operator()(int k, int i, int j, double f_x, double f_y, double ti, double tj, double v, double f) {
     fx[i] += f_x;
     fy[i] += f_y;
     tq[i] += ti;
@@ -141,8 +163,46 @@ struct SerialSink {
     fy[j] -= f_y;
     tq[j] += tj;
     if constexpr (Ledger) {
-      *viscous += v;
-      *friction += f;
+      if (k >= block_end) {
+        flush();
+        block_end = (k / kLedgerBlock + 1) * kLedgerBlock;
+      }
+      block_v += v;
+      block_f += f;
+    }
+  }
+};
+
+// The parallel loop's sink: a disk whose pairs all belong to this thread's
+// share ("exclusive") gets its forces added directly, in pair order as in
+// the serial loop; the contribution of a pair with a disk shared between
+// threads' shares is recorded and summed per disk afterwards, in pair order
+// (World::pair_forces). Ledger terms are recorded for the block sums.
+struct PairOut {
+  double fx, fy, ti, tj;
+};
+template <bool Ledger>
+struct ChunkSink {
+  double *fx, *fy, *tq;
+  const std::uint8_t* shared;  // per disk
+  PairOut* out;                // per pair
+  double* diss;                // [2 per pair]: viscous, friction
+  void operator()(int k, int i, int j, double f_x, double f_y, double ti, double tj, double v, double f) {
+    const bool si = shared[i], sj = shared[j];
+    if (si || sj) out[k] = {f_x, f_y, ti, tj};
+    if (!si) {
+      fx[i] += f_x;
+      fy[i] += f_y;
+      tq[i] += ti;
+    }
+    if (!sj) {
+      fx[j] -= f_x;
+      fy[j] -= f_y;
+      tq[j] += tj;
+    }
+    if constexpr (Ledger) {
+      diss[2 * k] = v;
+      diss[2 * k + 1] = f;
     }
   }
 };

@@ -67,6 +67,48 @@ void World::derive() {
     pair_inv_rs_[k] = 1.0 / (disks.r[i] + disks.r[j]);
   }
   derived_builds_ = contacts.builds;
+  derived_threads_ = 0;
+}
+
+// The parallel loop's shares: pair (i, j) goes to the thread of disk i, and
+// disks are given to threads by slabs across the box's longer side, cut so
+// that the shares hold about as many pairs each. A disk is shared when its
+// pairs fall in more than one share: with slabs, only disks along the cuts
+// (whatever the disks' numbering, which in packings is random). Where the
+// cuts fall changes the speed only, never a result.
+void World::derive_shares() {
+  const int n = static_cast<int>(disks.size()), np = static_cast<int>(contacts.pairs.size());
+  const int T = threads;
+  const bool along_x = walls.L[0] >= walls.L[1];
+  const std::vector<double>& c = along_x ? disks.x : disks.y;
+  double lo = c.empty() ? 0.0 : c[0], hi = lo;
+  for (double v : c) lo = std::min(lo, v), hi = std::max(hi, v);
+  const int bins = 64 * T;
+  const double scale = hi > lo ? bins / (hi - lo) : 0.0;
+  auto bin_of = [&](int a) {
+    const double b = (c[a] - lo) * scale;  // NaN or out of range (a run about to fail): clamped
+    return b >= 0.0 ? static_cast<int>(std::min(b, bins - 1.0)) : 0;
+  };
+  std::vector<int> count(bins, 0), thread_of_bin(bins, T - 1);
+  for (const Pair& p : contacts.pairs) ++count[bin_of(p.i)];
+  for (int b = 0, sum = 0, t = 0; b < bins; ++b) {
+    while (t < T - 1 && sum >= static_cast<long long>(np) * (t + 1) / T) ++t;
+    thread_of_bin[b] = t;
+    sum += count[b];
+  }
+  share_.assign(T, {});
+  std::vector<int> owner(n, -1);  // -1 no pair, -2 shared, else the thread
+  for (int k = 0; k < np; ++k) {
+    const Pair& p = contacts.pairs[k];
+    const int t = thread_of_bin[bin_of(p.i)];
+    share_[t].push_back(k);
+    for (int a : {p.i, p.j}) owner[a] = owner[a] == -1 || owner[a] == t ? t : -2;
+  }
+  shared_.assign(n, 0);
+  shared_list_.clear();
+  for (int a = 0; a < n; ++a)
+    if (owner[a] == -2) shared_[a] = 1, shared_list_.push_back(a);
+  derived_threads_ = T;
 }
 
 void World::compute_forces() {
@@ -91,87 +133,103 @@ void World::compute_forces() {
   else wall_forces<false>();
 }
 
-// Two loops with the same sums. Serial: each touching pair's forces are
-// added to its disks as they are computed, in ascending pair order, and the
-// ledger summed in the same order. Parallel: per-pair records, then gathered
-// per disk over its touching pairs in ascending pair order (gather()) and the
-// ledger summed serially. For any disk both add the same terms in the same
-// order from 0, so the results are bit-identical for any thread count; the
-// serial loop saves the records' stores and the gather's indirect loads.
+// Serial: each touching pair's forces are added to its disks as they are
+// computed, in ascending pair order, and the ledger summed in the same order.
+// Parallel: each thread runs its share of the pairs (derive_shares()) in
+// ascending order and adds to the disks only it touches, so each of those
+// sums the serial loop's terms in its order; the pairs' contributions to the
+// shared disks are recorded and summed per disk afterwards, over its pairs
+// in ascending order, and the ledger terms summed serially in pair order.
+// So the results are bit-identical for any thread count.
 template <bool Friction, bool Ledger, TangentialLaw Law>
 void World::pair_forces() {
   const int np = static_cast<int>(contacts.pairs.size());
+  const std::size_t n = disks.size();
   Pair* pairs = contacts.pairs.data();
   const bool parallel = threads > 1 && np >= parallel_min_pairs;
-  const double* inv_r = inv_r_.data();
-  const double* meff = pair_meff_.data();
-  const double* inv_rs = pair_inv_rs_.data();
+  double* fx = disks.fx.data();
+  double* fy = disks.fy.data();
+  double* tq = disks.tq.data();
+  std::fill_n(fx, n, 0.0);
+  std::fill_n(fy, n, 0.0);
+  std::fill_n(tq, n, 0.0);
+  PairArgs a{pairs, &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law};
   if (!parallel) {
-    const std::size_t n = disks.size();
-    std::fill_n(disks.fx.data(), n, 0.0);
-    std::fill_n(disks.fy.data(), n, 0.0);
-    std::fill_n(disks.tq.data(), n, 0.0);
-    const PairArgs a{pairs, &disks, inv_r, meff, inv_rs, &law};
-    SerialSink<Ledger> sink{disks.fx.data(), disks.fy.data(), disks.tq.data(), &energy.viscous, &energy.friction};
+    SerialSink<Ledger> sink{fx, fy, tq, &energy.viscous, &energy.friction};
     if (simd) pair_range_avx2<Friction, Ledger, Law>(a, 0, np, sink);
     else pair_range<Friction, Ledger, Law>(a, 0, np, sink);
+    sink.flush();
     return;
   }
+  if (derived_threads_ != threads) derive_shares();
   pair_out_.resize(np);
-  if (Ledger) pair_diss_.assign(2 * static_cast<std::size_t>(np), 0.0);
-  PairOut* out = pair_out_.data();
-  double* diss = pair_diss_.data();
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int k = 0; k < np; ++k) {
-    double f_x, f_y, ti, tj, v, f;
-    if (pair_force<Friction, Ledger, Law>(pairs[k], disks, inv_r, meff[k], inv_rs[k], law, f_x, f_y, ti, tj, v, f)) {
-      out[k] = {f_x, f_y, ti, tj};
-      if constexpr (Ledger) {
-        diss[2 * k] = v;
-        diss[2 * k + 1] = f;
+  if (Ledger) pair_diss_.resize(2 * static_cast<std::size_t>(np));
+  const ChunkSink<Ledger> proto{fx, fy, tq, shared_.data(), pair_out_.data(), pair_diss_.data()};
+  const int shares = static_cast<int>(share_.size());
+  const int blocks = (np + kLedgerBlock - 1) / kLedgerBlock, nshared = static_cast<int>(shared_list_.size());
+  if (Ledger) block_sums_.resize(2 * static_cast<std::size_t>(blocks));
+  const PairOut* out = pair_out_.data();
+  const int* start = contacts.incident_start.data();
+  const int* inc = contacts.incident.data();
+  const int* shared_list = shared_list_.data();
+  const double* diss = pair_diss_.data();
+  double* block_sums = block_sums_.data();
+#pragma omp parallel num_threads(threads)
+  {
+    // One share per thread; a loop, so that every share runs even if OpenMP
+    // gives fewer threads than asked.
+#pragma omp for schedule(static, 1)
+    for (int t = 0; t < shares; ++t) {
+      PairArgs mine = a;
+      mine.index = share_[t].data();
+      ChunkSink<Ledger> sink = proto;
+      const int m = static_cast<int>(share_[t].size());
+      if (simd) pair_range_avx2<Friction, Ledger, Law>(mine, 0, m, sink);
+      else pair_range<Friction, Ledger, Law>(mine, 0, m, sink);
+    }
+    // The serial loop's sum for each shared disk: its pairs in ascending order.
+#pragma omp for schedule(static) nowait
+    for (int q0 = 0; q0 < nshared; ++q0) {
+      const int s = shared_list[q0];
+      double sx = 0.0, sy = 0.0, st = 0.0;
+      for (int q = start[s]; q < start[s + 1]; ++q) {
+        const int k = inc[q];
+        if (!pairs[k].touching) continue;
+        if (pairs[k].i == s) {
+          sx += out[k].fx;
+          sy += out[k].fy;
+          st += out[k].ti;
+        } else {
+          sx -= out[k].fx;
+          sy -= out[k].fy;
+          st += out[k].tj;
+        }
+      }
+      fx[s] = sx;
+      fy[s] = sy;
+      tq[s] = st;
+    }
+    if constexpr (Ledger) {
+      // Each block's sum as SerialSink makes it (adding the zero of a pair
+      // that does not touch changes no bit: the terms are >= 0).
+#pragma omp for schedule(static)
+      for (int b = 0; b < blocks; ++b) {
+        double v = 0.0, f = 0.0;
+        for (int k = b * kLedgerBlock, e = std::min(np, k + kLedgerBlock); k < e; ++k) {
+          const bool on = pairs[k].touching;
+          v += on ? diss[2 * k] : 0.0;
+          f += on ? diss[2 * k + 1] : 0.0;
+        }
+        block_sums[2 * b] = v;
+        block_sums[2 * b + 1] = f;
       }
     }
   }
   if constexpr (Ledger) {
-    for (int k = 0; k < np; ++k) {  // serial, touching pairs only: the serial loop's sum
-      if (!pairs[k].touching) continue;
-      energy.viscous += diss[2 * k];
-      energy.friction += diss[2 * k + 1];
+    for (int b = 0; b < blocks; ++b) {
+      energy.viscous += block_sums[2 * b];
+      energy.friction += block_sums[2 * b + 1];
     }
-  }
-  gather();
-}
-
-void World::gather() {
-  const int n = static_cast<int>(disks.size());
-  const Pair* pairs = contacts.pairs.data();
-  const PairOut* out = pair_out_.data();
-  const int* start = contacts.incident_start.data();
-  const int* inc = contacts.incident.data();
-  double* fx = disks.fx.data();
-  double* fy = disks.fy.data();
-  double* tq = disks.tq.data();
-  // Per disk, contributions in ascending pair order: identical sums for any
-  // thread count (and the serial loop's).
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int a = 0; a < n; ++a) {
-    double sx = 0.0, sy = 0.0, st = 0.0;
-    for (int q = start[a]; q < start[a + 1]; ++q) {
-      const int k = inc[q];
-      if (!pairs[k].touching) continue;
-      if (pairs[k].i == a) {
-        sx += out[k].fx;
-        sy += out[k].fy;
-        st += out[k].ti;
-      } else {
-        sx -= out[k].fx;
-        sy -= out[k].fy;
-        st += out[k].tj;
-      }
-    }
-    fx[a] = sx;
-    fy[a] = sy;
-    tq[a] = st;
   }
 }
 

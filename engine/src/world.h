@@ -10,6 +10,7 @@
 #include "contacts.h"
 #include "disks.h"
 #include "integrators.h"
+#include "pair_force.h"
 
 namespace ratchet {
 
@@ -60,28 +61,36 @@ class World {
   double kinetic_energy() const;       // disks (translation + rotation) + walls
   double elastic_energy() const;       // normal (exact lens integral) + tangential springs, disk-disk and wall
   bool rotations() const { return law.friction() || law.wall_friction(); }
+  // Disks whose pairs span more than one thread's share in the last parallel
+  // force evaluation (for tests and benchmarks).
+  std::size_t shared_disks() const { return shared_list_.size(); }
 
  private:
   template <bool Friction, bool Ledger, TangentialLaw Law>
   void pair_forces();
   template <bool Ledger>
   void wall_forces();
-  void gather();       // parallel path only
-  void derive();       // the derived arrays below, for the current disks and pairs
+  void derive();         // the derived arrays below, for the current disks and pairs
+  void derive_shares();  // the parallel loop's shares, for the current pairs and threads
   void drag_forces();
   std::unique_ptr<TimeIntegrator> integrator_;
   Integrator kind_ = Integrator::gear5;
-  struct PairOut {
-    double fx, fy, ti, tj;
-  };
-  std::vector<PairOut> pair_out_;
-  std::vector<double> pair_diss_;  // [2 per pair]: viscous, friction (ledger only)
+  std::vector<PairOut> pair_out_;  // parallel loop: contributions of pairs with a shared disk
+  std::vector<double> pair_diss_;         // [2 per pair]: viscous, friction (parallel loop, ledger only)
+  std::vector<double> block_sums_;        // [2 per ledger block] (parallel loop)
   // Derived from the disks and the pair list, so the force loop divides once
   // per pair instead of five times: 1 / r per disk; per pair (same index as
   // contacts.pairs) the effective mass 1 / (1/m_i + 1/m_j) and 1 / (r_i + r_j).
   // Valid for the contact list of build derived_builds_.
   std::vector<double> inv_r_, pair_meff_, pair_inv_rs_;
   std::int64_t derived_builds_ = -1;
+  // The parallel loop's shares (derive_shares()): per thread its pairs,
+  // ascending; per disk whether its pairs span shares; those disks. Valid
+  // for derived_threads_ threads (0: not made for this contact list).
+  std::vector<std::vector<int>> share_;
+  std::vector<std::uint8_t> shared_;
+  std::vector<int> shared_list_;
+  int derived_threads_ = 0;
 };
 
 }  // namespace ratchet
