@@ -33,6 +33,8 @@ target_link_libraries(ratchet_engine_fuzz PUBLIC Eigen3::Eigen nlohmann_json::nl
 target_compile_definitions(ratchet_engine_fuzz PUBLIC RATCHET_VERSION="${RATCHET_VERSION}")
 target_compile_options(ratchet_engine_fuzz PUBLIC ${SAN} -fsanitize=fuzzer-no-link -Wno-unknown-pragmas)
 target_link_options(ratchet_engine_fuzz PUBLIC ${SAN})
+target_compile_options(ratchet_engine_fuzz PRIVATE -ffp-contract=off)  # as engine/CMakeLists.txt
+set_source_files_properties(${RATCHET_ROOT}/engine/src/pair_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
 
 foreach(target scene override packing checkpoint)
   add_executable(fuzz_${target} fuzz_${target}.cpp)

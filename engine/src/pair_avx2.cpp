@@ -178,6 +178,21 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
   pair_range<Friction, Ledger, Law>(a, q0, end, sink);
 }
 
+}  // namespace ratchet
+
+#else
+// Not compiled for AVX2 (another target, or a build that does not give this
+// file -mavx2): the scalar loop serves, and World::default_simd() is false.
+namespace ratchet {
+bool cpu_has_avx2() { return false; }
+template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
+void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
+  pair_range<Friction, Ledger, Law>(a, begin, end, sink);
+}
+}  // namespace ratchet
+#endif
+
+namespace ratchet {
 #define RATCHET_PAIR_AVX2(SINK)                                                                              \
   template void pair_range_avx2<false, false, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&); \
   template void pair_range_avx2<true, false, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&);  \
@@ -194,14 +209,3 @@ RATCHET_PAIR_AVX2(ChunkSink<true>)
 #undef RATCHET_PAIR_AVX2
 
 }  // namespace ratchet
-
-#else
-// No AVX2 on this target: the scalar loop serves (World::default_simd() is false).
-namespace ratchet {
-bool cpu_has_avx2() { return false; }
-template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
-void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
-  pair_range<Friction, Ledger, Law>(a, begin, end, sink);
-}
-}  // namespace ratchet
-#endif

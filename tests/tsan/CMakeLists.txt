@@ -28,6 +28,9 @@ target_include_directories(ratchet_engine_tsan PUBLIC ${RATCHET_ROOT}/engine/inc
 target_link_libraries(ratchet_engine_tsan PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(ratchet_engine_tsan PUBLIC RATCHET_VERSION="${CMAKE_MATCH_1}")
 target_compile_options(ratchet_engine_tsan PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
+# As in engine/CMakeLists.txt: the AVX2 pair loop runs here too (the threads' shares use it).
+target_compile_options(ratchet_engine_tsan PRIVATE -ffp-contract=off)
+set_source_files_properties(${RATCHET_ROOT}/engine/src/pair_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
 target_link_options(ratchet_engine_tsan PUBLIC -fsanitize=thread)
 
 add_executable(omp_forces_tsan omp_forces_tsan.cpp)
