@@ -41,6 +41,19 @@ void expect_same(const std::vector<double>& a, const std::vector<double>& b, con
   EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(double))) << what;
 }
 
+// Every per-disk state and force array, bit for bit.
+void expect_same_disks(const World& a, const World& b) {
+  expect_same(a.disks.x, b.disks.x, "x");
+  expect_same(a.disks.y, b.disks.y, "y");
+  expect_same(a.disks.phi, b.disks.phi, "phi");
+  expect_same(a.disks.vx, b.disks.vx, "vx");
+  expect_same(a.disks.vy, b.disks.vy, "vy");
+  expect_same(a.disks.w, b.disks.w, "w");
+  expect_same(a.disks.fx, b.disks.fx, "fx");
+  expect_same(a.disks.fy, b.disks.fy, "fy");
+  expect_same(a.disks.tq, b.disks.tq, "tq");
+}
+
 // The cluster's disks numbered at random (as in packings), so that the
 // parallel loop's shares have disks shared between threads; 24 x 24 disks
 // make ~600 pairs, two of the ledger's blocks (kLedgerBlock).
@@ -84,13 +97,7 @@ TEST(ForcePaths, SerialAndParallelLoopsAgreeBitForBit) {
       for (const Pair& q : s.contacts.pairs) touching += q.touching;
       EXPECT_GT(touching, 100);  // the cluster is in contact: the loops did work
       EXPECT_GT(s.contacts.pairs.size(), 1u * kLedgerBlock);  // two ledger blocks or more
-      expect_same(s.disks.x, p.disks.x, "x");
-      expect_same(s.disks.y, p.disks.y, "y");
-      expect_same(s.disks.phi, p.disks.phi, "phi");
-      expect_same(s.disks.vx, p.disks.vx, "vx");
-      expect_same(s.disks.w, p.disks.w, "w");
-      expect_same(s.disks.fx, p.disks.fx, "fx");
-      expect_same(s.disks.tq, p.disks.tq, "tq");
+      expect_same_disks(s, p);
       EXPECT_EQ(0, std::memcmp(&s.energy, &p.energy, sizeof s.energy));
       EXPECT_GT(s.energy.friction, 0.0);
       EXPECT_GT(s.energy.viscous, 0.0);
@@ -180,15 +187,7 @@ TEST(ForcePaths, VectorAndScalarPairLoopsAgreeBitForBit) {
       }
       EXPECT_GT(inside, 0);
       EXPECT_GT(deep, 0);
-      expect_same(s.disks.x, v.disks.x, "x");
-      expect_same(s.disks.y, v.disks.y, "y");
-      expect_same(s.disks.phi, v.disks.phi, "phi");
-      expect_same(s.disks.vx, v.disks.vx, "vx");
-      expect_same(s.disks.vy, v.disks.vy, "vy");
-      expect_same(s.disks.w, v.disks.w, "w");
-      expect_same(s.disks.fx, v.disks.fx, "fx");
-      expect_same(s.disks.fy, v.disks.fy, "fy");
-      expect_same(s.disks.tq, v.disks.tq, "tq");
+      expect_same_disks(s, v);
       expect_same_pairs(s, v);
       EXPECT_EQ(0, std::memcmp(&s.energy, &v.energy, sizeof s.energy));
       if (variant == 0) {
