@@ -91,10 +91,14 @@ TEST(ForcePaths, SerialAndParallelLoopsAgreeBitForBit) {
         p.step();
         shared = std::max(shared, p.shared_disks());
       }
-      // Both kinds of disk occurred: shared between shares, and exclusive.
+      // Both kinds of disk occurred: shared between shares, and exclusive
+      // (numbered at random, about half the disks are shared).
       EXPECT_GT(shared, 0u);
-      EXPECT_LT(shared, p.disks.size() / 2);
+      EXPECT_LT(shared, p.disks.size());
       for (const Pair& q : s.contacts.pairs) touching += q.touching;
+      // The list was rebuilt inside the parallel step, not only at the start.
+      EXPECT_GE(p.contacts.builds, 3) << "rebuilds";
+      EXPECT_EQ(s.contacts.builds, p.contacts.builds);
       EXPECT_GT(touching, 100);  // the cluster is in contact: the loops did work
       EXPECT_GT(s.contacts.pairs.size(), 1u * kLedgerBlock);  // two ledger blocks or more
       expect_same_disks(s, p);
@@ -102,6 +106,24 @@ TEST(ForcePaths, SerialAndParallelLoopsAgreeBitForBit) {
       EXPECT_GT(s.energy.friction, 0.0);
       EXPECT_GT(s.energy.viscous, 0.0);
     }
+  }
+}
+
+// Numbered in spatial order (here the lattice's columns, as the engine's
+// integration.disk_order = spatial numbers a packing), each thread's share
+// of the disks is a compact region and only disks along the cut are shared:
+// a pair (i, j) with i < j links a column to itself or to the next, so at
+// most the two columns beside each cut (2 x 18 disks per cut) can be shared.
+TEST(ForcePaths, SpatiallyNumberedDisksAreSharedOnlyAlongTheCuts) {
+  for (int threads : {2, 3}) {
+    World w = cluster(TangentialLaw::classic, 18);
+    w.threads = threads;
+    w.parallel_min_pairs = 0;
+    w.start(Integrator::verlet, 2e-6);
+    w.step();
+    SCOPED_TRACE(::testing::Message() << threads << " threads, " << w.shared_disks() << " shared");
+    EXPECT_GT(w.shared_disks(), 0u);
+    EXPECT_LE(w.shared_disks(), 2u * 18u * static_cast<unsigned>(threads - 1));
   }
 }
 

@@ -5,18 +5,25 @@
 
 namespace ratchet {
 
-bool ContactList::stale(const Disks& d, const Walls& w) const {
-  if (ref_x.size() != d.size()) return true;
+double ContactList::max_displacement2(const Disks& d, int begin, int end) const {
   double max2 = 0.0;
-  const std::size_t n = d.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     const double dx = d.x[i] - ref_x[i], dy = d.y[i] - ref_y[i];
     max2 = std::max(max2, dx * dx + dy * dy);
   }
+  return max2;
+}
+
+bool ContactList::stale_given(double max2, const Walls& w) const {
   const double umax = std::sqrt(max2);
   const double wmax = std::max(std::fabs(w.L[0] - ref_L[0]), std::fabs(w.L[1] - ref_L[1]));
   // Two disks approach by at most 2 umax; a disk and a wall by umax + wmax.
   return 2.0 * umax >= skin_ || umax + wmax >= skin_;
+}
+
+bool ContactList::stale(const Disks& d, const Walls& w) const {
+  if (ref_x.size() != d.size()) return true;
+  return stale_given(max_displacement2(d, 0, static_cast<int>(d.size())), w);
 }
 
 void ContactList::rebuild(const Disks& d, const Walls& w) {

@@ -45,6 +45,12 @@ class ContactList {
   double skin() const { return skin_; }
   // True when a rebuild is needed for the current positions.
   bool stale(const Disks& d, const Walls& w) const;
+  // Its two parts, for threads that each scan a range of disks (the max is
+  // the same whatever the split): the largest squared displacement since the
+  // last build over disks [begin, end) (requires a build for these disks),
+  // and the verdict from the largest over all disks.
+  double max_displacement2(const Disks& d, int begin, int end) const;
+  bool stale_given(double max2, const Walls& w) const;
   void rebuild(const Disks& d, const Walls& w);
   // Reference state of the last build (saved in checkpoints for bit-exact resume).
   std::vector<double> ref_x, ref_y;

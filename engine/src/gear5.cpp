@@ -42,10 +42,13 @@ class Gear5 final : public TimeIntegrator {
     for (int m = 0; m < 2; ++m) W_[m][2] = h2 * w.accel(m);
   }
 
-  void predict(Disks& d, Walls& w) override {
-    predict_dof(d.x, X_, d.vx);
-    predict_dof(d.y, Y_, d.vy);
-    if (rotations_) predict_dof(d.phi, P_, d.w);
+  void predict_disks(Disks& d, int b, int e) override {
+    predict_dof(d.x, X_, d.vx, b, e);
+    predict_dof(d.y, Y_, d.vy, b, e);
+    if (rotations_) predict_dof(d.phi, P_, d.w, b, e);
+  }
+
+  void predict_walls(Walls& w) override {
     for (int m = 0; m < 2; ++m) {
       auto& r = W_[m];
       r[0] = w.L[m];
@@ -55,11 +58,15 @@ class Gear5 final : public TimeIntegrator {
     }
   }
 
-  void correct(Disks& d, Walls& w) override {
+  void correct_disks(Disks& d, int b, int e) override {
     const double h2 = 0.5 * dt_ * dt_;
-    correct_dof(d.x, X_, d.vx, d.fx, d.inv_m, h2);
-    correct_dof(d.y, Y_, d.vy, d.fy, d.inv_m, h2);
-    if (rotations_) correct_dof(d.phi, P_, d.w, d.tq, d.inv_I, h2);
+    correct_dof(d.x, X_, d.vx, d.fx, d.inv_m, h2, b, e);
+    correct_dof(d.y, Y_, d.vy, d.fy, d.inv_m, h2, b, e);
+    if (rotations_) correct_dof(d.phi, P_, d.w, d.tq, d.inv_I, h2, b, e);
+  }
+
+  void correct_walls(Walls& w) override {
+    const double h2 = 0.5 * dt_ * dt_;
     for (int m = 0; m < 2; ++m) {
       auto& r = W_[m];
       const double delta = h2 * w.accel(m) - r[2];
@@ -101,15 +108,15 @@ class Gear5 final : public TimeIntegrator {
     r[4] += 5 * r[5];
   }
 
-  void predict_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v) const {
-    predict_kernel(static_cast<int>(x.size()), x.data(), r[1].data(), r[2].data(), r[3].data(), r[4].data(),
-                   r[5].data(), v.data(), 1.0 / dt_);
+  void predict_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v, int b, int e) const {
+    predict_kernel(e - b, x.data() + b, r[1].data() + b, r[2].data() + b, r[3].data() + b, r[4].data() + b,
+                   r[5].data() + b, v.data() + b, 1.0 / dt_);
   }
 
   void correct_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v, const std::vector<double>& f,
-                   const std::vector<double>& inv_mass, double h2) const {
-    correct_kernel(static_cast<int>(x.size()), x.data(), r[1].data(), r[2].data(), r[3].data(), r[4].data(),
-                   r[5].data(), v.data(), f.data(), inv_mass.data(), h2, 1.0 / dt_, c_.data());
+                   const std::vector<double>& inv_mass, double h2, int b, int e) const {
+    correct_kernel(e - b, x.data() + b, r[1].data() + b, r[2].data() + b, r[3].data() + b, r[4].data() + b,
+                   r[5].data() + b, v.data() + b, f.data() + b, inv_mass.data() + b, h2, 1.0 / dt_, c_.data());
   }
 
   // The loops over every disk, every step. Restrict-qualified parameters

@@ -21,8 +21,23 @@ class TimeIntegrator {
   virtual void reset(const Disks& d, const Walls& w) = 0;
   // After reset: the accelerations from the forces already in d and w.
   virtual void prime(const Disks& d, const Walls& w) = 0;
-  virtual void predict(Disks& d, Walls& w) = 0;
-  virtual void correct(Disks& d, Walls& w) = 0;
+  // A step's two halves, each split into the disks [begin, end) and the
+  // walls: the per-disk updates are independent of one another, so threads
+  // can run disjoint ranges (World::step_parallel) with the same bits as one
+  // call over all disks.
+  void predict(Disks& d, Walls& w) {
+    predict_disks(d, 0, static_cast<int>(d.size()));
+    predict_walls(w);
+  }
+  void correct(Disks& d, Walls& w) {
+    correct_disks(d, 0, static_cast<int>(d.size()));
+    correct_walls(w);
+  }
+  virtual void predict_disks(Disks& d, int begin, int end) = 0;
+  virtual void predict_walls(Walls& w) = 0;
+  // After the forces: the disks' forces in d, the walls' in w.f_disks.
+  virtual void correct_disks(Disks& d, int begin, int end) = 0;
+  virtual void correct_walls(Walls& w) = 0;
   // The integrator's private state, for checkpoints (bit-exact resume).
   virtual std::vector<double> save() const = 0;
   virtual void load(const std::vector<double>& blob) = 0;

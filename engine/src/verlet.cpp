@@ -27,31 +27,38 @@ class Verlet final : public TimeIntegrator {
     for (int m = 0; m < 2; ++m) aw_[m] = w.accel(m);
   }
 
-  void predict(Disks& d, Walls& w) override {
+  void predict_disks(Disks& d, int b, int e) override {
     const double h = 0.5 * dt_;
-    const std::size_t n = d.size();
-    drift(static_cast<int>(n), d.x.data(), d.y.data(), d.vx.data(), d.vy.data(), ax_.data(), ay_.data(), h, dt_);
+    drift(e - b, d.x.data() + b, d.y.data() + b, d.vx.data() + b, d.vy.data() + b, ax_.data() + b, ay_.data() + b, h,
+          dt_);
     if (rotations_)
-      for (std::size_t i = 0; i < n; ++i) {
+      for (int i = b; i < e; ++i) {
         d.w[i] += h * al_[i];
         d.phi[i] += dt_ * d.w[i];
       }
+  }
+
+  void predict_walls(Walls& w) override {
+    const double h = 0.5 * dt_;
     for (int m = 0; m < 2; ++m) {
       w.v[m] += h * aw_[m];
       w.L[m] += dt_ * w.v[m];
     }
   }
 
-  void correct(Disks& d, Walls& w) override {
+  void correct_disks(Disks& d, int b, int e) override {
     const double h = 0.5 * dt_;
-    const std::size_t n = d.size();
-    kick(static_cast<int>(n), d.vx.data(), d.vy.data(), ax_.data(), ay_.data(), d.fx.data(), d.fy.data(),
-         d.inv_m.data(), h);
+    kick(e - b, d.vx.data() + b, d.vy.data() + b, ax_.data() + b, ay_.data() + b, d.fx.data() + b, d.fy.data() + b,
+         d.inv_m.data() + b, h);
     if (rotations_)
-      for (std::size_t i = 0; i < n; ++i) {
+      for (int i = b; i < e; ++i) {
         al_[i] = d.tq[i] * d.inv_I[i];
         d.w[i] += h * al_[i];
       }
+  }
+
+  void correct_walls(Walls& w) override {
+    const double h = 0.5 * dt_;
     for (int m = 0; m < 2; ++m) {
       aw_[m] = w.accel(m);
       w.v[m] += h * aw_[m];

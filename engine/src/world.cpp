@@ -32,10 +32,14 @@ void World::start(Integrator kind, double dt, bool prime) {
 
 void World::step() {
   const double L_before[2] = {walls.L[0], walls.L[1]};
-  integrator_->predict(disks, walls);
-  if (contacts.stale(disks, walls)) contacts.rebuild(disks, walls);
-  compute_forces();
-  integrator_->correct(disks, walls);
+  if (threads > 1 && static_cast<int>(contacts.pairs.size()) >= parallel_min_pairs) {
+    step_parallel();
+  } else {
+    integrator_->predict(disks, walls);
+    if (contacts.stale(disks, walls)) contacts.rebuild(disks, walls);
+    compute_forces();
+    integrator_->correct(disks, walls);
+  }
   if (ledger) {
     for (int m = 0; m < 2; ++m) {
       // The load pushes inward: its work is -sigma L_other dL (loads at the step's end).
@@ -70,45 +74,58 @@ void World::derive() {
   derived_threads_ = 0;
 }
 
-// The parallel loop's shares: pair (i, j) goes to the thread of disk i, and
-// disks are given to threads by slabs across the box's longer side, cut so
-// that the shares hold about as many pairs each. A disk is shared when its
-// pairs fall in more than one share: with slabs, only disks along the cuts
-// (whatever the disks' numbering, which in packings is random). Where the
-// cuts fall changes the speed only, never a result.
+// The parallel loop's shares: thread t owns the disks [cut_[t], cut_[t+1])
+// and the pairs whose first disk it owns, which (pairs sorted by (i, j)) are
+// the contiguous range [pair_cut_[t], pair_cut_[t+1]); the cuts fall where
+// the shares hold about as many pairs each. A disk is shared when its pairs
+// fall in more than one share. With the disks in spatial order
+// (integration.disk_order) a share is a compact region and only disks along
+// its edge are shared; in any order the results are the same, only slower.
+// The integrator runs on the same disk ranges, so a thread's disks stay in
+// its core's cache from one step to the next.
 void World::derive_shares() {
   const int n = static_cast<int>(disks.size()), np = static_cast<int>(contacts.pairs.size());
   const int T = threads;
-  const bool along_x = walls.L[0] >= walls.L[1];
-  const std::vector<double>& c = along_x ? disks.x : disks.y;
-  double lo = c.empty() ? 0.0 : c[0], hi = lo;
-  for (double v : c) lo = std::min(lo, v), hi = std::max(hi, v);
-  const int bins = 64 * T;
-  const double scale = hi > lo ? bins / (hi - lo) : 0.0;
-  auto bin_of = [&](int a) {
-    const double b = (c[a] - lo) * scale;  // NaN or out of range (a run about to fail): clamped
-    return b >= 0.0 ? static_cast<int>(std::min(b, bins - 1.0)) : 0;
-  };
-  std::vector<int> count(bins, 0), thread_of_bin(bins, T - 1);
-  for (const Pair& p : contacts.pairs) ++count[bin_of(p.i)];
-  for (int b = 0, sum = 0, t = 0; b < bins; ++b) {
-    while (t < T - 1 && sum >= static_cast<long long>(np) * (t + 1) / T) ++t;
-    thread_of_bin[b] = t;
-    sum += count[b];
+  cut_.assign(T + 1, n);
+  pair_cut_.assign(T + 1, np);
+  cut_[0] = pair_cut_[0] = 0;
+  for (int t = 1, k = 0; t < T; ++t) {
+    const long long target = static_cast<long long>(np) * t / T;
+    while (k < np && k < target) ++k;
+    // Move to the first pair of the next disk, so a disk's pairs stay in one share.
+    while (k > 0 && k < np && contacts.pairs[k].i == contacts.pairs[k - 1].i) ++k;
+    pair_cut_[t] = k;
+    cut_[t] = k < np ? contacts.pairs[k].i : n;
+    if (cut_[t] < cut_[t - 1]) cut_[t] = cut_[t - 1];
   }
-  share_.assign(T, {});
   std::vector<int> owner(n, -1);  // -1 no pair, -2 shared, else the thread
-  for (int k = 0; k < np; ++k) {
-    const Pair& p = contacts.pairs[k];
-    const int t = thread_of_bin[bin_of(p.i)];
-    share_[t].push_back(k);
-    for (int a : {p.i, p.j}) owner[a] = owner[a] == -1 || owner[a] == t ? t : -2;
-  }
+  for (int t = 0; t < T; ++t)
+    for (int k = pair_cut_[t]; k < pair_cut_[t + 1]; ++k) {
+      const Pair& p = contacts.pairs[k];
+      for (int a : {p.i, p.j}) owner[a] = owner[a] == -1 || owner[a] == t ? t : -2;
+    }
   shared_.assign(n, 0);
   shared_list_.clear();
   for (int a = 0; a < n; ++a)
     if (owner[a] == -2) shared_[a] = 1, shared_list_.push_back(a);
   derived_threads_ = T;
+}
+
+// What the parallel loops need for the current contact list and thread
+// count (serial: one thread runs it while the others wait).
+void World::parallel_setup() {
+  if (derived_builds_ != contacts.builds || pair_meff_.size() != contacts.pairs.size() ||
+      inv_r_.size() != disks.size())
+    derive();
+  if (derived_threads_ != threads || cut_.size() != static_cast<std::size_t>(threads) + 1 ||
+      cut_.back() != static_cast<int>(disks.size()))
+    derive_shares();
+  const std::size_t np = contacts.pairs.size();
+  pair_out_.resize(np);
+  if (ledger) {
+    pair_diss_.resize(2 * np);
+    block_sums_.resize(2 * ((np + kLedgerBlock - 1) / kLedgerBlock));
+  }
 }
 
 void World::compute_forces() {
@@ -118,16 +135,7 @@ void World::compute_forces() {
   if (derived_builds_ != contacts.builds || pair_meff_.size() != contacts.pairs.size() ||
       inv_r_.size() != disks.size())
     derive();
-  const bool fr = law.friction();
-  if (ledger) {
-    if (!fr) pair_forces<false, true, TangentialLaw::classic>();
-    else if (law.law == TangentialLaw::classic) pair_forces<true, true, TangentialLaw::classic>();
-    else pair_forces<true, true, TangentialLaw::objective>();
-  } else {
-    if (!fr) pair_forces<false, false, TangentialLaw::classic>();
-    else if (law.law == TangentialLaw::classic) pair_forces<true, false, TangentialLaw::classic>();
-    else pair_forces<true, false, TangentialLaw::objective>();
-  }
+  dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces<Friction, Ledger, Law>(); });
   if (drag > 0.0) drag_forces();
   if (ledger) wall_forces<true>();
   else wall_forces<false>();
@@ -135,101 +143,181 @@ void World::compute_forces() {
 
 // Serial: each touching pair's forces are added to its disks as they are
 // computed, in ascending pair order, and the ledger summed in the same order.
-// Parallel: each thread runs its share of the pairs (derive_shares()) in
-// ascending order and adds to the disks only it touches, so each of those
-// sums the serial loop's terms in its order; the pairs' contributions to the
-// shared disks are recorded and summed per disk afterwards, over its pairs
-// in ascending order, and the ledger terms summed serially in pair order.
-// So the results are bit-identical for any thread count.
+// Parallel (pair_forces_team): each thread runs its share of the pairs
+// (derive_shares()) in ascending order and adds forces to the disks only it
+// touches, so each of those sums the serial loop's terms in its order; the
+// pairs' contributions to the shared disks are recorded and summed per disk
+// afterwards, over its pairs in ascending order, and the ledger terms summed
+// by blocks in pair order. So the results are bit-identical for any thread count.
 template <bool Friction, bool Ledger, TangentialLaw Law>
 void World::pair_forces() {
   const int np = static_cast<int>(contacts.pairs.size());
   const std::size_t n = disks.size();
-  Pair* pairs = contacts.pairs.data();
   const bool parallel = threads > 1 && np >= parallel_min_pairs;
-  double* fx = disks.fx.data();
-  double* fy = disks.fy.data();
-  double* tq = disks.tq.data();
-  std::fill_n(fx, n, 0.0);
-  std::fill_n(fy, n, 0.0);
-  std::fill_n(tq, n, 0.0);
-  PairArgs a{pairs, &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law};
+  std::fill_n(disks.fx.data(), n, 0.0);
+  std::fill_n(disks.fy.data(), n, 0.0);
+  std::fill_n(disks.tq.data(), n, 0.0);
   if (!parallel) {
-    SerialSink<Ledger> sink{fx, fy, tq, &energy.viscous, &energy.friction};
+    PairArgs a{contacts.pairs.data(), &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law};
+    SerialSink<Ledger> sink{disks.fx.data(), disks.fy.data(), disks.tq.data(), &energy.viscous, &energy.friction};
     if (simd) pair_range_avx2<Friction, Ledger, Law>(a, 0, np, sink);
     else pair_range<Friction, Ledger, Law>(a, 0, np, sink);
     sink.flush();
     return;
   }
-  if (derived_threads_ != threads) derive_shares();
-  pair_out_.resize(np);
-  if (Ledger) pair_diss_.resize(2 * static_cast<std::size_t>(np));
+  parallel_setup();
+#pragma omp parallel num_threads(threads)
+  pair_forces_team<Friction, Ledger, Law>();
+  if constexpr (Ledger) add_ledger_blocks();
+}
+
+// The parallel pair loop's work-sharing part, run by every thread of an
+// enclosing parallel region (after parallel_setup(), with the forces zeroed);
+// returns after a barrier, with every disk's pair forces summed.
+template <bool Friction, bool Ledger, TangentialLaw Law>
+void World::pair_forces_team() {
+  const int np = static_cast<int>(contacts.pairs.size());
+  Pair* pairs = contacts.pairs.data();
+  double* fx = disks.fx.data();
+  double* fy = disks.fy.data();
+  double* tq = disks.tq.data();
+  const PairArgs a{pairs, &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law};
   const ChunkSink<Ledger> proto{fx, fy, tq, shared_.data(), pair_out_.data(), pair_diss_.data()};
-  const int shares = static_cast<int>(share_.size());
+  const int shares = threads;
   const int blocks = (np + kLedgerBlock - 1) / kLedgerBlock, nshared = static_cast<int>(shared_list_.size());
-  if (Ledger) block_sums_.resize(2 * static_cast<std::size_t>(blocks));
   const PairOut* out = pair_out_.data();
   const int* start = contacts.incident_start.data();
   const int* inc = contacts.incident.data();
   const int* shared_list = shared_list_.data();
+  const int* pair_cut = pair_cut_.data();
   const double* diss = pair_diss_.data();
   double* block_sums = block_sums_.data();
-#pragma omp parallel num_threads(threads)
-  {
-    // One share per thread; a loop, so that every share runs even if OpenMP
-    // gives fewer threads than asked.
+  // One share per thread; a loop, so that every share runs even if OpenMP
+  // gives fewer threads than asked.
 #pragma omp for schedule(static, 1)
-    for (int t = 0; t < shares; ++t) {
-      PairArgs mine = a;
-      mine.index = share_[t].data();
-      ChunkSink<Ledger> sink = proto;
-      const int m = static_cast<int>(share_[t].size());
-      if (simd) pair_range_avx2<Friction, Ledger, Law>(mine, 0, m, sink);
-      else pair_range<Friction, Ledger, Law>(mine, 0, m, sink);
-    }
-    // The serial loop's sum for each shared disk: its pairs in ascending order.
+  for (int t = 0; t < shares; ++t) {
+    ChunkSink<Ledger> sink = proto;
+    if (simd) pair_range_avx2<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
+    else pair_range<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
+  }
+  // The serial loop's sum for each shared disk: its pairs in ascending order.
 #pragma omp for schedule(static) nowait
-    for (int q0 = 0; q0 < nshared; ++q0) {
-      const int s = shared_list[q0];
-      double sx = 0.0, sy = 0.0, st = 0.0;
-      for (int q = start[s]; q < start[s + 1]; ++q) {
-        const int k = inc[q];
-        if (!pairs[k].touching) continue;
-        if (pairs[k].i == s) {
-          sx += out[k].fx;
-          sy += out[k].fy;
-          st += out[k].ti;
-        } else {
-          sx -= out[k].fx;
-          sy -= out[k].fy;
-          st += out[k].tj;
-        }
-      }
-      fx[s] = sx;
-      fy[s] = sy;
-      tq[s] = st;
-    }
-    if constexpr (Ledger) {
-      // Each block's sum as SerialSink makes it (adding the zero of a pair
-      // that does not touch changes no bit: the terms are >= 0).
-#pragma omp for schedule(static)
-      for (int b = 0; b < blocks; ++b) {
-        double v = 0.0, f = 0.0;
-        for (int k = b * kLedgerBlock, e = std::min(np, k + kLedgerBlock); k < e; ++k) {
-          const bool on = pairs[k].touching;
-          v += on ? diss[2 * k] : 0.0;
-          f += on ? diss[2 * k + 1] : 0.0;
-        }
-        block_sums[2 * b] = v;
-        block_sums[2 * b + 1] = f;
+  for (int q0 = 0; q0 < nshared; ++q0) {
+    const int s = shared_list[q0];
+    double sx = 0.0, sy = 0.0, st = 0.0;
+    for (int q = start[s]; q < start[s + 1]; ++q) {
+      const int k = inc[q];
+      if (!pairs[k].touching) continue;
+      if (pairs[k].i == s) {
+        sx += out[k].fx;
+        sy += out[k].fy;
+        st += out[k].ti;
+      } else {
+        sx -= out[k].fx;
+        sy -= out[k].fy;
+        st += out[k].tj;
       }
     }
+    fx[s] = sx;
+    fy[s] = sy;
+    tq[s] = st;
   }
   if constexpr (Ledger) {
+    // Each block's sum as SerialSink makes it (adding the zero of a pair
+    // that does not touch changes no bit: the terms are >= 0).
+#pragma omp for schedule(static) nowait
     for (int b = 0; b < blocks; ++b) {
-      energy.viscous += block_sums[2 * b];
-      energy.friction += block_sums[2 * b + 1];
+      double v = 0.0, f = 0.0;
+      for (int k = b * kLedgerBlock, e = std::min(np, k + kLedgerBlock); k < e; ++k) {
+        const bool on = pairs[k].touching;
+        v += on ? diss[2 * k] : 0.0;
+        f += on ? diss[2 * k + 1] : 0.0;
+      }
+      block_sums[2 * b] = v;
+      block_sums[2 * b + 1] = f;
     }
+  }
+#pragma omp barrier
+}
+
+void World::add_ledger_blocks() {
+  for (std::size_t b = 0; b < block_sums_.size(); b += 2) {
+    energy.viscous += block_sums_[b];
+    energy.friction += block_sums_[b + 1];
+  }
+}
+
+// The force loop's template for the current law and options.
+template <class F>
+void World::dispatch(F&& f) {
+  const bool fr = law.friction();
+  const bool cl = law.law == TangentialLaw::classic;
+  if (ledger) {
+    if (!fr) f.template operator()<false, true, TangentialLaw::classic>();
+    else if (cl) f.template operator()<true, true, TangentialLaw::classic>();
+    else f.template operator()<true, true, TangentialLaw::objective>();
+  } else {
+    if (!fr) f.template operator()<false, false, TangentialLaw::classic>();
+    else if (cl) f.template operator()<true, false, TangentialLaw::classic>();
+    else f.template operator()<true, false, TangentialLaw::objective>();
+  }
+}
+
+// World::step() for several threads: the whole step in one parallel region,
+// so that the threads wake once per step. Each thread predicts and corrects
+// its own range of disks (the same ranges as its pair share), scans them for
+// the list's staleness, and runs its pair share; the rest (a rebuild, the
+// walls) runs on one thread between barriers. The same operations on the
+// same values as the serial step, so the same bits.
+void World::step_parallel() {
+  const int n = static_cast<int>(disks.size());
+  if (static_cast<int>(cut_.size()) != threads + 1 || cut_.back() != n) {
+    // Ranges until the first derive_shares(): any split gives the same results.
+    cut_.assign(threads + 1, 0);
+    for (int t = 0; t <= threads; ++t) cut_[t] = static_cast<int>(static_cast<long long>(n) * t / threads);
+    derived_threads_ = 0;
+  }
+  const bool built = contacts.ref_x.size() == disks.size();
+  const std::size_t np = contacts.pairs.size();
+  const bool setup = derived_builds_ != contacts.builds || derived_threads_ != threads ||
+                     pair_meff_.size() != np || inv_r_.size() != disks.size() || pair_out_.size() != np ||
+                     (ledger && pair_diss_.size() != 2 * np);
+  max2_.assign(threads, 0.0);
+  TimeIntegrator& integ = *integrator_;
+#pragma omp parallel num_threads(threads)
+  {
+#pragma omp for schedule(static, 1)
+    for (int t = 0; t < threads; ++t) {
+      const int b = cut_[t], e = cut_[t + 1];
+      integ.predict_disks(disks, b, e);
+      if (t == 0) integ.predict_walls(walls);
+      if (built) max2_[t] = contacts.max_displacement2(disks, b, e);
+      std::fill(disks.fx.begin() + b, disks.fx.begin() + e, 0.0);
+      std::fill(disks.fy.begin() + b, disks.fy.begin() + e, 0.0);
+      std::fill(disks.tq.begin() + b, disks.tq.begin() + e, 0.0);
+    }
+    // Every thread reaches the same verdict from the same numbers: nothing
+    // they read changes until all of them have passed the barrier below.
+    const bool stale = !built || contacts.stale_given(*std::max_element(max2_.begin(), max2_.end()), walls);
+    if (stale || setup) {
+#pragma omp barrier
+#pragma omp single
+      {
+        if (stale) contacts.rebuild(disks, walls);
+        parallel_setup();
+      }
+    }
+    dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(); });
+#pragma omp single
+    {
+      if (ledger) add_ledger_blocks();
+      if (drag > 0.0) drag_forces();
+      if (ledger) wall_forces<true>();
+      else wall_forces<false>();
+      integ.correct_walls(walls);
+    }
+#pragma omp for schedule(static, 1) nowait
+    for (int t = 0; t < threads; ++t) integ.correct_disks(disks, cut_[t], cut_[t + 1]);
   }
 }
 

@@ -68,6 +68,13 @@ class World {
  private:
   template <bool Friction, bool Ledger, TangentialLaw Law>
   void pair_forces();
+  template <bool Friction, bool Ledger, TangentialLaw Law>
+  void pair_forces_team();
+  template <class F>
+  void dispatch(F&& f);
+  void step_parallel();
+  void parallel_setup();
+  void add_ledger_blocks();
   template <bool Ledger>
   void wall_forces();
   void derive();         // the derived arrays below, for the current disks and pairs
@@ -84,10 +91,12 @@ class World {
   // Valid for the contact list of build derived_builds_.
   std::vector<double> inv_r_, pair_meff_, pair_inv_rs_;
   std::int64_t derived_builds_ = -1;
-  // The parallel loop's shares (derive_shares()): per thread its pairs,
-  // ascending; per disk whether its pairs span shares; those disks. Valid
-  // for derived_threads_ threads (0: not made for this contact list).
-  std::vector<std::vector<int>> share_;
+  // The parallel loop's shares (derive_shares()): thread t's disks
+  // [cut_[t], cut_[t+1]) and pairs [pair_cut_[t], pair_cut_[t+1]); per disk
+  // whether its pairs span shares; those disks. Valid for derived_threads_
+  // threads (0: not made for this contact list).
+  std::vector<int> cut_, pair_cut_;
+  std::vector<double> max2_;  // per thread, the largest squared displacement in its disks (step_parallel)
   std::vector<std::uint8_t> shared_;
   std::vector<int> shared_list_;
   int derived_threads_ = 0;
