@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -411,5 +412,57 @@ TEST(HardCases, NonFiniteValuesAreNamed) {
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("kinetic energy blew up"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("fastest is disk 0"), std::string::npos) << e.what();
+  }
+}
+
+// check_world's parallel first scan (threads > 1) may only let through what
+// the serial checks pass: for each failure, the same message with 1 and 2
+// threads, and the kinetic-energy limit decided by the serial sum at the edge.
+TEST(HardCases, ThreadedRunChecksGiveTheSerialVerdicts) {
+  std::vector<DiskSpec> spec;
+  for (int a = 0; a < 30; ++a)
+    for (int b = 0; b < 30; ++b) spec.push_back({0.01 + 0.0195 * a, 0.01 + 0.0195 * b, 0.01, 0.01 * (a - b), 0.0, 0.0});
+  auto make = [&] {
+    World w = make_world(spec, 0.0195 * 30 + 0.001, 0.0195 * 30 + 0.001);
+    w.start(Integrator::verlet, 1e-6);
+    w.step();
+    return w;
+  };
+  World base = make();
+  ASSERT_GT(base.contacts.pairs.size(), 1000u);
+  auto message = [](World& w, int threads, const RunLimits& lim) {
+    w.threads = threads;
+    w.parallel_min_pairs = 0;
+    try {
+      check_world(w, "t", lim);
+    } catch (const RunError& e) {
+      return std::string(e.what());
+    }
+    return std::string("pass");
+  };
+  const double ke = base.kinetic_energy();
+  ASSERT_GT(ke, 0.0);
+  struct Case {
+    const char* name;
+    std::function<void(World&)> spoil;
+    double kinetic_max;
+  } cases[] = {
+      {"intact", [](World&) {}, 0.0},
+      {"NaN torque on disk 517", [](World& w) { w.disks.tq[517] = std::nan(""); }, 0.0},
+      {"disks 300 and 800 through walls", [](World& w) { w.disks.x[800] = -0.001, w.disks.y[300] = 1.0; }, 0.0},
+      {"disk 451 inside 450", [](World& w) { w.disks.x[451] = w.disks.x[450] + 0.002, w.disks.y[451] = w.disks.y[450]; }, 0.0},
+      {"energy at the limit", [](World&) {}, ke},
+      {"energy just above the limit", [](World&) {}, ke * (1.0 - 1e-12)},
+      {"energy well below the limit", [](World&) {}, 2.0 * ke},
+  };
+  for (const Case& c : cases) {
+    World w = make();
+    c.spoil(w);
+    RunLimits lim;
+    lim.kinetic_max = c.kinetic_max;
+    const std::string serial = message(w, 1, lim), parallel = message(w, 2, lim);
+    EXPECT_EQ(serial, parallel) << c.name;
+    const bool should_pass = std::string(c.name) == "intact" || c.kinetic_max == ke || c.kinetic_max == 2.0 * ke;
+    EXPECT_EQ(should_pass, serial == "pass") << c.name << ": " << serial;
   }
 }

@@ -24,6 +24,42 @@ void fail(const char* fmt, ...) {
 
 bool finite(double a, double b, double c) { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c); }
 
+// The disks' and pairs' checks below on w.threads threads, as one verdict:
+// true only when every disk and pair passes them and the kinetic energy is
+// clearly below its limit. The tests are the serial loops' own, element by
+// element; the kinetic energy is summed in another order, so it passes only
+// with a margin (1e-6 relative, far above the ~N eps the order can change
+// it by) and anything closer is left to the serial sum. So whatever it
+// returns, check_world's verdict and message are the serial ones.
+bool all_pass_parallel(const World& w, const RunLimits& limits) {
+  const Disks& d = w.disks;
+  const int n = static_cast<int>(d.size()), np = static_cast<int>(w.contacts.pairs.size());
+  const Pair* pairs = w.contacts.pairs.data();
+  const double L1 = w.walls.L[0], L2 = w.walls.L[1];
+  int bad = 0;
+  double ke = 0.0;
+#pragma omp parallel num_threads(w.threads) reduction(+ : bad, ke)
+  {
+#pragma omp for schedule(static) nowait
+    for (int i = 0; i < n; ++i) {
+      const bool ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]) &&
+                      finite(d.fx[i], d.fy[i], d.tq[i]) && !(d.x[i] < 0.0) && !(d.x[i] > L1) && !(d.y[i] < 0.0) &&
+                      !(d.y[i] > L2);
+      bad += !ok;
+      ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
+    }
+#pragma omp for schedule(static) nowait
+    for (int k = 0; k < np; ++k) {
+      const Pair& p = pairs[k];
+      const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
+      const double rmax = std::max(d.r[p.i], d.r[p.j]);
+      bad += dx * dx + dy * dy < rmax * rmax;
+    }
+  }
+  for (int m = 0; m < 2; ++m) ke += 0.5 * w.walls.mass[m] * w.walls.v[m] * w.walls.v[m];
+  return bad == 0 && (limits.kinetic_max <= 0.0 || ke <= limits.kinetic_max * (1.0 - 1e-6));
+}
+
 }  // namespace
 
 void check_world(const World& w, const char* phase, const RunLimits& limits) {
@@ -39,6 +75,12 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
            phase, name, step, w.walls.L[a], w.walls.v[a], w.walls.f_disks[a], w.walls.sigma[a], dt);
     }
   }
+  // With threads, one parallel scan first: a run that passes (nearly
+  // every call) skips the serial scans, which would otherwise be the largest
+  // serial part of a threaded run's step.
+  if (w.threads > 1 && static_cast<int>(w.contacts.pairs.size()) >= w.parallel_min_pairs &&
+      all_pass_parallel(w, limits))
+    return;
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];
   for (std::size_t i = 0; i < d.size(); ++i) {
     const bool state_ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]);
