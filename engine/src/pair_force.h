@@ -177,7 +177,10 @@ struct SerialSink {
 // share ("exclusive") gets its forces added directly, in pair order as in
 // the serial loop; the contribution of a pair with a disk shared between
 // threads' shares is recorded and summed per disk afterwards, in pair order
-// (World::pair_forces). Ledger terms are recorded for the block sums.
+// (World::pair_forces_team). Shares are whole ledger blocks, so each block's
+// ledger sum is made here exactly as SerialSink makes it; call flush() after
+// the share's last pair. Blocks without a touching pair are left alone (the
+// caller zeroes them).
 struct PairOut {
   double fx, fy, ti, tj;
 };
@@ -186,7 +189,18 @@ struct ChunkSink {
   double *fx, *fy, *tq;
   const std::uint8_t* shared;  // per disk
   PairOut* out;                // per pair
-  double* diss;                // [2 per pair]: viscous, friction
+  double* block_sums;          // [2 per ledger block]: viscous, friction
+  int block = -1;              // the current ledger block
+  double block_v = 0.0, block_f = 0.0;
+  void flush() {
+    if constexpr (Ledger) {
+      if (block >= 0) {
+        block_sums[2 * block] = block_v;
+        block_sums[2 * block + 1] = block_f;
+      }
+      block_v = block_f = 0.0;
+    }
+  }
   void operator()(int k, int i, int j, double f_x, double f_y, double ti, double tj, double v, double f) {
     const bool si = shared[i], sj = shared[j];
     if (si || sj) out[k] = {f_x, f_y, ti, tj};
@@ -201,8 +215,12 @@ struct ChunkSink {
       tq[j] += tj;
     }
     if constexpr (Ledger) {
-      diss[2 * k] = v;
-      diss[2 * k + 1] = f;
+      if (k / kLedgerBlock != block) {
+        flush();
+        block = k / kLedgerBlock;
+      }
+      block_v += v;
+      block_f += f;
     }
   }
 };

@@ -89,14 +89,14 @@ void World::derive_shares() {
   cut_.assign(T + 1, n);
   pair_cut_.assign(T + 1, np);
   cut_[0] = pair_cut_[0] = 0;
-  for (int t = 1, k = 0; t < T; ++t) {
+  // Cuts at whole ledger blocks, so each block's ledger sum is one thread's
+  // (ChunkSink); a disk whose pairs a cut divides is shared.
+  for (int t = 1; t < T; ++t) {
     const long long target = static_cast<long long>(np) * t / T;
-    while (k < np && k < target) ++k;
-    // Move to the first pair of the next disk, so a disk's pairs stay in one share.
-    while (k > 0 && k < np && contacts.pairs[k].i == contacts.pairs[k - 1].i) ++k;
+    const int k = std::max(pair_cut_[t - 1], std::min(np, static_cast<int>((target + kLedgerBlock / 2) / kLedgerBlock) *
+                                                               kLedgerBlock));
     pair_cut_[t] = k;
-    cut_[t] = k < np ? contacts.pairs[k].i : n;
-    if (cut_[t] < cut_[t - 1]) cut_[t] = cut_[t - 1];
+    cut_[t] = std::max(cut_[t - 1], k < np ? contacts.pairs[k].i : n);
   }
   std::vector<int> owner(n, -1);  // -1 no pair, -2 shared, else the thread
   for (int t = 0; t < T; ++t)
@@ -122,10 +122,7 @@ void World::parallel_setup() {
     derive_shares();
   const std::size_t np = contacts.pairs.size();
   pair_out_.resize(np);
-  if (ledger) {
-    pair_diss_.resize(2 * np);
-    block_sums_.resize(2 * ((np + kLedgerBlock - 1) / kLedgerBlock));
-  }
+  if (ledger) block_sums_.resize(2 * ((np + kLedgerBlock - 1) / kLedgerBlock));
 }
 
 void World::compute_forces() {
@@ -176,29 +173,31 @@ void World::pair_forces() {
 // returns after a barrier, with every disk's pair forces summed.
 template <bool Friction, bool Ledger, TangentialLaw Law>
 void World::pair_forces_team() {
-  const int np = static_cast<int>(contacts.pairs.size());
   Pair* pairs = contacts.pairs.data();
   double* fx = disks.fx.data();
   double* fy = disks.fy.data();
   double* tq = disks.tq.data();
   const PairArgs a{pairs, &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law};
-  const ChunkSink<Ledger> proto{fx, fy, tq, shared_.data(), pair_out_.data(), pair_diss_.data()};
+  const ChunkSink<Ledger> proto{fx, fy, tq, shared_.data(), pair_out_.data(), block_sums_.data()};
   const int shares = threads;
-  const int blocks = (np + kLedgerBlock - 1) / kLedgerBlock, nshared = static_cast<int>(shared_list_.size());
+  const int nshared = static_cast<int>(shared_list_.size());
   const PairOut* out = pair_out_.data();
   const int* start = contacts.incident_start.data();
   const int* inc = contacts.incident.data();
   const int* shared_list = shared_list_.data();
   const int* pair_cut = pair_cut_.data();
-  const double* diss = pair_diss_.data();
   double* block_sums = block_sums_.data();
   // One share per thread; a loop, so that every share runs even if OpenMP
   // gives fewer threads than asked.
 #pragma omp for schedule(static, 1)
   for (int t = 0; t < shares; ++t) {
     ChunkSink<Ledger> sink = proto;
+    if constexpr (Ledger)  // an empty share may start at np, inside the last block: it has none
+      for (int b = pair_cut[t] / kLedgerBlock; pair_cut[t] < pair_cut[t + 1] && b * kLedgerBlock < pair_cut[t + 1]; ++b)
+        block_sums[2 * b] = block_sums[2 * b + 1] = 0.0;
     if (simd) pair_range_avx2<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
     else pair_range<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
+    sink.flush();
   }
   // The serial loop's sum for each shared disk: its pairs in ascending order.
 #pragma omp for schedule(static) nowait
@@ -221,21 +220,6 @@ void World::pair_forces_team() {
     fx[s] = sx;
     fy[s] = sy;
     tq[s] = st;
-  }
-  if constexpr (Ledger) {
-    // Each block's sum as SerialSink makes it (adding the zero of a pair
-    // that does not touch changes no bit: the terms are >= 0).
-#pragma omp for schedule(static) nowait
-    for (int b = 0; b < blocks; ++b) {
-      double v = 0.0, f = 0.0;
-      for (int k = b * kLedgerBlock, e = std::min(np, k + kLedgerBlock); k < e; ++k) {
-        const bool on = pairs[k].touching;
-        v += on ? diss[2 * k] : 0.0;
-        f += on ? diss[2 * k + 1] : 0.0;
-      }
-      block_sums[2 * b] = v;
-      block_sums[2 * b + 1] = f;
-    }
   }
 #pragma omp barrier
 }
@@ -281,7 +265,7 @@ void World::step_parallel() {
   const std::size_t np = contacts.pairs.size();
   const bool setup = derived_builds_ != contacts.builds || derived_threads_ != threads ||
                      pair_meff_.size() != np || inv_r_.size() != disks.size() || pair_out_.size() != np ||
-                     (ledger && pair_diss_.size() != 2 * np);
+                     (ledger && block_sums_.size() != 2 * ((np + kLedgerBlock - 1) / kLedgerBlock));
   max2_.assign(threads, 0.0);
   TimeIntegrator& integ = *integrator_;
 #pragma omp parallel num_threads(threads)

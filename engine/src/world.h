@@ -83,8 +83,7 @@ class World {
   std::unique_ptr<TimeIntegrator> integrator_;
   Integrator kind_ = Integrator::gear5;
   std::vector<PairOut> pair_out_;  // parallel loop: contributions of pairs with a shared disk
-  std::vector<double> pair_diss_;         // [2 per pair]: viscous, friction (parallel loop, ledger only)
-  std::vector<double> block_sums_;        // [2 per ledger block] (parallel loop)
+  std::vector<double> block_sums_;        // [2 per ledger block] (parallel loop, ledger only)
   // Derived from the disks and the pair list, so the force loop divides once
   // per pair instead of five times: 1 / r per disk; per pair (same index as
   // contacts.pairs) the effective mass 1 / (1/m_i + 1/m_j) and 1 / (r_i + r_j).
