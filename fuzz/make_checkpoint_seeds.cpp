@@ -3,6 +3,8 @@
 // and embedded contacts, after a cycle, Verlet), each without its trailing
 // checksum (fuzz_checkpoint appends it). Rerun after a format change:
 //   build-fuzz/make_checkpoint_seeds fuzz/corpus/checkpoint
+// keeping the previous seeds under a prefix (format1_*: the disks in input
+// order, without ids) while the reader still reads that format.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>

@@ -118,7 +118,7 @@ TEST(Checkpoint, AnotherVersionIsRefusedByName) {
   std::string format = bytes;
   format[8] = static_cast<char>(format[8] + 1);
   msg = refusal(format);
-  EXPECT_NE(msg.find("checkpoint format 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("checkpoint format " + std::to_string(bytes[8] + 1)), std::string::npos) << msg;
   EXPECT_NE(msg.find("damaged"), std::string::npos) << msg;
   reseal(format);
   EXPECT_NE(refusal(format).find("resume it with the version"), std::string::npos);

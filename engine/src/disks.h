@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <numeric>
 #include <vector>
 
 namespace ratchet {
@@ -15,11 +16,19 @@ struct Disks {
   std::vector<double> x, y, phi;     // centre and rotation angle
   std::vector<double> vx, vy, w;     // velocity and angular velocity
   std::vector<double> fx, fy, tq;    // force and torque accumulated this step
+  // The input index (position in the packing) of each disk: the engine may
+  // keep the disks in another order (integration.disk_order), everything it
+  // shows outside uses this one. Identity after resize().
+  std::vector<int> id;
 
   std::size_t size() const { return r.size(); }
   double mass(std::size_t i) const { return 1.0 / inv_m[i]; }
+  // For messages: a World assembled by hand may have no ids.
+  long long input_id(std::size_t i) const { return i < id.size() ? id[i] : static_cast<long long>(i); }
   void resize(std::size_t n) {
     for (auto* v : {&r, &inv_m, &inv_I, &x, &y, &phi, &vx, &vy, &w, &fx, &fy, &tq}) v->assign(n, 0.0);
+    id.resize(n);
+    std::iota(id.begin(), id.end(), 0);
   }
 };
 

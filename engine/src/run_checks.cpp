@@ -44,18 +44,18 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
     const bool state_ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]);
     const bool force_ok = finite(d.fx[i], d.fy[i], d.tq[i]);
     if (!state_ok || !force_ok) {
-      fail("%s: disk %zu (radius %g m) has a non-finite %s at step %lld: position (%g, %g) m, velocity (%g, %g) "
+      fail("%s: disk %lld (radius %g m) has a non-finite %s at step %lld: position (%g, %g) m, velocity (%g, %g) "
            "m/s, omega %g 1/s, force (%g, %g) N, torque %g N m; reduce integration.dt_fraction (dt = %g s)",
-           phase, i, d.r[i], state_ok ? "force" : "state", step, d.x[i], d.y[i], d.vx[i], d.vy[i], d.w[i], d.fx[i],
+           phase, d.input_id(i), d.r[i], state_ok ? "force" : "state", step, d.x[i], d.y[i], d.vx[i], d.vy[i], d.w[i], d.fx[i],
            d.fy[i], d.tq[i], dt);
     }
     const char* wall = d.x[i] < 0.0 ? "left" : d.x[i] > L1 ? "right" : d.y[i] < 0.0 ? "bottom" : d.y[i] > L2 ? "top"
                                                                                                           : nullptr;
     if (wall) {
-      fail("%s: disk %zu (radius %g m) was pushed through the %s wall at step %lld: centre (%g, %g) m in the box "
+      fail("%s: disk %lld (radius %g m) was pushed through the %s wall at step %lld: centre (%g, %g) m in the box "
            "[0, %g] x [0, %g] m, velocity (%g, %g) m/s; the load or the time step is too large for the contact "
            "stiffness (lower loading.p0 or delta_sigma, or integration.dt_fraction)",
-           phase, i, d.r[i], wall, step, d.x[i], d.y[i], L1, L2, d.vx[i], d.vy[i]);
+           phase, d.input_id(i), d.r[i], wall, step, d.x[i], d.y[i], L1, L2, d.vx[i], d.vy[i]);
     }
   }
   // Every listed pair, not only those flagged touching: the flags are those
@@ -66,10 +66,13 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
     const double rmin = std::min(d.r[p.i], d.r[p.j]), rmax = std::max(d.r[p.i], d.r[p.j]);
     if (dx * dx + dy * dy < rmax * rmax) {
       const double overlap = d.r[p.i] + d.r[p.j] - std::sqrt(dx * dx + dy * dy);
-      fail("%s: disks %d and %d (radii %g and %g m) overlap by %g m, more than the smaller radius %g m, at step %lld "
+      // Named in input order, smaller index first, as a packing file lists them.
+      const bool flip = d.input_id(p.i) > d.input_id(p.j);
+      const int a = flip ? p.j : p.i, b = flip ? p.i : p.j;
+      fail("%s: disks %lld and %lld (radii %g and %g m) overlap by %g m, more than the smaller radius %g m, at step %lld "
            "(normal force %g N): one was pushed through the other; the load or the time step is too large for the "
            "contact stiffness (lower loading.p0 or delta_sigma, or integration.dt_fraction)",
-           phase, p.i, p.j, d.r[p.i], d.r[p.j], overlap, rmin, step, p.fn);
+           phase, d.input_id(a), d.input_id(b), d.r[a], d.r[b], overlap, rmin, step, p.fn);
     }
   }
   if (limits.kinetic_max > 0.0) {
@@ -82,9 +85,9 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
         if (e > e_worst) e_worst = e, worst = i;
       }
       fail("%s: the kinetic energy blew up at step %lld: %g J, above the limit %g J (N P0 R^2); the fastest is disk "
-           "%zu (radius %g m) at (%g, %g) m with velocity (%g, %g) m/s and omega %g 1/s; reduce "
+           "%lld (radius %g m) at (%g, %g) m with velocity (%g, %g) m/s and omega %g 1/s; reduce "
            "integration.dt_fraction (dt = %g s)",
-           phase, step, ke, limits.kinetic_max, worst, d.r[worst], d.x[worst], d.y[worst], d.vx[worst], d.vy[worst],
+           phase, step, ke, limits.kinetic_max, d.input_id(worst), d.r[worst], d.x[worst], d.y[worst], d.vx[worst], d.vy[worst],
            d.w[worst], dt);
     }
   }

@@ -24,7 +24,10 @@ namespace ratchet {
 namespace {
 
 constexpr char kMagic[8] = {'R', 'A', 'T', 'C', 'H', 'C', 'K', 'P'};
-constexpr std::uint32_t kCheckpointFormat = 1;
+// 2: the disks in the engine's internal order, followed by their input ids
+// (integration.disk_order). 1 (still read): no ids, the disks in input order.
+constexpr std::uint32_t kCheckpointFormat = 2;
+constexpr std::uint32_t kOldestCheckpointFormat = 1;
 
 // Gaussian radii from mt19937_64 (fully specified by the standard) through
 // Box-Muller of our own: std::normal_distribution differs between libraries.
@@ -101,6 +104,45 @@ Packing initial_packing(const ParticleParams& p) {
                                 ": set particles.count to " + std::to_string(k.r.size()));
   }
   return k;
+}
+
+// The internal order of integration.disk_order = spatial: the disks sorted
+// by the Morton code of their centre on a 2^16 x 2^16 grid of square cells
+// over the box, ties (never in practice) in input order. Contiguous indices
+// are then close in space: the pair loop's reads of both disks stay in cache
+// and a thread's contiguous share of disks is a compact region. Depends on
+// the positions only: the same for every thread count and machine.
+std::vector<int> spatial_order(const Packing& k) {
+  const double scale = 65536.0 / std::max(k.w, k.h);
+  auto cell = [&](double v) -> std::uint32_t {
+    const double c = std::floor(v * scale);
+    if (!(c > 0.0)) return 0;  // also NaN (cannot come from a packing; never out of range)
+    return c >= 65535.0 ? 65535u : static_cast<std::uint32_t>(c);
+  };
+  auto spread = [](std::uint32_t v) -> std::uint64_t {  // bit b to bit 2b
+    std::uint64_t u = v;
+    u = (u | (u << 8)) & 0x00ff00ffull;
+    u = (u | (u << 4)) & 0x0f0f0f0full;
+    u = (u | (u << 2)) & 0x33333333ull;
+    u = (u | (u << 1)) & 0x55555555ull;
+    return u;
+  };
+  const std::size_t n = k.r.size();
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) key[i] = spread(cell(k.x[i])) | (spread(cell(k.y[i])) << 1);
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+  return order;
+}
+
+// The disks' radii in input order: every sum over them that shapes the run
+// (t_s, hence dt; the mean radius) is taken in that order, so that it comes
+// out the same whatever the internal order, and equal to the constructor's.
+std::vector<double> input_radii(const Disks& d) {
+  std::vector<double> r(d.size());
+  for (std::size_t k = 0; k < d.size(); ++k) r[static_cast<std::size_t>(d.id[k])] = d.r[k];
+  return r;
 }
 
 double mean_mass(const std::vector<double>& r, double density) {
@@ -218,18 +260,31 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), impl_(std::make_uniq
   validate(scene_);
   Packing k = initial_packing(scene_.particles);
   scales_ = scales_for(scene_, k.r);
+  // Checked in input order, so that the message names the disks as the file lists them.
+  const DeepPair deep = deepest_overlap(k.x, k.y, k.r);
+  if (deep.i >= 0) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "particles.packing '%s': disks %d and %d (radii %g and %g m) overlap by %g m, more than the "
+                  "smaller radius (one is pushed into the other); a packing must start with overlaps below the "
+                  "smaller radius of each pair: move them apart or regenerate it with `ratchet prepare`",
+                  scene_.particles.packing.c_str(), deep.i, deep.j, k.r[deep.i], k.r[deep.j], deep.overlap);
+    throw std::invalid_argument(msg);
+  }
   Impl& m = *impl_;
   World& w = m.world;
   m.density = scene_.particles.density;
   const std::size_t n = k.r.size();
-  w.disks.resize(n);
+  w.disks.resize(n);  // ids: the identity (disk_order = input)
+  if (scene_.integration.disk_order == DiskOrder::spatial) w.disks.id = spatial_order(k);
   for (std::size_t i = 0; i < n; ++i) {
-    const double mass = m.density * M_PI * k.r[i] * k.r[i];
-    w.disks.r[i] = k.r[i];
+    const std::size_t a = static_cast<std::size_t>(w.disks.id[i]);  // internal disk i is input disk a
+    const double mass = m.density * M_PI * k.r[a] * k.r[a];
+    w.disks.r[i] = k.r[a];
     w.disks.inv_m[i] = 1.0 / mass;
-    w.disks.inv_I[i] = 2.0 / (mass * k.r[i] * k.r[i]);
-    w.disks.x[i] = k.x[i];
-    w.disks.y[i] = k.y[i];
+    w.disks.inv_I[i] = 2.0 / (mass * k.r[a] * k.r[a]);
+    w.disks.x[i] = k.x[a];
+    w.disks.y[i] = k.y[a];
   }
   m.r_mean = std::accumulate(k.r.begin(), k.r.end(), 0.0) / static_cast<double>(n);
   w.walls.L[0] = k.w;
@@ -246,16 +301,6 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), impl_(std::make_uniq
   }
   configure_world(w, scene_, scales_);
   w.ledger = scene_.output.energy;
-  const DeepPair deep = deepest_overlap(k.x, k.y, k.r);
-  if (deep.i >= 0) {
-    char msg[400];
-    std::snprintf(msg, sizeof msg,
-                  "particles.packing '%s': disks %d and %d (radii %g and %g m) overlap by %g m, more than the "
-                  "smaller radius (one is pushed into the other); a packing must start with overlaps below the "
-                  "smaller radius of each pair: move them apart or regenerate it with `ratchet prepare`",
-                  scene_.particles.packing.c_str(), deep.i, deep.j, k.r[deep.i], k.r[deep.j], deep.overlap);
-    throw std::invalid_argument(msg);
-  }
 }
 
 bool Simulation::prepared() const { return impl_->prepared; }
@@ -409,8 +454,6 @@ static void end_cycle_fields(Simulation::Impl& m, const Scene& sc) {
         py = d.y[k] + s * bx + c * by;
       };
       EmbeddedContactDisplacement out;
-      out.i = e.i;
-      out.j = e.j;
       out.cx = e.cx;
       out.cy = e.cy;
       double px, py;
@@ -421,8 +464,21 @@ static void end_cycle_fields(Simulation::Impl& m, const Scene& sc) {
       world_point(e.j, e.pjx, e.pjy, px, py);
       out.sjx = px - cx;
       out.sjy = py - cy;
+      // Outside, in input ids with i < j (the pair's two ends swap with them).
+      out.i = d.id[e.i];
+      out.j = d.id[e.j];
+      if (out.i > out.j) {
+        std::swap(out.i, out.j);
+        std::swap(out.six, out.sjx);
+        std::swap(out.siy, out.sjy);
+      }
       m.contact_disp.push_back(out);
     }
+    // In (i, j) order of the input ids, as the engine listed them before it reordered the disks.
+    std::sort(m.contact_disp.begin(), m.contact_disp.end(),
+              [](const EmbeddedContactDisplacement& a, const EmbeddedContactDisplacement& b) {
+                return a.i < b.i || (a.i == b.i && a.j < b.j);
+              });
   }
 }
 
@@ -503,6 +559,7 @@ void Simulation::set_series_sink(std::function<void(const SeriesSample&)> sink) 
 const std::vector<EmbeddedContactDisplacement>& Simulation::contact_displacements() const {
   return impl_->contact_disp;
 }
+const std::vector<int>& Simulation::disk_ids() const { return impl_->world.disks.id; }
 std::int64_t Simulation::total_steps() const { return impl_->world.steps; }
 std::int64_t Simulation::contact_rebuilds() const { return impl_->world.contacts.builds; }
 std::size_t Simulation::contact_history_size() const {
@@ -553,35 +610,54 @@ Snapshot Simulation::snapshot(bool with_contacts) const {
   s.sigma2_wall = m.wall_stress(1);
   s.p0 = scene_.loading.p0 * scene_.contact.k_n;
   s.embedded = m.contact_disp;
-  s.x = d.x, s.y = d.y, s.r = d.r, s.phi = d.phi, s.vx = d.vx, s.vy = d.vy, s.omega = d.w;
-  s.z.assign(d.size(), 0);
-  s.dx = m.field_dx;
-  s.dy = m.field_dy;
+  // Every per-disk array in input order: internal disk k is input disk d.id[k].
+  const std::size_t n = d.size();
+  auto input_order = [&](const std::vector<double>& internal) {
+    std::vector<double> out(internal.size());
+    if (internal.size() == n)
+      for (std::size_t k = 0; k < n; ++k) out[static_cast<std::size_t>(d.id[k])] = internal[k];
+    return out;
+  };
+  s.x = input_order(d.x), s.y = input_order(d.y), s.r = input_order(d.r), s.phi = input_order(d.phi);
+  s.vx = input_order(d.vx), s.vy = input_order(d.vy), s.omega = input_order(d.w);
+  s.z.assign(n, 0);
+  s.dx = input_order(m.field_dx);
+  s.dy = input_order(m.field_dy);
   for (const Pair& p : w.contacts.pairs) {
     if (!p.touching) continue;
-    ++s.z[p.i];
-    ++s.z[p.j];
+    ++s.z[static_cast<std::size_t>(d.id[p.i])];
+    ++s.z[static_cast<std::size_t>(d.id[p.j])];
     if (!with_contacts) continue;
-    const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
+    // i < j in input ids, the normal from j to i: the contact as it reads
+    // in input order (f_t along t = (-n_y, n_x) keeps its sign when both
+    // the ends and t swap).
+    const bool flip = d.id[p.i] > d.id[p.j];
+    const int a = flip ? p.j : p.i, b = flip ? p.i : p.j;
+    const double dx = d.x[a] - d.x[b], dy = d.y[a] - d.y[b];
     const double dist = std::sqrt(dx * dx + dy * dy);
-    const Lens g = lens(d.r[p.i], d.r[p.j], dist);
+    const Lens g = lens(d.r[a], d.r[b], dist);
     SnapshotContact c;
-    c.i = p.i;
-    c.j = p.j;
+    c.i = d.id[a];
+    c.j = d.id[b];
     c.fn = p.fn;
     c.ft = p.ft;
     c.nx = dist > 0 ? dx / dist : 1.0;
     c.ny = dist > 0 ? dy / dist : 0.0;
-    c.cx = d.x[p.i] - g.a_i * c.nx;
-    c.cy = d.y[p.i] - g.a_i * c.ny;
+    c.cx = d.x[a] - g.a_i * c.nx;
+    c.cy = d.y[a] - g.a_i * c.ny;
     c.sliding = p.sliding;
     s.contacts.push_back(c);
   }
+  // Listed by (i, j), then the wall contacts by (wall, disk), in input ids:
+  // the order of the engine's own lists when it keeps the input order.
+  std::sort(s.contacts.begin(), s.contacts.end(),
+            [](const SnapshotContact& a, const SnapshotContact& b) { return a.i < b.i || (a.i == b.i && a.j < b.j); });
   if (with_contacts) {
+    const std::size_t first_wall = s.contacts.size();
     for (const WallContact& wc : w.contacts.walls) {
       if (!wc.touching) continue;
       SnapshotContact c;
-      c.i = wc.disk;
+      c.i = d.id[wc.disk];
       c.j = -1 - wc.wall;
       c.fn = wc.fn;
       c.ft = wc.ft;
@@ -593,6 +669,8 @@ Snapshot Simulation::snapshot(bool with_contacts) const {
       c.sliding = wc.sliding;
       s.contacts.push_back(c);
     }
+    std::sort(s.contacts.begin() + static_cast<std::ptrdiff_t>(first_wall), s.contacts.end(),
+              [](const SnapshotContact& a, const SnapshotContact& b) { return a.j > b.j || (a.j == b.j && a.i < b.i); });
   }
   return s;
 }
@@ -604,9 +682,11 @@ void Simulation::update_scene(const Scene& next) {
       a.radius_min != b.radius_min || a.radius_max != b.radius_max || a.seed != b.seed || a.density != b.density ||
       a.packing != b.packing)
     throw std::invalid_argument("particle parameters change the sample: they apply to a new sample only");
+  if (next.integration.disk_order != scene_.integration.disk_order)
+    throw std::invalid_argument("integration.disk_order changes the sample: it applies to a new sample only");
   Impl& m = *impl_;
   World& w = m.world;
-  const TimeScales ts = scales_for(next, w.disks.r);
+  const TimeScales ts = scales_for(next, input_radii(w.disks));
   const bool restart_integrator = ts.dt != scales_.dt || next.integration.integrator != scene_.integration.integrator ||
                                   next.contact.mu != scene_.contact.mu;
   const bool new_period = ts.steps_per_cycle != scales_.steps_per_cycle;
@@ -652,6 +732,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::map<std::st
   b.put_str(scene_to_json(scene_));
   const Disks& d = w.disks;
   for (const auto* v : {&d.r, &d.inv_m, &d.inv_I, &d.x, &d.y, &d.phi, &d.vx, &d.vy, &d.w}) b.put_vec(*v);
+  b.put_vec(d.id);
   b.put(w.walls);
   b.put_vec(w.contacts.pairs);
   b.put_vec(w.contacts.walls);
@@ -722,10 +803,11 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
     const auto len = peek.get<std::uint64_t>();
     if (len <= 64 && len <= data.size() - peek.pos()) version = data.substr(peek.pos(), len);
   }
-  const bool same_version = format == kCheckpointFormat && version == RATCHET_VERSION;
+  const bool same_version =
+      format >= kOldestCheckpointFormat && format <= kCheckpointFormat && version == RATCHET_VERSION;
   const std::string other = " was written by Ratchet " + version + " (checkpoint format " + std::to_string(format) +
-                            "); this is Ratchet " RATCHET_VERSION " (format " + std::to_string(kCheckpointFormat) +
-                            ")";
+                            "); this is Ratchet " RATCHET_VERSION " (formats " +
+                            std::to_string(kOldestCheckpointFormat) + " to " + std::to_string(kCheckpointFormat) + ")";
   std::uint64_t stored;
   std::memcpy(&stored, data.data() + data.size() - 8, 8);
   if (fnv1a(data.data(), data.size() - 8) != stored) {
@@ -746,6 +828,22 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   for (auto* v : {&d.inv_m, &d.inv_I, &d.x, &d.y, &d.phi, &d.vx, &d.vy, &d.w})
     if (v->size() != n) b.fail("disk arrays of different lengths");
   if (n == 0 || static_cast<int>(n) != s.scene_.particles.count) b.fail("disk count does not match its scene");
+  if (format >= 2) {
+    d.id = b.get_vec<int>();
+    std::vector<std::uint8_t> seen(n, 0);
+    if (d.id.size() != n) b.fail("its disk ids do not match its disk count");
+    for (int v : d.id) {
+      if (v < 0 || v >= static_cast<int>(n) || seen[static_cast<std::size_t>(v)]) b.fail("its disk ids are not a permutation");
+      seen[static_cast<std::size_t>(v)] = 1;
+    }
+  } else {
+    // Format 1 kept the disks in input order, which its scene (without the
+    // key, hence read as the default) must then say: a run made from it
+    // again reproduces it.
+    d.id.resize(n);
+    std::iota(d.id.begin(), d.id.end(), 0);
+    s.scene_.integration.disk_order = DiskOrder::input;
+  }
   d.fx.assign(n, 0.0);
   d.fy.assign(n, 0.0);
   d.tq.assign(n, 0.0);
@@ -821,7 +919,7 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   for (std::size_t i = 0; i < n; ++i)
     if (!(d.r[i] > 0) || !(d.inv_m[i] > 0) || !(d.inv_I[i] > 0) || !std::isfinite(d.r[i]) ||
         !std::isfinite(d.inv_m[i]) || !std::isfinite(d.inv_I[i]))
-      b.fail("disk " + std::to_string(i) + " has a non-positive radius, mass or inertia");
+      b.fail("disk " + std::to_string(d.id[i]) + " has a non-positive radius, mass or inertia");
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&d.x, &d.y, &d.phi, &d.vx, &d.vy, &d.w, &blob})
     if (!finite(*v)) b.fail("the state holds a non-finite number");
@@ -835,7 +933,7 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   const double span = 10.0 * std::max(w.walls.L[0], w.walls.L[1]);
   for (std::size_t i = 0; i < n; ++i)
     if (!(std::fabs(d.x[i]) < span && std::fabs(d.y[i]) < span))
-      b.fail("disk " + std::to_string(i) + " is outside the box");
+      b.fail("disk " + std::to_string(d.id[i]) + " is outside the box");
   for (std::size_t k = 1; k < w.contacts.pairs.size(); ++k) {
     const Pair &p = w.contacts.pairs[k - 1], &q = w.contacts.pairs[k];
     if (p.i > q.i || (p.i == q.i && p.j >= q.j)) b.fail("the contact list is not sorted");
@@ -855,8 +953,9 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
       b.fail("an embedded contact names a disk that does not exist");
 
   m.density = s.scene_.particles.density;
-  m.r_mean = std::accumulate(d.r.begin(), d.r.end(), 0.0) / static_cast<double>(n);
-  s.scales_ = scales_for(s.scene_, d.r);
+  const std::vector<double> radii = input_radii(d);
+  m.r_mean = std::accumulate(radii.begin(), radii.end(), 0.0) / static_cast<double>(n);
+  s.scales_ = scales_for(s.scene_, radii);
   if (s.scales_.dt != dt) b.fail("its time step does not match its scene (written by another build?)");
   if (m.cycle_step < 0 || m.cycle_step >= s.scales_.steps_per_cycle)
     b.fail("its step within the cycle is outside the cycle");

@@ -15,6 +15,12 @@ enum class Integrator { gear5, verlet };
 // stored spring projected on the new tangent). objective: constant branch
 // vectors R n, spring carried with the pair (an exact function of the state).
 enum class TangentialLaw { classic, objective };
+// The engine's internal order of the disks (outputs always use the input
+// order). spatial: sorted along a Morton curve of their starting centres, so
+// that disks close in index are close in space (cache locality, contiguous
+// thread shares); input: the order of the packing (the behaviour before the
+// sort existed, kept so that older results reproduce bit for bit).
+enum class DiskOrder { spatial, input };
 
 struct ParticleParams {
   int count = 400;
@@ -70,6 +76,7 @@ struct IntegrationParams {
   double dt = 0.0;                // s; when > 0 it replaces dt_fraction (refused above the bound)
   double skin = 0.2;              // Verlet-list skin, in units of the mean radius
   int threads = 1;
+  DiskOrder disk_order = DiskOrder::spatial;  // fixed when the sample is made (not live)
 };
 
 struct OutputParams {
@@ -104,5 +111,6 @@ inline Scene DefaultScene() { return Scene{}; }
 
 const char* to_string(Integrator);
 const char* to_string(TangentialLaw);
+const char* to_string(DiskOrder);
 
 }  // namespace ratchet

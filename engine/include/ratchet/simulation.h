@@ -88,7 +88,12 @@ class Simulation {
   static Simulation load_checkpoint_data(const std::string& bytes, const std::string& origin,
                                          std::map<std::string, std::int64_t>* meta = nullptr);
 
-  // A hash of the complete dynamic state, for determinism checks.
+  // The engine's internal order of the disks (integration.disk_order): the
+  // input index of each internal disk. Everything above speaks input order;
+  // this is for tests and benchmarks.
+  const std::vector<int>& disk_ids() const;
+
+  // A hash of the complete dynamic state (in the internal order), for determinism checks.
   std::uint64_t state_hash() const;
   std::int64_t total_steps() const;
   std::int64_t contact_rebuilds() const;

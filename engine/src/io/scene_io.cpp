@@ -45,6 +45,14 @@ const char* to_string(TangentialLaw law) {
   return "unknown";
 }
 
+const char* to_string(DiskOrder order) {
+  switch (order) {
+    case DiskOrder::spatial: return "spatial";
+    case DiskOrder::input: return "input";
+  }
+  return "unknown";
+}
+
 namespace {
 
 // Ordered, so that scene_to_json lists keys in the order of scene.h.
@@ -172,6 +180,9 @@ constexpr std::array<Integrator, 2> all_values(Integrator) {
 constexpr std::array<TangentialLaw, 2> all_values(TangentialLaw) {
   return {TangentialLaw::classic, TangentialLaw::objective};
 }
+constexpr std::array<DiskOrder, 2> all_values(DiskOrder) {
+  return {DiskOrder::spatial, DiskOrder::input};
+}
 
 template <class Enum>
   requires std::is_enum_v<Enum>
@@ -258,7 +269,8 @@ const std::vector<Section>& sections() {
       {"integration",
        {RATCHET_FIELD(integration, IntegrationParams, integrator),
         RATCHET_FIELD(integration, IntegrationParams, dt_fraction), RATCHET_FIELD(integration, IntegrationParams, dt),
-        RATCHET_FIELD(integration, IntegrationParams, skin), RATCHET_FIELD(integration, IntegrationParams, threads)}},
+        RATCHET_FIELD(integration, IntegrationParams, skin), RATCHET_FIELD(integration, IntegrationParams, threads),
+        RATCHET_FIELD(integration, IntegrationParams, disk_order)}},
       {"output",
        {RATCHET_FIELD(output, OutputParams, series_per_cycle), RATCHET_FIELD(output, OutputParams, checkpoint_every),
         RATCHET_FIELD(output, OutputParams, energy), RATCHET_FIELD(output, OutputParams, fields),
