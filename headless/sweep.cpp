@@ -256,6 +256,45 @@ RunStatus run_status(const fs::path& dir, const Scene& scene) {
   return s;
 }
 
+// A sweep directory laid out before integration.disk_order existed: its run
+// files lack the key, and its runs were made in input order, the only one
+// then (their checkpoints, format 1, resume in it). Such a sweep continues as
+// it began: every run in input order, as the build that started it would
+// have made them, and the run files (read by the runs started from them)
+// now say so. A run file that differs in anything else is left alone, and
+// lay_out refuses the directory as another sweep.
+void keep_input_order_of_old_sweep(Sweep& sw, const fs::path& out) {
+  if (!fs::exists(out / "sweep.json")) return;
+  auto lacks_key = [](const fs::path& rj) {
+    try {
+      const auto j = nlohmann::json::parse(slurp(rj));
+      return j.contains("integration") && j["integration"].is_object() && !j["integration"].contains("disk_order");
+    } catch (const std::exception&) {
+      return false;  // unreadable: lay_out's comparison refuses it
+    }
+  };
+  bool old = false;
+  for (const auto& r : sw.runs) {
+    const fs::path rj = out / (r.name + ".json");
+    if (fs::exists(rj) && lacks_key(rj)) old = true;
+  }
+  if (!old) return;
+  for (auto& r : sw.runs) r.scene.integration.disk_order = DiskOrder::input;
+  if (sw.expanded.contains("base") && sw.expanded["base"].contains("integration"))
+    sw.expanded["base"]["integration"]["disk_order"] = to_string(DiskOrder::input);
+  for (const auto& r : sw.runs) {
+    const fs::path rj = out / (r.name + ".json");
+    if (!fs::exists(rj) || !lacks_key(rj)) continue;
+    Scene as_read = r.scene;  // how the key-less file reads now: the default order
+    as_read.integration.disk_order = DiskOrder::spatial;
+    try {
+      if (scene_to_json(parse_scene(slurp(rj), rj.string())) == scene_to_json(as_read))
+        write_file(rj, scene_to_json(r.scene));
+    } catch (const std::exception&) {  // not a scene: lay_out's comparison refuses it
+    }
+  }
+}
+
 // The sweep directory's fixed files: DIR/sweep.json (the expanded sweep) and
 // DIR/runs/NNNN.json (each run's complete scene). An existing directory must
 // hold the same sweep.
@@ -625,13 +664,14 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
 int run_sweep(const SweepOptions& o) {
   return with_exit_codes([&] {
     if (!fs::exists(o.file)) throw std::invalid_argument("sweep file '" + o.file + "' does not exist");
-    const Sweep sw = expand_sweep(slurp(o.file), o.file, fs::path(o.file).parent_path().string(), RATCHET_ASSETS_DIR);
+    Sweep sw = expand_sweep(slurp(o.file), o.file, fs::path(o.file).parent_path().string(), RATCHET_ASSETS_DIR);
     if (sw.runs.empty()) throw std::invalid_argument(o.file + ": the sweep has no runs");
     if (o.dry_run) {
       for (const auto& r : sw.runs) std::printf("%s %s\n", r.name.c_str(), r.params.dump().c_str());
       return 0;
     }
     const fs::path out = o.out;
+    keep_input_order_of_old_sweep(sw, out);
     lay_out(sw, out);
     if (o.emit == "slurm") return emit_slurm(sw, out, o);
     if (o.collect) return write_table(sw, out, o.quiet);

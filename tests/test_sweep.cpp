@@ -137,6 +137,32 @@ TEST(Sweep, KilledSweepResumesItsRunsBitExactly) {
   EXPECT_EQ(lines(slurp(o / "runs" / "0001" / "cycles.csv")), 9);
 }
 
+// A sweep directory laid out before integration.disk_order existed (run
+// files without the key, runs made in input order) goes on in input order.
+TEST(Sweep, OldSweepWithoutDiskOrderContinuesInInputOrder) {
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << tiny_sweep(1, R"({"particles.seed": [1, 2]})");
+  const fs::path o = d / "o";
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + o.string() + " --task 0", &out)) << out;
+  ASSERT_FALSE(fs::exists(o / "runs" / "0001" / "summary.json"));
+  for (const char* name : {"0000.json", "0001.json"}) {  // as the older build wrote them
+    auto j = nlohmann::ordered_json::parse(slurp(o / "runs" / name));
+    ASSERT_EQ(j["integration"]["disk_order"], "spatial");
+    j["integration"].erase("disk_order");
+    std::ofstream(o / "runs" / name) << j.dump(2) << "\n";
+  }
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + o.string(), &out)) << out;
+  EXPECT_NE(out.find("1 finished already"), std::string::npos) << out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(o / "runs" / "0001.json"))["integration"]["disk_order"], "input");
+  const auto sum = nlohmann::json::parse(slurp(o / "runs" / "0001" / "summary.json"));
+  EXPECT_EQ(sum["status"], "finished");
+  EXPECT_EQ(sum["scene"]["integration"]["disk_order"], "input");
+  // A fresh directory for the same sweep file uses the default order.
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "fresh").string() + " --task 1", &out));
+  EXPECT_EQ(nlohmann::json::parse(slurp(d / "fresh" / "runs" / "0001.json"))["integration"]["disk_order"], "spatial");
+}
+
 TEST(Sweep, SlurmFilesRunAsArrayTasks) {
   const fs::path d = tmpdir();
   std::ofstream(d / "s.json") << tiny_sweep(2, R"({"loading.delta_sigma": [0.1, 0.2, 0.3]})");
