@@ -16,6 +16,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "io/binary.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 
@@ -272,28 +273,44 @@ TEST(DiskOrder, CheckpointResumesBitExactInSpatialOrder) {
 }
 
 // (d) A checkpoint of format 1 (before disk_order; in input order) loads,
-// says so in its scene, resumes, and re-saved resumes identically.
+// says so in its scene, resumes, and re-saved (format 2) resumes identically.
+// Two of them: the image tests' input (format 1 until scripts/regen_goldens.sh
+// --input rewrites it) and the fuzz seed kept for that format.
 TEST(DiskOrder, FormatOneCheckpointLoadsInInputOrder) {
-  const std::string golden = std::string(RATCHET_SOURCE_DIR) + "/assets/golden/input/checkpoint.bin";
-  {
-    std::ifstream f(golden, std::ios::binary);
-    char head[12] = {};
-    f.read(head, 12);
+  const std::string root = RATCHET_SOURCE_DIR;
+  int checked = 0;
+  for (const std::string& file : {root + "/assets/golden/input/checkpoint.bin",
+                                 root + "/fuzz/corpus/checkpoint/format1_one_cycle"}) {
+    SCOPED_TRACE(file);
+    std::ifstream f(file, std::ios::binary);
+    std::stringstream text;
+    text << f.rdbuf();
+    std::string bytes = text.str();
+    ASSERT_GT(bytes.size(), 12u);
     std::uint32_t format;
-    std::memcpy(&format, head + 8, 4);
-    ASSERT_EQ(format, 1u) << "the golden input is no longer a format-1 checkpoint: this test needs one";
+    std::memcpy(&format, bytes.data() + 8, 4);
+    if (file.find("/fuzz/") != std::string::npos) {  // a seed: without its checksum
+      const std::uint64_t sum = fnv1a(bytes.data(), bytes.size());
+      bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+    } else if (format != 1) {
+      continue;  // the goldens were regenerated: the seed still covers format 1
+    }
+    ASSERT_EQ(format, 1u);
+    ++checked;
+    Simulation old = Simulation::load_checkpoint_data(bytes, file);
+    EXPECT_TRUE(is_identity(old.disk_ids()));
+    EXPECT_EQ(old.scene().integration.disk_order, DiskOrder::input);
+    const std::string path = temp_path("resaved.ckpt");
+    old.save_checkpoint(path);
+    Simulation again = Simulation::load_checkpoint(path);
+    fs::remove(path);
+    EXPECT_EQ(again.state_hash(), old.state_hash());
+    for (int k = 0; k < 40; ++k) old.step(), again.step();
+    EXPECT_EQ(again.state_hash(), old.state_hash());
+    EXPECT_EQ(again.scene().integration.disk_order, DiskOrder::input);
+    expect_same_snapshot(again.snapshot(true), old.snapshot(true));
   }
-  Simulation old = Simulation::load_checkpoint(golden);
-  EXPECT_TRUE(is_identity(old.disk_ids()));
-  EXPECT_EQ(old.scene().integration.disk_order, DiskOrder::input);
-  const std::string path = temp_path("resaved.ckpt");
-  old.save_checkpoint(path);
-  Simulation again = Simulation::load_checkpoint(path);
-  fs::remove(path);
-  EXPECT_EQ(again.state_hash(), old.state_hash());
-  for (int k = 0; k < 40; ++k) old.step(), again.step();
-  EXPECT_EQ(again.state_hash(), old.state_hash());
-  EXPECT_EQ(again.scene().integration.disk_order, DiskOrder::input);
+  EXPECT_GE(checked, 1);
 }
 
 // (e) A run that fails names the disk by its input index, not its internal one.
