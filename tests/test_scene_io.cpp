@@ -94,6 +94,7 @@ Scene modified_scene() {
   o.series_per_cycle = 7, o.checkpoint_every = 0, o.energy = false, o.fields = true, o.contact_displacements = true;
   o.vtk_every = 3;
   s.analysis.samples_per_cycle = 16, s.analysis.shakedown_ratio = 1e-3, s.analysis.collapse_strain = 0.1;
+  s.analysis.accel_sigmas = 4.5, s.analysis.accel_ratio = 1.5;
   return s;
 }
 
@@ -321,6 +322,10 @@ TEST(SceneIo, EveryRangeIsChecked) {
       {R"({"analysis": {"samples_per_cycle": 1000001}})", "analysis.samples_per_cycle = 1000001"},
       {R"({"analysis": {"shakedown_ratio": 0}})", "analysis.shakedown_ratio = 0"},
       {R"({"analysis": {"collapse_strain": 0}})", "analysis.collapse_strain = 0"},
+      {R"({"analysis": {"accel_sigmas": 1.5}})", "analysis.accel_sigmas = 1.5 is out of range: must be in [2, 100]"},
+      {R"({"analysis": {"accel_sigmas": 101}})", "analysis.accel_sigmas = 101"},
+      {R"({"analysis": {"accel_ratio": 1}})", "analysis.accel_ratio = 1 is out of range: must be in (1, 1000]"},
+      {R"({"analysis": {"accel_ratio": 1001}})", "analysis.accel_ratio = 1001"},
       {R"({"name": ""})", "name = \"\" is not allowed"},
       {R"({"name": "my run"})", "name = \"my run\" is not allowed"},
       {R"({"name": "a/b"})", "name = \"a/b\" is not allowed"},
@@ -341,7 +346,7 @@ TEST(SceneIo, BoundariesAreAccepted) {
     "loading": {"p0": 0.1, "delta_sigma": 4, "cycles": 10000000},
     "integration": {"dt_fraction": 1, "skin": 5, "threads": 256},
     "output": {"series_per_cycle": 100000, "checkpoint_every": 1000000},
-    "analysis": {"samples_per_cycle": 16}
+    "analysis": {"samples_per_cycle": 16, "accel_sigmas": 2, "accel_ratio": 1000}
   })");
   EXPECT_EQ(s.contact.inv_gamma_n, 0.0);
   EXPECT_EQ(s.loading.cycles, 10000000);

@@ -84,7 +84,14 @@ struct OutputParams {
 struct AnalysisParams {
   int samples_per_cycle = 400;    // internal samples for A_H and the B_L/B_U fits
   double shakedown_ratio = 2.0e-3;  // shakedown: |d gamma/dN| < ratio * gamma_R
-  double collapse_strain = 0.05;  // collapse: gamma_P beyond this, or an accelerating rate
+  double collapse_strain = 0.05;  // collapse: gamma_P beyond this, or an accelerating rate (below)
+  // Accelerating (also collapse), from 15 cycles on: over the second half, the
+  // per-cycle increments d gamma_P grow with N by more than accel_sigmas
+  // standard errors of their fitted slope, and the median increment of the
+  // last third exceeds accel_ratio times that of the first third. One jump on
+  // a steady drift gives at most sqrt(3) standard errors (docs/model.md#regime).
+  double accel_sigmas = 3.0;
+  double accel_ratio = 2.0;
 };
 
 struct Scene {

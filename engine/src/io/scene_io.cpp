@@ -267,7 +267,9 @@ const std::vector<Section>& sections() {
       {"analysis",
        {RATCHET_FIELD(analysis, AnalysisParams, samples_per_cycle),
         RATCHET_FIELD(analysis, AnalysisParams, shakedown_ratio),
-        RATCHET_FIELD(analysis, AnalysisParams, collapse_strain)}},
+        RATCHET_FIELD(analysis, AnalysisParams, collapse_strain),
+        RATCHET_FIELD(analysis, AnalysisParams, accel_sigmas),
+        RATCHET_FIELD(analysis, AnalysisParams, accel_ratio)}},
   };
   return table;
 }
@@ -485,6 +487,10 @@ void check_analysis(const Ranges& r, const AnalysisParams& a) {
   r.closed("analysis.samples_per_cycle", a.samples_per_cycle, 16, 1'000'000);
   r.positive("analysis.shakedown_ratio", a.shakedown_ratio);
   r.positive("analysis.collapse_strain", a.collapse_strain);
+  r.closed("analysis.accel_sigmas", a.accel_sigmas, 2.0, 100.0,
+           "below sqrt(3) = 1.73 a single jump on a steady drift counts as an acceleration");
+  r.open_closed("analysis.accel_ratio", a.accel_ratio, 1.0, 1000.0,
+                "at 1 or below a rate that has not grown counts as an acceleration");
 }
 
 void validate_scene(const Scene& scene, const std::string& origin) {

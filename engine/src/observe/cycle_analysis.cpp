@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace ratchet {
 namespace {
@@ -110,14 +111,65 @@ Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& pa
   r.rate_error = l.slope_error;
   r.gamma_r = gr / static_cast<double>(n - first);
   if (r.name == "collapse") return r;
-  // Accelerating: the last quarter's rate well above the one before it.
-  if (n >= 8) {
-    const std::size_t q = n / 4;
-    const double late = (cycles[n - 1].gamma_p - cycles[n - 1 - q].gamma_p) / static_cast<double>(q);
-    const double early = (cycles[n - 1 - q].gamma_p - cycles[n - 1 - 2 * q].gamma_p) / static_cast<double>(q);
-    if (late > 2.0 * std::max(early, 0.0) && late > params.shakedown_ratio * std::fabs(r.gamma_r) * 10.0) {
+  // Accelerating. The paper's incremental collapse (MODEL.md §7, at high
+  // delta_sigma) is strain accumulating at a high rate until the structure
+  // fails: strain without bound, which collapse_strain catches once gamma_P is
+  // large. A per-cycle strain that keeps growing is our earlier sign of it (not
+  // the paper's definition). The ratcheting runs of 1000
+  // disks drift with rearrangement jumps (one cycle with many times the drift,
+  // docs/reproduction.md), and the old test, last quarter's rate > 2x the
+  // quarter before, called a drift with one such jump collapse. So the test
+  // asks two things of the per-cycle increments d_N = gamma_P(N) - gamma_P(N-1)
+  // over the second half (m of them), oriented by the sign of their sum:
+  //  - a trend: their least-squares slope against N exceeds accel_sigmas
+  //    standard errors. On a constant drift one jump, of any size at any
+  //    cycle, gives t^2 = (m-2) R^2 / (1-R^2) with R^2 <= 3/(m+1) (the jump at
+  //    the last cycle), i.e. at most sqrt(3) = 1.73 standard errors, whatever
+  //    m; two jumps of any sizes give at most 2.90 with m >= 8 (3.0 with
+  //    m = 7, 3.46 with m = 5: found by scanning positions and sizes). With
+  //    m >= 8 the default 3 keeps one or two jumps out; Gaussian noise on the
+  //    drift passes it in ~0.5 % of 30-cycle runs (Student t, 13 degrees of
+  //    freedom), and both tests in 3 of 1000 noisy synthetic runs (tests).
+  //  - a size: the median increment of the window's last third exceeds
+  //    accel_ratio times that of its first third, and 10x the shakedown rate
+  //    (so that a shakedown run's dwindling strain never counts). Medians, so
+  //    that in a 30-cycle run (thirds of 5) two jumps in a third do not make
+  //    its rate.
+  // A sustained step of the rate to accel_ratio x within the window passes
+  // both; over half a run it cannot be told from growth. A rate growing
+  // linearly (gamma_P ~ N^2) does not: over cycles n/2..n it grows < 2x.
+  // With fewer than 8 increments (runs of fewer than 15 cycles) only
+  // collapse_strain can say collapse.
+  constexpr std::size_t kMinIncrements = 8;
+  const std::size_t m = n - first;
+  const bool testable = m >= kMinIncrements;
+  if (testable) {
+    std::vector<double> d;
+    for (std::size_t k = first; k < n; ++k) d.push_back(cycles[k].gamma_p - cycles[k - 1].gamma_p);
+    const double sign = cycles[n - 1].gamma_p >= cycles[first - 1].gamma_p ? 1.0 : -1.0;
+    for (double& v : d) v *= sign;
+    const Line trend = fit_line(N, d);
+    const double sigmas = trend.slope_error > 0.0 ? trend.slope / trend.slope_error
+                          : trend.slope > 0.0     ? INFINITY
+                                                  : 0.0;
+    const std::size_t third = m / 3;
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      const std::size_t h = v.size() / 2;
+      return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+    };
+    const double early = median(std::vector<double>(d.begin(), d.begin() + third));
+    const double late = median(std::vector<double>(d.end() - third, d.end()));
+    if (sigmas > params.accel_sigmas && late > params.accel_ratio * std::max(early, 0.0) &&
+        late > params.shakedown_ratio * std::fabs(r.gamma_r) * 10.0) {
+      char why[400];
+      std::snprintf(why, sizeof why,
+                    "the strain rate is accelerating: over the second half the per-cycle increments of gamma_P "
+                    "rise by %.3g standard errors (> analysis.accel_sigmas) and the median of the last third is "
+                    "%.3g, the first third's %.3g (ratio > analysis.accel_ratio)",
+                    sigmas, late * sign, early * sign);
       r.name = "collapse";
-      r.reason = "the strain rate is accelerating (last quarter > 2x the quarter before)";
+      r.reason = why;
       return r;
     }
   }
@@ -126,7 +178,9 @@ Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& pa
     r.reason = "|d gamma_P/dN| < analysis.shakedown_ratio * gamma_R over the second half";
   } else {
     r.name = "ratcheting";
-    r.reason = "steady permanent strain per cycle over the second half";
+    r.reason = testable ? "steady permanent strain per cycle over the second half"
+                        : "steady permanent strain per cycle over the second half (fewer than 15 cycles: "
+                          "not tested for an accelerating rate)";
   }
   return r;
 }
