@@ -2,7 +2,11 @@
 // formulas (MODEL.md §6): the analysis must give back what built it.
 #include <gtest/gtest.h>
 
+#include <gmock/gmock.h>
+
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "observe/cycle_analysis.h"
 
@@ -57,4 +61,148 @@ TEST(CycleAnalysis, RegimeRule) {
   EXPECT_EQ(classify(records(1e-5, 0.3), p).name, "collapse");  // accelerating
   EXPECT_EQ(classify(records(1e-2, 0), p).name, "collapse");  // beyond collapse_strain
   EXPECT_EQ(classify(std::vector<CycleRecord>(2), p).name, "undetermined");
+}
+
+// ------------------------------------------- the accelerating test (collapse)
+namespace {
+
+// gamma_P records from per-cycle increments d[0..n-1] (cycle k+1 ends at the
+// sum of d[0..k]), gamma_R = 1.7e-3 as in the 1000-disk ensemble at ds = 0.2.
+std::vector<CycleRecord> from_increments(const std::vector<double>& d) {
+  std::vector<CycleRecord> c(d.size());
+  double g = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    g += d[k];
+    c[k].cycle = static_cast<int>(k) + 1;
+    c[k].gamma_p = g;
+    c[k].gamma_r = 1.7e-3;
+  }
+  return c;
+}
+
+// The test this one replaced: last quarter's rate > 2x the quarter before's.
+bool old_rule_accelerating(const std::vector<CycleRecord>& c) {
+  const std::size_t n = c.size(), q = n / 4;
+  const double late = (c[n - 1].gamma_p - c[n - 1 - q].gamma_p) / static_cast<double>(q);
+  const double early = (c[n - 1 - q].gamma_p - c[n - 1 - 2 * q].gamma_p) / static_cast<double>(q);
+  return late > 2.0 * std::max(early, 0.0);
+}
+
+// Uniform in [-1, 1) from the raw mt19937_64 stream (specified by the
+// standard, unlike the distributions), so the records are the same everywhere.
+struct Noise {
+  std::mt19937_64 gen;
+  explicit Noise(std::uint64_t seed) : gen(seed) {}
+  double operator()() { return static_cast<double>(gen() >> 11) * 0x1.0p-52 - 1.0; }
+};
+
+// A steady drift of 3e-5 per cycle (the ensemble's mean rate) with +-noise.
+std::vector<double> drift(int n, double noise, Noise& u) {
+  std::vector<double> d(n);
+  for (auto& v : d) v = 3e-5 * (1.0 + noise * u());
+  return d;
+}
+
+}  // namespace
+
+TEST(CycleAnalysis, OneOrTwoJumpsOnASteadyDriftAreRatcheting) {
+  const AnalysisParams p;
+  Noise u(1);
+  // Like the ensemble's 3 runs: 30 cycles, a drift, a jump in the last
+  // quarter (cycles 24-30) that more than doubles its rate. The old test called
+  // them collapse.
+  for (int cycle = 24; cycle <= 30; ++cycle)
+    for (double size : {10.0, 30.0, 100.0, 1000.0}) {
+      auto d = drift(30, 0.2, u);
+      d[cycle - 1] += size * 3e-5;
+      const auto c = from_increments(d);
+      SCOPED_TRACE(testing::Message() << "jump of " << size << "x the drift at cycle " << cycle);
+      EXPECT_TRUE(old_rule_accelerating(c));
+      const Regime r = classify(c, p);
+      EXPECT_EQ(r.name, "ratcheting") << r.reason;
+    }
+  // Two jumps, of any sizes, anywhere in the last quarter; and one anywhere in the
+  // second half, on an exactly constant drift (where one jump gives sqrt(3) sigmas).
+  for (int a = 23; a <= 30; ++a)
+    for (int b = a + 1; b <= 30; ++b)
+      for (double sa : {10.0, 50.0})
+        for (double sb : {5.0, 20.0, 100.0}) {
+          auto d = drift(30, 0.3, u);
+          d[a - 1] += sa * 3e-5, d[b - 1] += sb * 3e-5;
+          SCOPED_TRACE(testing::Message() << "jumps at cycles " << a << " and " << b);
+          EXPECT_EQ(classify(from_increments(d), p).name, "ratcheting");
+        }
+  for (int cycle = 16; cycle <= 30; ++cycle) {
+    std::vector<double> d(30, 3e-5);
+    d[cycle - 1] += 0.01;
+    EXPECT_EQ(classify(from_increments(d), p).name, "ratcheting") << "jump at cycle " << cycle;
+  }
+}
+
+TEST(CycleAnalysis, NoisySteadyRatchetingIsRatcheting) {
+  const AnalysisParams p;
+  Noise u(2);
+  // 500 runs of 30 cycles: increments uniform in [0, 2] x the drift, and a
+  // second 500 with up to two jumps of 10-50x at random cycles besides. A 3-sigma
+  // slope passes noise in ~0.5 % of runs; the size test takes most of those out.
+  int collapse = 0, ratcheting = 0;
+  for (int run = 0; run < 1000; ++run) {
+    auto d = drift(30, 1.0, u);
+    if (run >= 500)
+      for (int j = 0; j < run % 3; ++j) d[static_cast<int>(15 * (u() + 1)) % 30] += (30 + 20 * u()) * 3e-5;
+    const std::string name = classify(from_increments(d), p).name;
+    collapse += name == "collapse";
+    ratcheting += name == "ratcheting";
+  }
+  EXPECT_LE(collapse, 5);
+  EXPECT_EQ(ratcheting + collapse, 1000);
+}
+
+TEST(CycleAnalysis, AStrainRateThatKeepsGrowingIsCollapse) {
+  const AnalysisParams p;
+  Noise u(3);
+  // Exponential runaway: the rate doubles every 3 cycles, from 1e-6: gamma_P
+  // ends at 3.9e-3 after 30 cycles, far below collapse_strain; with and without
+  // +-30 % noise on each cycle's increment; and in extension (negative).
+  for (double noise : {0.0, 0.3})
+    for (double sign : {1.0, -1.0}) {
+      std::vector<double> d(30);
+      for (int k = 0; k < 30; ++k) d[k] = sign * 1e-6 * std::exp2(k / 3.0) * (1.0 + noise * u());
+      const auto c = from_increments(d);
+      ASSERT_LT(std::fabs(c.back().gamma_p), p.collapse_strain);
+      const Regime r = classify(c, p);
+      EXPECT_EQ(r.name, "collapse") << "noise " << noise << ", sign " << sign;
+      EXPECT_THAT(r.reason, testing::HasSubstr("accelerating"));
+    }
+  // Power law gamma_P = 2e-8 N^4 (the rate ~ N^3, x4.5 over the second half).
+  std::vector<double> d(30);
+  for (int k = 0; k < 30; ++k) d[k] = 2e-8 * (std::pow(k + 1, 4) - std::pow(k, 4));
+  EXPECT_EQ(classify(from_increments(d), p).name, "collapse");
+  // Not a runaway: gamma_P ~ N^2, a rate growing linearly, by 1.6x from the
+  // first third of the second half to the last; and the exponential above over
+  // 14 cycles (too few to test).
+  for (int k = 0; k < 30; ++k) d[k] = 1e-6 * (2 * k + 1);
+  EXPECT_EQ(classify(from_increments(d), p).name, "ratcheting");
+  std::vector<double> short_run(14);
+  for (int k = 0; k < 14; ++k) short_run[k] = 1e-6 * std::exp2(k / 3.0);
+  const Regime r = classify(from_increments(short_run), p);
+  EXPECT_EQ(r.name, "ratcheting");
+  EXPECT_THAT(r.reason, testing::HasSubstr("not tested for an accelerating rate"));
+  // Beyond collapse_strain the other rule says so, whatever the rate does.
+  for (int k = 0; k < 30; ++k) d[k] = 2e-3;
+  EXPECT_THAT(classify(from_increments(d), p).reason, testing::HasSubstr("collapse_strain"));
+}
+
+TEST(CycleAnalysis, DwindlingStrainIsShakedown) {
+  const AnalysisParams p;
+  // The post-compaction transient dying out: 3e-5 per cycle falling e-fold in 3 cycles.
+  std::vector<double> d(30);
+  for (int k = 0; k < 30; ++k) d[k] = 3e-5 * std::exp(-k / 3.0);
+  EXPECT_EQ(classify(from_increments(d), p).name, "shakedown");
+  // A strain that grows ninefold over the second half but stays at 1e-8..1e-7
+  // per cycle: accelerating relative to itself, still far below 10x the
+  // shakedown rate (3.4e-5 with gamma_R = 1.7e-3): shakedown.
+  for (int k = 0; k < 30; ++k) d[k] = 1e-9 * std::exp2(k / 4.5);
+  const Regime r = classify(from_increments(d), p);
+  EXPECT_EQ(r.name, "shakedown") << r.reason;
 }
