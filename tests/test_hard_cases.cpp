@@ -466,3 +466,34 @@ TEST(HardCases, ThreadedRunChecksGiveTheSerialVerdicts) {
     EXPECT_EQ(should_pass, serial == "pass") << c.name << ": " << serial;
   }
 }
+
+// check_world skips the pair scan while no pair can have gone deeper than
+// r_max since its last full scan (World::pair_clearance): a disk pushed into
+// another after a passing check is still caught, on 1 and 2 threads, and the
+// record is that of the current list.
+TEST(HardCases, PairScanSkipStillCatchesADiskPushedIntoAnother) {
+  std::vector<DiskSpec> spec;
+  for (int a = 0; a < 30; ++a)
+    for (int b = 0; b < 30; ++b) spec.push_back({0.01 + 0.0195 * a, 0.01 + 0.0195 * b, 0.01});
+  for (int threads : {1, 2}) {
+    World w = make_world(spec, 0.0195 * 30 + 0.001, 0.0195 * 30 + 0.001);
+    w.threads = threads;
+    w.parallel_min_pairs = 0;
+    w.start(Integrator::verlet, 1e-6);
+    w.step();
+    check_world(w, "t", RunLimits{});
+    EXPECT_EQ(w.pair_clearance.build, w.contacts.builds);
+    // Overlap 0.0005 m on the lattice: d - r_max = 0.0095 m.
+    EXPECT_NEAR(w.pair_clearance.clearance, 0.0095, 1e-6);
+    w.step();
+    EXPECT_NO_THROW(check_world(w, "t", RunLimits{}));  // moved far less than the clearance
+    w.disks.x[451] = w.disks.x[450] + 0.004;  // input order is the lattice's: ids = indices
+    w.disks.y[451] = w.disks.y[450];
+    try {
+      check_world(w, "t", RunLimits{});
+      ADD_FAILURE() << threads << " threads: not caught";
+    } catch (const RunError& e) {
+      EXPECT_NE(std::string(e.what()).find("overlap by"), std::string::npos) << e.what();
+    }
+  }
+}

@@ -192,6 +192,7 @@ struct ChunkSink {
   double* block_sums;          // [2 per ledger block]: viscous, friction
   int block = -1;              // the current ledger block
   double block_v = 0.0, block_f = 0.0;
+  double scratch[6] = {};      // where a shared disk's terms go (never read)
   void flush() {
     if constexpr (Ledger) {
       if (block >= 0) {
@@ -204,16 +205,20 @@ struct ChunkSink {
   void operator()(int k, int i, int j, double f_x, double f_y, double ti, double tj, double v, double f) {
     const bool si = shared[i], sj = shared[j];
     if (si || sj) out[k] = {f_x, f_y, ti, tj};
-    if (!si) {
-      fx[i] += f_x;
-      fy[i] += f_y;
-      tq[i] += ti;
-    }
-    if (!sj) {
-      fx[j] -= f_x;
-      fy[j] -= f_y;
-      tq[j] += tj;
-    }
+    // A shared disk's terms go to a scratch slot instead (selects, not
+    // branches: the adds stay in the serial loop's straight line).
+    double* xi = si ? scratch : fx + i;
+    double* yi = si ? scratch + 1 : fy + i;
+    double* ti_ = si ? scratch + 2 : tq + i;
+    double* xj = sj ? scratch + 3 : fx + j;
+    double* yj = sj ? scratch + 4 : fy + j;
+    double* tj_ = sj ? scratch + 5 : tq + j;
+    *xi += f_x;
+    *yi += f_y;
+    *ti_ += ti;
+    *xj -= f_x;
+    *yj -= f_y;
+    *tj_ += tj;
     if constexpr (Ledger) {
       if (k / kLedgerBlock != block) {
         flush();

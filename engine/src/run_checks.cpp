@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 
 #include "ratchet/simulation.h"
@@ -24,40 +25,79 @@ void fail(const char* fmt, ...) {
 
 bool finite(double a, double b, double c) { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c); }
 
-// The disks' and pairs' checks below on w.threads threads, as one verdict:
-// true only when every disk and pair passes them and the kinetic energy is
-// clearly below its limit. The tests are the serial loops' own, element by
-// element; the kinetic energy is summed in another order, so it passes only
-// with a margin (1e-6 relative, far above the ~N eps the order can change
-// it by) and anything closer is left to the serial sum. So whatever it
-// returns, check_world's verdict and message are the serial ones.
+// The largest displacement of a disk since the contact list's build, or -1
+// when there is no list for these disks.
+double moved_since_build(const World& w, int begin, int end) {
+  return w.contacts.ref_x.size() == w.disks.size() ? w.contacts.max_displacement2(w.disks, begin, end) : -1.0;
+}
+
+// Whether the pairs need scanning: no pair of this list can be deeper than
+// r_max (d < max(r_i, r_j)) if at the last full scan every pair had at
+// least `clearance` to spare and no disk has since moved more than
+// moved + moved_then (both measured from the list's reference positions),
+// since d can shrink by at most twice that. In a packing the clearance is
+// about r_min and the displacements below the skin, so after a rebuild's
+// first check the pairs are skipped until the next rebuild.
+bool pairs_need_scan(const World& w, double moved2) {
+  const World::PairClearance& c = w.pair_clearance;
+  return moved2 < 0.0 || c.build != w.contacts.builds ||
+         !(c.clearance > 2.0 * (std::sqrt(moved2) + c.moved) * (1.0 + 1e-9));
+}
+
+// The smallest d - max(r_i, r_j) over pairs [begin, end) (none fails when
+// it is > 0).
+double clearance(const World& w, int begin, int end) {
+  const Disks& d = w.disks;
+  double c = std::numeric_limits<double>::infinity();
+  for (int k = begin; k < end; ++k) {
+    const Pair& p = w.contacts.pairs[k];
+    const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
+    c = std::min(c, std::sqrt(dx * dx + dy * dy) - std::max(d.r[p.i], d.r[p.j]));
+  }
+  return c;
+}
+
+void record_clearance(const World& w, double c, double moved2) {
+  if (moved2 >= 0.0) w.pair_clearance = {w.contacts.builds, c, std::sqrt(moved2)};
+}
+
+// The disks' checks below on w.threads threads, as one verdict: true only
+// when every disk passes them and the kinetic energy is clearly below its
+// limit; then the pairs, only if pairs_need_scan. The tests are the serial
+// loops' own, element by element, and the displacement and clearance are
+// maxima and minima (the same in any order); the kinetic energy is summed
+// in another order, so it passes only with a margin (1e-6 relative, far
+// above the ~N eps the order can change it by) and anything closer is left
+// to the serial sum. So whatever it returns, check_world's verdict and
+// message are the serial ones.
 bool all_pass_parallel(const World& w, const RunLimits& limits) {
   const Disks& d = w.disks;
   const int n = static_cast<int>(d.size()), np = static_cast<int>(w.contacts.pairs.size());
-  const Pair* pairs = w.contacts.pairs.data();
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];
+  const bool built = w.contacts.ref_x.size() == d.size();
   int bad = 0;
-  double ke = 0.0;
-#pragma omp parallel num_threads(w.threads) reduction(+ : bad, ke)
-  {
-#pragma omp for schedule(static) nowait
-    for (int i = 0; i < n; ++i) {
-      const bool ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]) &&
-                      finite(d.fx[i], d.fy[i], d.tq[i]) && !(d.x[i] < 0.0) && !(d.x[i] > L1) && !(d.y[i] < 0.0) &&
-                      !(d.y[i] > L2);
-      bad += !ok;
-      ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
-    }
-#pragma omp for schedule(static) nowait
-    for (int k = 0; k < np; ++k) {
-      const Pair& p = pairs[k];
-      const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
-      const double rmax = std::max(d.r[p.i], d.r[p.j]);
-      bad += dx * dx + dy * dy < rmax * rmax;
+  double ke = 0.0, moved2 = built ? 0.0 : -1.0;
+#pragma omp parallel for num_threads(w.threads) schedule(static) reduction(+ : bad, ke) reduction(max : moved2)
+  for (int i = 0; i < n; ++i) {
+    const bool ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]) &&
+                    finite(d.fx[i], d.fy[i], d.tq[i]) && !(d.x[i] < 0.0) && !(d.x[i] > L1) && !(d.y[i] < 0.0) &&
+                    !(d.y[i] > L2);
+    bad += !ok;
+    ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
+    if (built) {
+      const double dx = d.x[i] - w.contacts.ref_x[i], dy = d.y[i] - w.contacts.ref_y[i];
+      moved2 = std::max(moved2, dx * dx + dy * dy);  // as ContactList::max_displacement2
     }
   }
   for (int m = 0; m < 2; ++m) ke += 0.5 * w.walls.mass[m] * w.walls.v[m] * w.walls.v[m];
-  return bad == 0 && (limits.kinetic_max <= 0.0 || ke <= limits.kinetic_max * (1.0 - 1e-6));
+  if (bad != 0 || !(limits.kinetic_max <= 0.0 || ke <= limits.kinetic_max * (1.0 - 1e-6))) return false;
+  if (!pairs_need_scan(w, moved2)) return true;
+  double c = std::numeric_limits<double>::infinity();
+#pragma omp parallel for num_threads(w.threads) schedule(static) reduction(min : c)
+  for (int k = 0; k < np; ++k) c = std::min(c, clearance(w, k, k + 1));
+  if (!(c > 0.0)) return false;
+  record_clearance(w, c, moved2);
+  return true;
 }
 
 }  // namespace
@@ -82,6 +122,7 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
       all_pass_parallel(w, limits))
     return;
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];
+  const double moved2 = moved_since_build(w, 0, static_cast<int>(d.size()));
   for (std::size_t i = 0; i < d.size(); ++i) {
     const bool state_ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]);
     const bool force_ok = finite(d.fx[i], d.fy[i], d.tq[i]);
@@ -102,7 +143,9 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
   }
   // Every listed pair, not only those flagged touching: the flags are those
   // of the last force evaluation.
+  const bool scan = pairs_need_scan(w, moved2);
   for (const Pair& p : w.contacts.pairs) {
+    if (!scan) break;
     // overlap > r_min  <=>  d < r_max: no square root for the pairs that pass.
     const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
     const double rmin = std::min(d.r[p.i], d.r[p.j]), rmax = std::max(d.r[p.i], d.r[p.j]);
@@ -117,6 +160,7 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
            phase, d.input_id(a), d.input_id(b), d.r[a], d.r[b], overlap, rmin, step, p.fn);
     }
   }
+  if (scan) record_clearance(w, clearance(w, 0, static_cast<int>(w.contacts.pairs.size())), moved2);
   if (limits.kinetic_max > 0.0) {
     const double ke = w.kinetic_energy();
     if (!(ke <= limits.kinetic_max)) {

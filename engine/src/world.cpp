@@ -35,8 +35,18 @@ void World::step() {
   if (threads > 1 && static_cast<int>(contacts.pairs.size()) >= parallel_min_pairs) {
     step_parallel();
   } else {
-    integrator_->predict(disks, walls);
-    if (contacts.stale(disks, walls)) contacts.rebuild(disks, walls);
+    // The staleness scan right behind the predictor, a block at a time,
+    // while the block's positions are still in cache.
+    const int n = static_cast<int>(disks.size());
+    const bool built = contacts.ref_x.size() == disks.size();
+    double max2 = 0.0;
+    for (int b = 0; b < n; b += 1024) {
+      const int e = std::min(n, b + 1024);
+      integrator_->predict_disks(disks, b, e);
+      if (built) max2 = std::max(max2, contacts.max_displacement2(disks, b, e));
+    }
+    integrator_->predict_walls(walls);
+    if (!built || contacts.stale_given(max2, walls)) contacts.rebuild(disks, walls);
     compute_forces();
     integrator_->correct(disks, walls);
   }

@@ -64,6 +64,16 @@ class World {
   // Disks whose pairs span more than one thread's share in the last parallel
   // force evaluation (for tests and benchmarks).
   std::size_t shared_disks() const { return shared_list_.size(); }
+  // check_world's record (run_checks.cpp) from its last full scan of the
+  // pairs of contact list `build`: the smallest d - max(r_i, r_j) over them
+  // and the largest displacement since the list's build at that time. A
+  // cache of the checks, not state: never saved, and a World without it
+  // scans again.
+  struct PairClearance {
+    std::int64_t build = -1;
+    double clearance = 0.0, moved = 0.0;
+  };
+  mutable PairClearance pair_clearance;
 
  private:
   template <bool Friction, bool Ledger, TangentialLaw Law>
