@@ -10,11 +10,13 @@
 #        WARMUP (untimed steps before each timed run, default 200; e.g. 20000 for LAMMPS's packings,
 #        see bench/engine_vs_lammps.sh),
 #        OMP_WAIT_POLICY (default passive here: waiting threads sleep instead of spinning, so the CPU
-#        time is the work's, not a spinning barrier's; set active to see libgomp's default)
+#        time is the work's, not a spinning barrier's; active: threads spin at barriers;
+#        default: unset, libgomp's own choice, which spins a while before sleeping)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+[ "$OMP_WAIT_POLICY" = default ] && unset OMP_WAIT_POLICY
 P=$1; ROUNDS=${2:-5}; STEPS=${3:-1000}; INTEGRATOR=${INTEGRATOR:-gear5}; CPUS=${CPUS:-0,1}; WARMUP=${WARMUP:-200}
 one() {
   taskset -c "$CPUS" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" \

@@ -118,6 +118,11 @@ void World::derive_shares() {
   shared_list_.clear();
   for (int a = 0; a < n; ++a)
     if (owner[a] == -2) shared_[a] = 1, shared_list_.push_back(a);
+  // Thread t sums the shared disks of its own range (step_parallel).
+  shared_cut_.assign(T + 1, 0);
+  for (int t = 0; t <= T; ++t)
+    shared_cut_[t] = static_cast<int>(std::lower_bound(shared_list_.begin(), shared_list_.end(), cut_[t]) -
+                                      shared_list_.begin());
   derived_threads_ = T;
 }
 
@@ -144,8 +149,8 @@ void World::compute_forces() {
     derive();
   dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces<Friction, Ledger, Law>(); });
   if (drag > 0.0) drag_forces();
-  if (ledger) wall_forces<true>();
-  else wall_forces<false>();
+  if (ledger) wall_forces<true, false>();
+  else wall_forces<false, false>();
 }
 
 // Serial: each touching pair's forces are added to its disks as they are
@@ -174,7 +179,7 @@ void World::pair_forces() {
   }
   parallel_setup();
 #pragma omp parallel num_threads(threads)
-  pair_forces_team<Friction, Ledger, Law>();
+  pair_forces_team<Friction, Ledger, Law>(false);
   if constexpr (Ledger) add_ledger_blocks();
 }
 
@@ -182,7 +187,7 @@ void World::pair_forces() {
 // enclosing parallel region (after parallel_setup(), with the forces zeroed);
 // returns after a barrier, with every disk's pair forces summed.
 template <bool Friction, bool Ledger, TangentialLaw Law>
-void World::pair_forces_team() {
+void World::pair_forces_team(bool owners_sum) {
   Pair* pairs = contacts.pairs.data();
   double* fx = disks.fx.data();
   double* fy = disks.fy.data();
@@ -191,15 +196,12 @@ void World::pair_forces_team() {
   const ChunkSink<Ledger> proto{fx, fy, tq, shared_.data(), pair_out_.data(), block_sums_.data()};
   const int shares = threads;
   const int nshared = static_cast<int>(shared_list_.size());
-  const PairOut* out = pair_out_.data();
-  const int* start = contacts.incident_start.data();
-  const int* inc = contacts.incident.data();
   const int* shared_list = shared_list_.data();
   const int* pair_cut = pair_cut_.data();
   double* block_sums = block_sums_.data();
   // One share per thread; a loop, so that every share runs even if OpenMP
   // gives fewer threads than asked.
-#pragma omp for schedule(static, 1)
+#pragma omp for schedule(static, 1) nowait
   for (int t = 0; t < shares; ++t) {
     ChunkSink<Ledger> sink = proto;
     if constexpr (Ledger)  // an empty share may start at np, inside the last block: it has none
@@ -209,29 +211,39 @@ void World::pair_forces_team() {
     else pair_range<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
     sink.flush();
   }
-  // The serial loop's sum for each shared disk: its pairs in ascending order.
-#pragma omp for schedule(static) nowait
-  for (int q0 = 0; q0 < nshared; ++q0) {
-    const int s = shared_list[q0];
-    double sx = 0.0, sy = 0.0, st = 0.0;
-    for (int q = start[s]; q < start[s + 1]; ++q) {
-      const int k = inc[q];
-      if (!pairs[k].touching) continue;
-      if (pairs[k].i == s) {
-        sx += out[k].fx;
-        sy += out[k].fy;
-        st += out[k].ti;
-      } else {
-        sx -= out[k].fx;
-        sy -= out[k].fy;
-        st += out[k].tj;
-      }
-    }
-    fx[s] = sx;
-    fy[s] = sy;
-    tq[s] = st;
-  }
+  if (!owners_sum) {
+    // Pair forces of the shares' pairs all in, then the shared disks' sums.
 #pragma omp barrier
+#pragma omp for schedule(static) nowait
+    for (int q = 0; q < nshared; ++q) sum_shared(shared_list[q]);
+#pragma omp barrier
+  }
+}
+
+// The serial loop's sum for shared disk s: its pairs' recorded
+// contributions in ascending pair order.
+void World::sum_shared(int s) {
+  const Pair* pairs = contacts.pairs.data();
+  const PairOut* out = pair_out_.data();
+  const int* start = contacts.incident_start.data();
+  const int* inc = contacts.incident.data();
+  double sx = 0.0, sy = 0.0, st = 0.0;
+  for (int q = start[s]; q < start[s + 1]; ++q) {
+    const int k = inc[q];
+    if (!pairs[k].touching) continue;
+    if (pairs[k].i == s) {
+      sx += out[k].fx;
+      sy += out[k].fy;
+      st += out[k].ti;
+    } else {
+      sx -= out[k].fx;
+      sy -= out[k].fy;
+      st += out[k].tj;
+    }
+  }
+  disks.fx[s] = sx;
+  disks.fy[s] = sy;
+  disks.tq[s] = st;
 }
 
 void World::add_ledger_blocks() {
@@ -301,17 +313,43 @@ void World::step_parallel() {
         parallel_setup();
       }
     }
-    dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(); });
+    if (drag > 0.0) {
+      // Preparation's drag (its ledger sum runs over every disk in order):
+      // the pair sums complete, then drag and walls on one thread.
+      dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(false); });
 #pragma omp single
-    {
-      if (ledger) add_ledger_blocks();
-      if (drag > 0.0) drag_forces();
-      if (ledger) wall_forces<true>();
-      else wall_forces<false>();
-      integ.correct_walls(walls);
-    }
+      {
+        if (ledger) add_ledger_blocks();
+        drag_forces();
+        if (ledger) wall_forces<true, false>();
+        else wall_forces<false, false>();
+        integ.correct_walls(walls);
+      }
 #pragma omp for schedule(static, 1) nowait
-    for (int t = 0; t < threads; ++t) integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+      for (int t = 0; t < threads; ++t) integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+    } else {
+      // The walls' forces into records while the shares run (they need only
+      // the predicted state); after one barrier each thread finishes its own
+      // disks: the shared ones' pair sums, then the wall records, in the
+      // serial order, then the corrector.
+      dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(true); });
+#pragma omp single nowait
+      {
+        if (ledger) wall_forces<true, true>();
+        else wall_forces<false, true>();
+      }
+#pragma omp barrier
+#pragma omp for schedule(static, 1) nowait
+      for (int t = 0; t < threads; ++t) {
+        for (int q = shared_cut_[t]; q < shared_cut_[t + 1]; ++q) sum_shared(shared_list_[q]);
+        add_wall_records(cut_[t], cut_[t + 1]);
+        integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+        if (t == 0) {
+          if (ledger) add_ledger_blocks(), add_wall_ledger();
+          integ.correct_walls(walls);
+        }
+      }
+    }
   }
 }
 
@@ -331,11 +369,17 @@ void World::drag_forces() {
   }
 }
 
-template <bool Ledger>
+// Record = false: the forces are added to the disks and the ledger terms to
+// the accumulators as they come. Record = true (step_parallel, alongside the
+// pair shares): both go to wall_out_ instead, one record per contact, for
+// add_wall_records() and add_wall_ledger() to add later in the same order.
+template <bool Ledger, bool Record>
 void World::wall_forces() {
   walls.f_disks[0] = walls.f_disks[1] = 0.0;
   const bool fr = law.wall_friction();
-  for (WallContact& c : contacts.walls) {
+  if (Record) wall_out_.resize(contacts.walls.size());
+  for (std::size_t k = 0; k < contacts.walls.size(); ++k) {
+    WallContact& c = contacts.walls[k];
     const int i = c.disk;
     double nx = 0, ny = 0, delta = 0, wvx = 0, wvy = 0;
     switch (c.wall) {
@@ -349,13 +393,14 @@ void World::wall_forces() {
       c.xi = c.fn = c.ft = 0.0;
       continue;
     }
+    WallOut o{};
     const double m = 1.0 / disks.inv_m[i];
     const double vrx = disks.vx[i] - wvx, vry = disks.vy[i] - wvy;
     const double vn = vrx * nx + vry * ny;
     const double fn_e = law.k_n * delta;
     const double fn = fn_e - law.gamma_b * m * vn;
     double fx = fn * nx, fy = fn * ny, ft = 0.0;
-    if (Ledger) energy.viscous += law.gamma_b * m * vn * vn * law.dt;
+    if (Ledger) (Record ? o.viscous_n : energy.viscous) += law.gamma_b * m * vn * vn * law.dt;
     if (fr) {
       const double tx = -ny, ty = nx;
       const double b = law.law == TangentialLaw::classic ? disks.r[i] - delta : disks.r[i];
@@ -368,16 +413,53 @@ void World::wall_forces() {
       c.sliding = sliding;
       fx += ft * tx;
       fy += ft * ty;
-      disks.tq[i] -= b * ft;
-      if (Ledger) energy.viscous += law.gamma_t * m * vt * vt * law.dt, energy.friction += std::fabs(ft_e * slip);
+      if (Record) o.tq = b * ft;
+      else disks.tq[i] -= b * ft;
+      if (Ledger) {
+        (Record ? o.viscous_t : energy.viscous) += law.gamma_t * m * vt * vt * law.dt;
+        (Record ? o.friction : energy.friction) += std::fabs(ft_e * slip);
+      }
     }
     c.touching = 1;
     c.fn = fn;
     c.ft = ft;
-    disks.fx[i] += fx;
-    disks.fy[i] += fy;
+    if (Record) {
+      o.fx = fx;
+      o.fy = fy;
+      wall_out_[k] = o;
+    } else {
+      disks.fx[i] += fx;
+      disks.fy[i] += fy;
+    }
     if (c.wall == kRight) walls.f_disks[0] -= fx;
     if (c.wall == kTop) walls.f_disks[1] -= fy;
+  }
+}
+
+// The recorded wall forces on the disks [begin, end), in contact order.
+void World::add_wall_records(int begin, int end) {
+  const bool fr = law.wall_friction();
+  for (std::size_t k = 0; k < contacts.walls.size(); ++k) {
+    const WallContact& c = contacts.walls[k];
+    if (!c.touching || c.disk < begin || c.disk >= end) continue;
+    const WallOut& o = wall_out_[k];
+    if (fr) disks.tq[c.disk] -= o.tq;
+    disks.fx[c.disk] += o.fx;
+    disks.fy[c.disk] += o.fy;
+  }
+}
+
+// The recorded wall ledger terms, in the order wall_forces<Ledger, false> adds them.
+void World::add_wall_ledger() {
+  const bool fr = law.wall_friction();
+  for (std::size_t k = 0; k < contacts.walls.size(); ++k) {
+    if (!contacts.walls[k].touching) continue;
+    const WallOut& o = wall_out_[k];
+    energy.viscous += o.viscous_n;
+    if (fr) {
+      energy.viscous += o.viscous_t;
+      energy.friction += o.friction;
+    }
   }
 }
 

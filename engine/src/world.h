@@ -79,19 +79,28 @@ class World {
   template <bool Friction, bool Ledger, TangentialLaw Law>
   void pair_forces();
   template <bool Friction, bool Ledger, TangentialLaw Law>
-  void pair_forces_team();
+  void pair_forces_team(bool owners_sum);
+  void sum_shared(int s);
   template <class F>
   void dispatch(F&& f);
   void step_parallel();
   void parallel_setup();
   void add_ledger_blocks();
-  template <bool Ledger>
+  template <bool Ledger, bool Record>
   void wall_forces();
+  void add_wall_records(int begin, int end);
+  void add_wall_ledger();
   void derive();         // the derived arrays below, for the current disks and pairs
   void derive_shares();  // the parallel loop's shares, for the current pairs and threads
   void drag_forces();
   std::unique_ptr<TimeIntegrator> integrator_;
   Integrator kind_ = Integrator::gear5;
+  // Per wall contact (same index as contacts.walls), what step_parallel's
+  // wall forces add later: force, torque subtracted, ledger terms.
+  struct WallOut {
+    double fx = 0.0, fy = 0.0, tq = 0.0, viscous_n = 0.0, viscous_t = 0.0, friction = 0.0;
+  };
+  std::vector<WallOut> wall_out_;
   std::vector<PairOut> pair_out_;  // parallel loop: contributions of pairs with a shared disk
   std::vector<double> block_sums_;        // [2 per ledger block] (parallel loop, ledger only)
   // Derived from the disks and the pair list, so the force loop divides once
@@ -104,7 +113,7 @@ class World {
   // [cut_[t], cut_[t+1]) and pairs [pair_cut_[t], pair_cut_[t+1]); per disk
   // whether its pairs span shares; those disks. Valid for derived_threads_
   // threads (0: not made for this contact list).
-  std::vector<int> cut_, pair_cut_;
+  std::vector<int> cut_, pair_cut_, shared_cut_;  // shared_cut_: thread t's shared disks, in shared_list_
   std::vector<double> max2_;  // per thread, the largest squared displacement in its disks (step_parallel)
   std::vector<std::uint8_t> shared_;
   std::vector<int> shared_list_;
