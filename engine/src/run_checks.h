@@ -2,7 +2,9 @@
 // message naming the disk (or wall), the step and the quantity that failed.
 // Called every ~t_s of simulated time (Simulation), so a blow-up is caught
 // while its cause is still visible rather than after it has become a NaN.
-// O(N + contacts) per call, no allocation.
+// O(N) per call, plus O(contacts) when the pair scan could fail (at the
+// first call after each contact-list rebuild, and whenever the disks have
+// moved too far for the bound in run_checks.cpp); no allocation.
 #pragma once
 
 #include "world.h"
