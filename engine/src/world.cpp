@@ -270,11 +270,13 @@ void World::dispatch(F&& f) {
 }
 
 // World::step() for several threads: the whole step in one parallel region,
-// so that the threads wake once per step. Each thread predicts and corrects
-// its own range of disks (the same ranges as its pair share), scans them for
-// the list's staleness, and runs its pair share; the rest (a rebuild, the
-// walls) runs on one thread between barriers. The same operations on the
-// same values as the serial step, so the same bits.
+// so that the threads wake once per step, with three barriers (a barrier
+// costs ~2 us spinning, ~12 us sleeping in this VM: docs/performance.md).
+// Each thread predicts and corrects its own range of disks (the same ranges
+// as its pair share), scans them for the list's staleness, and runs its
+// pair share; a rebuild runs on one thread, and the walls' forces on the
+// first thread done with its share. The same operations on the same values
+// as the serial step, in the same order, so the same bits.
 void World::step_parallel() {
   const int n = static_cast<int>(disks.size());
   if (static_cast<int>(cut_.size()) != threads + 1 || cut_.back() != n) {
