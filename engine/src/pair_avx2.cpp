@@ -46,7 +46,7 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
   int q0 = begin;
   for (; q0 + 4 <= end; q0 += 4) {
     int kk[4];
-    for (int l = 0; l < 4; ++l) kk[l] = a.index ? a.index[q0 + l] : q0 + l;
+    for (int l = 0; l < 4; ++l) kk[l] = q0 + l;
     Pair* p[4] = {pairs + kk[0], pairs + kk[1], pairs + kk[2], pairs + kk[3]};
     const int i0 = p[0]->i, i1 = p[1]->i, i2 = p[2]->i, i3 = p[3]->i;
     const int j0 = p[0]->j, j1 = p[1]->j, j2 = p[2]->j, j3 = p[3]->j;

@@ -23,9 +23,6 @@ struct PairArgs {
   const double* meff = nullptr;
   const double* inv_rs = nullptr;
   const ContactLaw* law = nullptr;
-  // Pair indices to visit (ascending), or nullptr for all of [begin, end):
-  // a thread's share of the list (World::pair_forces).
-  const int* index = nullptr;
 };
 
 // One pair's forces at the current state; updates the pair's history and
@@ -111,14 +108,13 @@ inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double 
   return true;
 }
 
-// Pairs k = q or a.index[q] for q in [begin, end), in ascending order;
+// Pairs k in [begin, end), in ascending order;
 // sink(k, i, j, fx, fy, ti, tj, viscous, friction) receives each touching
 // pair's contribution in that order (the order every sum must keep for
 // bit-identical results).
 template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
 inline void pair_range(const PairArgs& a, int begin, int end, Sink& sink) {
-  for (int q = begin; q < end; ++q) {
-    const int k = a.index ? a.index[q] : q;
+  for (int k = begin; k < end; ++k) {
     Pair& p = a.pairs[k];
     double f_x, f_y, ti, tj, v, f;
     if (pair_force<Friction, Ledger, Law>(p, *a.disks, a.inv_r, a.meff[k], a.inv_rs[k], *a.law, f_x, f_y, ti, tj, v,

@@ -72,29 +72,31 @@ void record_clearance(const World& w, double c, double moved2) {
 // message are the serial ones.
 bool all_pass_parallel(const World& w, const RunLimits& limits) {
   const Disks& d = w.disks;
-  const int n = static_cast<int>(d.size()), np = static_cast<int>(w.contacts.pairs.size());
+  const int n = static_cast<int>(d.size()), np = static_cast<int>(w.contacts.pairs.size()), T = w.threads;
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];
-  const bool built = w.contacts.ref_x.size() == d.size();
   int bad = 0;
-  double ke = 0.0, moved2 = built ? 0.0 : -1.0;
-#pragma omp parallel for num_threads(w.threads) schedule(static) reduction(+ : bad, ke) reduction(max : moved2)
-  for (int i = 0; i < n; ++i) {
-    const bool ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]) &&
-                    finite(d.fx[i], d.fy[i], d.tq[i]) && !(d.x[i] < 0.0) && !(d.x[i] > L1) && !(d.y[i] < 0.0) &&
-                    !(d.y[i] > L2);
-    bad += !ok;
-    ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
-    if (built) {
-      const double dx = d.x[i] - w.contacts.ref_x[i], dy = d.y[i] - w.contacts.ref_y[i];
-      moved2 = std::max(moved2, dx * dx + dy * dy);  // as ContactList::max_displacement2
+  double ke = 0.0, moved2 = -1.0;
+  // One range of disks per thread, as the step splits them.
+#pragma omp parallel for num_threads(T) schedule(static, 1) reduction(+ : bad, ke) reduction(max : moved2)
+  for (int t = 0; t < T; ++t) {
+    const int b = static_cast<int>(static_cast<long long>(n) * t / T), e = static_cast<int>(static_cast<long long>(n) * (t + 1) / T);
+    for (int i = b; i < e; ++i) {
+      const bool ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]) &&
+                      finite(d.fx[i], d.fy[i], d.tq[i]) && !(d.x[i] < 0.0) && !(d.x[i] > L1) && !(d.y[i] < 0.0) &&
+                      !(d.y[i] > L2);
+      bad += !ok;
+      ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
     }
+    moved2 = std::max(moved2, moved_since_build(w, b, e));
   }
   for (int m = 0; m < 2; ++m) ke += 0.5 * w.walls.mass[m] * w.walls.v[m] * w.walls.v[m];
   if (bad != 0 || !(limits.kinetic_max <= 0.0 || ke <= limits.kinetic_max * (1.0 - 1e-6))) return false;
   if (!pairs_need_scan(w, moved2)) return true;
   double c = std::numeric_limits<double>::infinity();
-#pragma omp parallel for num_threads(w.threads) schedule(static) reduction(min : c)
-  for (int k = 0; k < np; ++k) c = std::min(c, clearance(w, k, k + 1));
+#pragma omp parallel for num_threads(T) schedule(static, 1) reduction(min : c)
+  for (int t = 0; t < T; ++t)
+    c = std::min(c, clearance(w, static_cast<int>(static_cast<long long>(np) * t / T),
+                              static_cast<int>(static_cast<long long>(np) * (t + 1) / T)));
   if (!(c > 0.0)) return false;
   record_clearance(w, c, moved2);
   return true;
@@ -144,11 +146,13 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
   // Every listed pair, not only those flagged touching: the flags are those
   // of the last force evaluation.
   const bool scan = pairs_need_scan(w, moved2);
+  double clear = std::numeric_limits<double>::infinity();  // as clearance() makes it
   for (const Pair& p : w.contacts.pairs) {
     if (!scan) break;
-    // overlap > r_min  <=>  d < r_max: no square root for the pairs that pass.
+    // overlap > r_min  <=>  d < r_max.
     const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
     const double rmin = std::min(d.r[p.i], d.r[p.j]), rmax = std::max(d.r[p.i], d.r[p.j]);
+    clear = std::min(clear, std::sqrt(dx * dx + dy * dy) - rmax);
     if (dx * dx + dy * dy < rmax * rmax) {
       const double overlap = d.r[p.i] + d.r[p.j] - std::sqrt(dx * dx + dy * dy);
       // Named in input order, smaller index first, as a packing file lists them.
@@ -160,7 +164,7 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
            phase, d.input_id(a), d.input_id(b), d.r[a], d.r[b], overlap, rmin, step, p.fn);
     }
   }
-  if (scan) record_clearance(w, clearance(w, 0, static_cast<int>(w.contacts.pairs.size())), moved2);
+  if (scan) record_clearance(w, clear, moved2);
   if (limits.kinetic_max > 0.0) {
     const double ke = w.kinetic_energy();
     if (!(ke <= limits.kinetic_max)) {

@@ -136,14 +136,19 @@ std::vector<int> spatial_order(const Packing& k) {
   return order;
 }
 
+// A per-disk array in input order (internal disk k is input disk d.id[k]);
+// empty unless it has one value per disk (a record not kept).
+std::vector<double> input_order(const Disks& d, const std::vector<double>& internal) {
+  std::vector<double> out(internal.size());
+  if (internal.size() == d.size())
+    for (std::size_t k = 0; k < d.size(); ++k) out[static_cast<std::size_t>(d.id[k])] = internal[k];
+  return out;
+}
+
 // The disks' radii in input order: every sum over them that shapes the run
 // (t_s, hence dt; the mean radius) is taken in that order, so that it comes
 // out the same whatever the internal order, and equal to the constructor's.
-std::vector<double> input_radii(const Disks& d) {
-  std::vector<double> r(d.size());
-  for (std::size_t k = 0; k < d.size(); ++k) r[static_cast<std::size_t>(d.id[k])] = d.r[k];
-  return r;
-}
+std::vector<double> input_radii(const Disks& d) { return input_order(d, d.r); }
 
 double mean_mass(const std::vector<double>& r, double density) {
   double s = 0.0;
@@ -612,17 +617,11 @@ Snapshot Simulation::snapshot(bool with_contacts) const {
   s.embedded = m.contact_disp;
   // Every per-disk array in input order: internal disk k is input disk d.id[k].
   const std::size_t n = d.size();
-  auto input_order = [&](const std::vector<double>& internal) {
-    std::vector<double> out(internal.size());
-    if (internal.size() == n)
-      for (std::size_t k = 0; k < n; ++k) out[static_cast<std::size_t>(d.id[k])] = internal[k];
-    return out;
-  };
-  s.x = input_order(d.x), s.y = input_order(d.y), s.r = input_order(d.r), s.phi = input_order(d.phi);
-  s.vx = input_order(d.vx), s.vy = input_order(d.vy), s.omega = input_order(d.w);
+  s.x = input_order(d, d.x), s.y = input_order(d, d.y), s.r = input_radii(d), s.phi = input_order(d, d.phi);
+  s.vx = input_order(d, d.vx), s.vy = input_order(d, d.vy), s.omega = input_order(d, d.w);
   s.z.assign(n, 0);
-  s.dx = input_order(m.field_dx);
-  s.dy = input_order(m.field_dy);
+  s.dx = input_order(d, m.field_dx);
+  s.dy = input_order(d, m.field_dy);
   for (const Pair& p : w.contacts.pairs) {
     if (!p.touching) continue;
     ++s.z[static_cast<std::size_t>(d.id[p.i])];

@@ -129,9 +129,7 @@ void World::derive_shares() {
 // What the parallel loops need for the current contact list and thread
 // count (serial: one thread runs it while the others wait).
 void World::parallel_setup() {
-  if (derived_builds_ != contacts.builds || pair_meff_.size() != contacts.pairs.size() ||
-      inv_r_.size() != disks.size())
-    derive();
+  if (derived_stale()) derive();
   if (derived_threads_ != threads || cut_.size() != static_cast<std::size_t>(threads) + 1 ||
       cut_.back() != static_cast<int>(disks.size()))
     derive_shares();
@@ -140,13 +138,24 @@ void World::parallel_setup() {
   if (ledger) block_sums_.resize(2 * ((np + kLedgerBlock - 1) / kLedgerBlock));
 }
 
+bool World::derived_stale() const {
+  return derived_builds_ != contacts.builds || pair_meff_.size() != contacts.pairs.size() ||
+         inv_r_.size() != disks.size();
+}
+
+// Whether parallel_setup() has nothing to do.
+bool World::parallel_ready() const {
+  const std::size_t np = contacts.pairs.size();
+  return !derived_stale() && derived_threads_ == threads && cut_.size() == static_cast<std::size_t>(threads) + 1 &&
+         cut_.back() == static_cast<int>(disks.size()) && pair_out_.size() == np &&
+         (!ledger || block_sums_.size() == 2 * ((np + kLedgerBlock - 1) / kLedgerBlock));
+}
+
 void World::compute_forces() {
   // Recomputed from the disks after every rebuild and in a fresh World (a
   // loaded checkpoint): never saved, so a resumed run computes the same
   // values as the run that saved it.
-  if (derived_builds_ != contacts.builds || pair_meff_.size() != contacts.pairs.size() ||
-      inv_r_.size() != disks.size())
-    derive();
+  if (derived_stale()) derive();
   dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces<Friction, Ledger, Law>(); });
   if (drag > 0.0) drag_forces();
   if (ledger) wall_forces<true, false>();
@@ -286,10 +295,7 @@ void World::step_parallel() {
     derived_threads_ = 0;
   }
   const bool built = contacts.ref_x.size() == disks.size();
-  const std::size_t np = contacts.pairs.size();
-  const bool setup = derived_builds_ != contacts.builds || derived_threads_ != threads ||
-                     pair_meff_.size() != np || inv_r_.size() != disks.size() || pair_out_.size() != np ||
-                     (ledger && block_sums_.size() != 2 * ((np + kLedgerBlock - 1) / kLedgerBlock));
+  const bool setup = !parallel_ready();
   max2_.assign(threads, 0.0);
   TimeIntegrator& integ = *integrator_;
 #pragma omp parallel num_threads(threads)

@@ -85,6 +85,8 @@ class World {
   void dispatch(F&& f);
   void step_parallel();
   void parallel_setup();
+  bool parallel_ready() const;
+  bool derived_stale() const;  // the derived arrays are not those of the current disks and pairs
   void add_ledger_blocks();
   template <bool Ledger, bool Record>
   void wall_forces();
