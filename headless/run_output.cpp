@@ -341,8 +341,10 @@ int run_bench(const Scene& scene, int steps, int repeats, int warmup) {
   }
   long long touching = 0;  // contacts at the end: per-contact costs from the rates
   for (int z : sim.snapshot(false).z) touching += z;
-  std::printf("ratchet N=%d contacts=%lld (z = %.3f)\n", scene.particles.count, touching / 2,
-              static_cast<double>(touching) / scene.particles.count);
+  // The list's candidates (pairs within the skin, and wall contacts) against
+  // the touching ones: the pair loop's work per contact.
+  std::printf("ratchet N=%d contacts=%lld (z = %.3f) list=%zu\n", scene.particles.count, touching / 2,
+              static_cast<double>(touching) / scene.particles.count, sim.contact_history_size());
   std::sort(rates.begin(), rates.end());
   std::sort(cpu_rates.begin(), cpu_rates.end());
   const double med = rates[rates.size() / 2], cmed = cpu_rates[cpu_rates.size() / 2];

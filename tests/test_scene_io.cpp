@@ -89,7 +89,7 @@ Scene modified_scene() {
   pr.max_time = 1e7;
   s.loading.p0 = 1e-4, s.loading.delta_sigma = 0.35, s.loading.t0 = 1e5, s.loading.cycles = 0;
   auto& i = s.integration;
-  i.integrator = Integrator::verlet, i.dt_fraction = 0.999999999999999, i.dt = 1.25e-7, i.skin = 0.05, i.threads = 2;
+  i.integrator = Integrator::verlet, i.dt_fraction = 0.999999999999999, i.dt = 1.25e-7, i.skin = 0.3, i.threads = 2;
   auto& o = s.output;
   o.series_per_cycle = 7, o.checkpoint_every = 0, o.energy = false, o.fields = true, o.contact_displacements = true;
   o.vtk_every = 3;
