@@ -49,3 +49,55 @@ TEST(ContactGrid, EscapedDiskKeepsTheGridSmallAndThePairsRight) {
   EXPECT_TRUE(want.count({0, 1}));
   for (const auto& p : want) EXPECT_TRUE(found.count(p)) << p.first << "-" << p.second;
 }
+
+// The rebuild in parts (World::step_parallel shares the rows among threads)
+// makes the serial rebuild's list: the same pairs in the same order, each
+// with the history it had, the same wall contacts and incidence lists, for
+// part counts that do and do not divide N, and more parts than disks.
+TEST(ContactGrid, RebuildInPartsIsTheSerialRebuild) {
+  Disks d;
+  const int n = 301;
+  d.resize(n);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < n; ++i) {
+    d.r[i] = 0.02 + 0.01 * u(rng);
+    d.x[i] = u(rng);
+    d.y[i] = u(rng);
+  }
+  Walls w;
+  w.L[0] = w.L[1] = 1.0;
+  ContactList first;
+  first.set_skin(0.01);
+  first.rebuild(d, w);
+  // A history to carry: every pair marked by its place in the first list.
+  for (std::size_t k = 0; k < first.pairs.size(); ++k) first.pairs[k].xi = static_cast<double>(k + 1);
+  for (std::size_t k = 0; k < first.walls.size(); ++k) first.walls[k].xi = -static_cast<double>(k + 1);
+  for (int i = 0; i < n; ++i) {  // the disks move, so pairs come and go
+    d.x[i] += 0.01 * (u(rng) - 0.5);
+    d.y[i] += 0.01 * (u(rng) - 0.5);
+  }
+  ContactList serial = first;
+  serial.rebuild(d, w);
+  int carried = 0;
+  for (const Pair& p : serial.pairs) carried += p.xi != 0.0;
+  ASSERT_GT(carried, 0);
+  ASSERT_LT(carried, static_cast<int>(serial.pairs.size()));  // some pairs are new
+  for (int parts : {1, 2, 3, 7, 400}) {
+    ContactList c = first;
+    c.rebuild_begin(d, w, parts);
+    for (int t = parts - 1; t >= 0; --t) c.rebuild_rows(d, t);  // any order, as threads would
+    c.rebuild_end(d, w);
+    ASSERT_EQ(c.pairs.size(), serial.pairs.size()) << parts;
+    for (std::size_t k = 0; k < c.pairs.size(); ++k) {
+      EXPECT_EQ(c.pairs[k].i, serial.pairs[k].i) << parts << " " << k;
+      EXPECT_EQ(c.pairs[k].j, serial.pairs[k].j) << parts << " " << k;
+      EXPECT_EQ(c.pairs[k].xi, serial.pairs[k].xi) << parts << " " << k;
+    }
+    ASSERT_EQ(c.walls.size(), serial.walls.size());
+    for (std::size_t k = 0; k < c.walls.size(); ++k) EXPECT_EQ(c.walls[k].xi, serial.walls[k].xi);
+    EXPECT_EQ(c.incident_start, serial.incident_start);
+    EXPECT_EQ(c.incident, serial.incident);
+    EXPECT_EQ(c.builds, serial.builds);
+  }
+}

@@ -27,6 +27,12 @@ bool ContactList::stale(const Disks& d, const Walls& w) const {
 }
 
 void ContactList::rebuild(const Disks& d, const Walls& w) {
+  rebuild_begin(d, w, 1);
+  rebuild_rows(d, 0);
+  rebuild_end(d, w);
+}
+
+void ContactList::rebuild_begin(const Disks& d, const Walls& w, int parts) {
   const int n = static_cast<int>(d.size());
   double rmax = 0.0;
   double xmin = 0.0, ymin = 0.0, xmax = w.L[0], ymax = w.L[1];
@@ -93,17 +99,30 @@ void ContactList::rebuild(const Disks& d, const Walls& w) {
     }
   }
 
-  // New rows in ascending (i, j) order, each merged with the old list as it
-  // is made (both sorted by (i, j)) so surviving pairs keep their history.
-  scratch_pairs_.clear();
-  std::size_t k = 0;
+  grid_nx_ = nx;
+  grid_ny_ = ny;
+  parts_.resize(parts);
+}
+
+// New rows in ascending (i, j) order, each merged with the old list as it
+// is made (both sorted by (i, j)) so surviving pairs keep their history.
+void ContactList::rebuild_rows(const Disks& d, int part) {
+  const int n = static_cast<int>(d.size()), parts = static_cast<int>(parts_.size());
+  const int nx = grid_nx_, ny = grid_ny_;
+  const int begin = static_cast<int>(static_cast<long long>(n) * part / parts);
+  const int end = static_cast<int>(static_cast<long long>(n) * (part + 1) / parts);
+  std::vector<Pair>& out = parts_[part].pairs;
+  out.clear();
+  // The old list's first pair of this part's disks.
+  std::size_t k = std::lower_bound(pairs.begin(), pairs.end(), begin, [](const Pair& p, int i) { return p.i < i; }) -
+                  pairs.begin();
   const int* cs = cell_start_.data();
   const int* cd = cell_disk_.data();
   const double* cx = cell_x_.data();
   const double* cy = cell_y_.data();
   const double* cr = cell_r_.data();
-  std::vector<int>& row = row_;
-  for (int i = 0; i < n; ++i) {
+  std::vector<int>& row = parts_[part].row;
+  for (int i = begin; i < end; ++i) {
     const int c = cell_of_[i];
     const int iy = c / nx, ix = c - iy * nx;
     const double xi = d.x[i], yi = d.y[i], ri = d.r[i];
@@ -121,16 +140,32 @@ void ContactList::rebuild(const Disks& d, const Walls& w) {
     for (int j : row) {
       while (k < pairs.size() && (pairs[k].i < i || (pairs[k].i == i && pairs[k].j < j))) ++k;
       if (k < pairs.size() && pairs[k].i == i && pairs[k].j == j) {
-        scratch_pairs_.push_back(pairs[k]);
+        out.push_back(pairs[k]);
       } else {
         Pair p;
         p.i = i;
         p.j = j;
-        scratch_pairs_.push_back(p);
+        out.push_back(p);
       }
     }
   }
-  pairs.swap(scratch_pairs_);
+}
+
+void ContactList::rebuild_end(const Disks& d, const Walls& w) {
+  const int n = static_cast<int>(d.size());
+  if (parts_.size() == 1) {
+    pairs.swap(parts_[0].pairs);
+  } else {
+    std::size_t total = 0;
+    for (const RowPart& p : parts_) total += p.pairs.size();
+    scratch_pairs_.resize(total);
+    std::size_t at = 0;
+    for (const RowPart& p : parts_) {
+      std::copy(p.pairs.begin(), p.pairs.end(), scratch_pairs_.begin() + at);
+      at += p.pairs.size();
+    }
+    pairs.swap(scratch_pairs_);
+  }
 
   scratch_walls_.clear();
   for (int wall = 0; wall < 4; ++wall) {
@@ -150,7 +185,7 @@ void ContactList::rebuild(const Disks& d, const Walls& w) {
       }
     }
   }
-  k = 0;
+  std::size_t k = 0;
   for (WallContact& c : scratch_walls_) {
     while (k < walls.size() && (walls[k].wall < c.wall || (walls[k].wall == c.wall && walls[k].disk < c.disk))) ++k;
     if (k < walls.size() && walls[k].wall == c.wall && walls[k].disk == c.disk) c = walls[k];

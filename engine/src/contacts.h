@@ -52,6 +52,14 @@ class ContactList {
   double max_displacement2(const Disks& d, int begin, int end) const;
   bool stale_given(double max2, const Walls& w) const;
   void rebuild(const Disks& d, const Walls& w);
+  // The same in three parts, for a team of threads: rebuild_begin (one
+  // thread: the cell grid), then rebuild_rows(t, parts) for every t (any
+  // thread each, concurrently: the pairs of disks [n t / parts, n (t+1) /
+  // parts)), then rebuild_end (one thread: the parts joined in order, the
+  // walls' contacts). The list is the serial rebuild's, pair for pair.
+  void rebuild_begin(const Disks& d, const Walls& w, int parts);
+  void rebuild_rows(const Disks& d, int part);
+  void rebuild_end(const Disks& d, const Walls& w);
   // Reference state of the last build (saved in checkpoints for bit-exact resume).
   std::vector<double> ref_x, ref_y;
   double ref_L[2] = {0.0, 0.0};
@@ -59,8 +67,14 @@ class ContactList {
 
  private:
   double skin_ = 0.0;
-  std::vector<int> cell_start_, cell_of_, cell_disk_, cell_fill_, row_;
+  std::vector<int> cell_start_, cell_of_, cell_disk_, cell_fill_;
   std::vector<double> cell_x_, cell_y_, cell_r_;
+  int grid_nx_ = 0, grid_ny_ = 0;
+  struct RowPart {  // one part's pairs, with its own scratch row
+    std::vector<Pair> pairs;
+    std::vector<int> row;
+  };
+  std::vector<RowPart> parts_;
   std::vector<Pair> scratch_pairs_;
   std::vector<WallContact> scratch_walls_;
 };

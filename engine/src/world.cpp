@@ -315,9 +315,18 @@ void World::step_parallel() {
     const bool stale = !built || contacts.stale_given(*std::max_element(max2_.begin(), max2_.end()), walls);
     if (stale || setup) {
 #pragma omp barrier
+      if (stale) {
+        // The rows of the list shared out (the same list as one thread's);
+        // a serial rebuild was the largest part of a threaded step that
+        // only one thread ran.
+#pragma omp single
+        contacts.rebuild_begin(disks, walls, threads);
+#pragma omp for schedule(static, 1)
+        for (int t = 0; t < threads; ++t) contacts.rebuild_rows(disks, t);
+      }
 #pragma omp single
       {
-        if (stale) contacts.rebuild(disks, walls);
+        if (stale) contacts.rebuild_end(disks, walls);
         parallel_setup();
       }
     }
