@@ -72,14 +72,15 @@ void record_clearance(const World& w, double c, double moved2) {
 // message are the serial ones.
 bool all_pass_parallel(const World& w, const RunLimits& limits) {
   const Disks& d = w.disks;
-  const int n = static_cast<int>(d.size()), np = static_cast<int>(w.contacts.pairs.size()), T = w.threads;
+  const int np = static_cast<int>(w.contacts.pairs.size()), T = w.threads;
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];
   int bad = 0;
   double ke = 0.0, moved2 = -1.0;
-  // One range of disks per thread, as the step splits them.
+  // One range of disks per thread, the step's own (World::disk_cut): a
+  // thread reads the disks whose lines its core holds already.
 #pragma omp parallel for num_threads(T) schedule(static, 1) reduction(+ : bad, ke) reduction(max : moved2)
   for (int t = 0; t < T; ++t) {
-    const int b = static_cast<int>(static_cast<long long>(n) * t / T), e = static_cast<int>(static_cast<long long>(n) * (t + 1) / T);
+    const int b = w.disk_cut(t), e = w.disk_cut(t + 1);
     for (int i = b; i < e; ++i) {
       const bool ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]) &&
                       finite(d.fx[i], d.fy[i], d.tq[i]) && !(d.x[i] < 0.0) && !(d.x[i] > L1) && !(d.y[i] < 0.0) &&

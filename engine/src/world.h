@@ -64,6 +64,14 @@ class World {
   // Disks whose pairs span more than one thread's share in the last parallel
   // force evaluation (for tests and benchmarks).
   std::size_t shared_disks() const { return shared_list_.size(); }
+  // Thread t's disks [disk_cut(t), disk_cut(t + 1)) in the parallel step, so
+  // that other parallel scans of the disks (the run checks) keep each
+  // thread on its own cache lines; an even split before the first step.
+  int disk_cut(int t) const {
+    const int n = static_cast<int>(disks.size());
+    if (static_cast<int>(cut_.size()) == threads + 1 && cut_.back() == n) return cut_[t];
+    return static_cast<int>(static_cast<long long>(n) * t / threads);
+  }
   // check_world's record (run_checks.cpp) from its last full scan of the
   // pairs of contact list `build`: the smallest d - max(r_i, r_j) over them
   // and the largest displacement since the list's build at that time. A
