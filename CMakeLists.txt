@@ -20,7 +20,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)  # the parallel step's team (engine/src/step_team.h)
 find_package(GTest REQUIRED)
 
 add_subdirectory(engine)

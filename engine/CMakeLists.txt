@@ -2,7 +2,7 @@
 file(GLOB_RECURSE RATCHET_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ratchet_engine STATIC ${RATCHET_ENGINE_SOURCES})
 target_include_directories(ratchet_engine PUBLIC include PRIVATE src)
-target_link_libraries(ratchet_engine PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_link_libraries(ratchet_engine PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(ratchet_engine PUBLIC RATCHET_VERSION="${PROJECT_VERSION}")
 # No fused multiply-adds anywhere in the engine: the AVX2 pair loop must do the
 # scalar loop's IEEE operations exactly (bit-identical results whichever runs),

@@ -8,7 +8,7 @@ PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev nlohmann-json3-dev libc
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy python3-vtk9 python3-matplotlib
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev python3-glad xvfb xauth
   slurm-wlm munge                               # tests/slurm/ (a single-node Slurm)
-  clang-14 libclang-rt-14-dev libomp-14-dev)  # fuzz/ (libFuzzer) and tests/tsan/ (TSan + libomp's Archer)
+  clang-14 libclang-rt-14-dev)  # fuzz/ (libFuzzer) and tests/tsan/ (TSan)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -143,3 +143,15 @@ TEST(Packing, WallsSettleWithoutSustainedOscillation) {
   std::printf("late stress error: default walls %.2e, light undamped walls %.2e\n", defaults, light);
   EXPECT_LT(light, 0.05);
 }
+
+TEST(Packing, ThreadedPreparationIsTheSerialOne) {
+  // Preparation runs the threaded step's other branch (the drag's ledger
+  // sum over every disk in order), with many rebuilds as the gas compresses.
+  Simulation serial(small_scene(60)), threaded(small_scene(60));
+  threaded.set_threads(2, /*min_pairs=*/0);
+  serial.prepare();
+  threaded.prepare();
+  EXPECT_GT(serial.contact_rebuilds(), 10);
+  EXPECT_EQ(serial.contact_rebuilds(), threaded.contact_rebuilds());
+  EXPECT_EQ(serial.state_hash(), threaded.state_hash());
+}

@@ -187,45 +187,35 @@ void World::pair_forces() {
     return;
   }
   parallel_setup();
-#pragma omp parallel num_threads(threads)
-  pair_forces_team<Friction, Ledger, Law>(false);
+  team().run([this](int t) { pair_forces_team<Friction, Ledger, Law>(t, false); });
   if constexpr (Ledger) add_ledger_blocks();
 }
 
-// The parallel pair loop's work-sharing part, run by every thread of an
-// enclosing parallel region (after parallel_setup(), with the forces zeroed);
-// returns after a barrier, with every disk's pair forces summed.
+// The parallel pair loop's part for team member t (after parallel_setup(),
+// with the forces zeroed): its share of the pairs; with owners_sum false it
+// then returns after a barrier with every disk's pair forces summed.
 template <bool Friction, bool Ledger, TangentialLaw Law>
-void World::pair_forces_team(bool owners_sum) {
+void World::pair_forces_team(int t, bool owners_sum) {
   Pair* pairs = contacts.pairs.data();
   double* fx = disks.fx.data();
   double* fy = disks.fy.data();
   double* tq = disks.tq.data();
   const PairArgs a{pairs, &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law};
-  const ChunkSink<Ledger> proto{fx, fy, tq, shared_.data(), pair_out_.data(), block_sums_.data()};
-  const int shares = threads;
-  const int nshared = static_cast<int>(shared_list_.size());
-  const int* shared_list = shared_list_.data();
+  ChunkSink<Ledger> sink{fx, fy, tq, shared_.data(), pair_out_.data(), block_sums_.data()};
   const int* pair_cut = pair_cut_.data();
   double* block_sums = block_sums_.data();
-  // One share per thread; a loop, so that every share runs even if OpenMP
-  // gives fewer threads than asked.
-#pragma omp for schedule(static, 1) nowait
-  for (int t = 0; t < shares; ++t) {
-    ChunkSink<Ledger> sink = proto;
-    if constexpr (Ledger)  // an empty share may start at np, inside the last block: it has none
-      for (int b = pair_cut[t] / kLedgerBlock; pair_cut[t] < pair_cut[t + 1] && b * kLedgerBlock < pair_cut[t + 1]; ++b)
-        block_sums[2 * b] = block_sums[2 * b + 1] = 0.0;
-    if (simd) pair_range_avx2<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
-    else pair_range<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
-    sink.flush();
-  }
+  if constexpr (Ledger)  // an empty share may start at np, inside the last block: it has none
+    for (int b = pair_cut[t] / kLedgerBlock; pair_cut[t] < pair_cut[t + 1] && b * kLedgerBlock < pair_cut[t + 1]; ++b)
+      block_sums[2 * b] = block_sums[2 * b + 1] = 0.0;
+  if (simd) pair_range_avx2<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
+  else pair_range<Friction, Ledger, Law>(a, pair_cut[t], pair_cut[t + 1], sink);
+  sink.flush();
   if (!owners_sum) {
     // Pair forces of the shares' pairs all in, then the shared disks' sums.
-#pragma omp barrier
-#pragma omp for schedule(static) nowait
-    for (int q = 0; q < nshared; ++q) sum_shared(shared_list[q]);
-#pragma omp barrier
+    team_->barrier();
+    const long long nshared = static_cast<long long>(shared_list_.size()), T = threads;
+    for (long long q = nshared * t / T; q < nshared * (t + 1) / T; ++q) sum_shared(shared_list_[q]);
+    team_->barrier();
   }
 }
 
@@ -278,13 +268,12 @@ void World::dispatch(F&& f) {
   }
 }
 
-// World::step() for several threads: the whole step in one parallel region,
-// so that the threads wake once per step, with three barriers (a barrier
-// costs ~2 us spinning, ~12 us sleeping in this VM: docs/performance.md).
-// Each thread predicts and corrects its own range of disks (the same ranges
-// as its pair share), scans them for the list's staleness, and runs its
-// pair share; a rebuild runs on one thread, and the walls' forces on the
-// first thread done with its share. The same operations on the same values
+// World::step() for several threads: the whole step in one run of the
+// team (step_team.h: threads that stay up between steps), with two barriers
+// and the run's end (more with a rebuild). Each member predicts and corrects
+// its own range of disks (the same ranges as its pair share), scans them for
+// the list's staleness, and runs its pair share; the list's rows are shared
+// out, and the walls' forces go to the first member done with its share. The same operations on the same values
 // as the serial step, in the same order, so the same bits.
 void World::step_parallel() {
   const int n = static_cast<int>(disks.size());
@@ -298,10 +287,9 @@ void World::step_parallel() {
   const bool setup = !parallel_ready();
   max2_.assign(threads, 0.0);
   TimeIntegrator& integ = *integrator_;
-#pragma omp parallel num_threads(threads)
-  {
-#pragma omp for schedule(static, 1)
-    for (int t = 0; t < threads; ++t) {
+  StepTeam& team = this->team();
+  team.run([&](int t) {
+    {
       const int b = cut_[t], e = cut_[t + 1];
       integ.predict_disks(disks, b, e);
       if (t == 0) integ.predict_walls(walls);
@@ -310,64 +298,69 @@ void World::step_parallel() {
       std::fill(disks.fy.begin() + b, disks.fy.begin() + e, 0.0);
       std::fill(disks.tq.begin() + b, disks.tq.begin() + e, 0.0);
     }
-    // Every thread reaches the same verdict from the same numbers: nothing
+    team.barrier();
+    // Every member reaches the same verdict from the same numbers: nothing
     // they read changes until all of them have passed the barrier below.
     const bool stale = !built || contacts.stale_given(*std::max_element(max2_.begin(), max2_.end()), walls);
     if (stale || setup) {
-#pragma omp barrier
+      team.barrier();
       if (stale) {
         // The rows of the list shared out (the same list as one thread's);
         // a serial rebuild was the largest part of a threaded step that
         // only one thread ran.
-#pragma omp single
-        contacts.rebuild_begin(disks, walls, threads);
-#pragma omp for schedule(static, 1)
-        for (int t = 0; t < threads; ++t) contacts.rebuild_rows(disks, t);
+        if (t == 0) contacts.rebuild_begin(disks, walls, threads);
+        team.barrier();
+        contacts.rebuild_rows(disks, t);
+        team.barrier();
       }
-#pragma omp single
-      {
+      if (t == 0) {
         if (stale) contacts.rebuild_end(disks, walls);
         parallel_setup();
       }
+      team.barrier();
     }
     if (drag > 0.0) {
       // Preparation's drag (its ledger sum runs over every disk in order):
       // the pair sums complete, then drag and walls on one thread.
-      dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(false); });
-#pragma omp single
-      {
+      dispatch([&]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(t, false); });
+      if (t == 0) {
         if (ledger) add_ledger_blocks();
         drag_forces();
         if (ledger) wall_forces<true, false>();
         else wall_forces<false, false>();
         integ.correct_walls(walls);
       }
-#pragma omp for schedule(static, 1) nowait
-      for (int t = 0; t < threads; ++t) integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+      team.barrier();
+      integ.correct_disks(disks, cut_[t], cut_[t + 1]);
     } else {
       // The walls' forces into records while the shares run (they need only
-      // the predicted state); after one barrier each thread finishes its own
-      // disks: the shared ones' pair sums, then the wall records, in the
-      // serial order, then the corrector.
-      dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(true); });
-#pragma omp single nowait
-      {
+      // the predicted state), by the first member done with its share;
+      // after one barrier each member finishes its own disks: the shared
+      // ones' pair sums, then the wall records, in the serial order, then
+      // the corrector.
+      dispatch([&]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(t, true); });
+      if (team.claim()) {
         if (ledger) wall_forces<true, true>();
         else wall_forces<false, true>();
       }
-#pragma omp barrier
-#pragma omp for schedule(static, 1) nowait
-      for (int t = 0; t < threads; ++t) {
-        for (int q = shared_cut_[t]; q < shared_cut_[t + 1]; ++q) sum_shared(shared_list_[q]);
-        add_wall_records(cut_[t], cut_[t + 1]);
-        integ.correct_disks(disks, cut_[t], cut_[t + 1]);
-        if (t == 0) {
-          if (ledger) add_ledger_blocks(), add_wall_ledger();
-          integ.correct_walls(walls);
-        }
+      team.barrier();
+      for (int q = shared_cut_[t]; q < shared_cut_[t + 1]; ++q) sum_shared(shared_list_[q]);
+      add_wall_records(cut_[t], cut_[t + 1]);
+      integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+      if (t == 0) {
+        if (ledger) add_ledger_blocks(), add_wall_ledger();
+        integ.correct_walls(walls);
       }
     }
+  });
+}
+
+StepTeam& World::team() const {
+  if (!team_ || team_->size() != threads) {
+    team_.reset();  // its threads joined before new ones start
+    team_ = std::make_unique<StepTeam>(threads);
   }
+  return *team_;
 }
 
 void World::drag_forces() {

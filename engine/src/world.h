@@ -11,6 +11,7 @@
 #include "disks.h"
 #include "integrators.h"
 #include "pair_force.h"
+#include "step_team.h"
 
 namespace ratchet {
 
@@ -64,6 +65,10 @@ class World {
   // Disks whose pairs span more than one thread's share in the last parallel
   // force evaluation (for tests and benchmarks).
   std::size_t shared_disks() const { return shared_list_.size(); }
+  // The threads of the parallel step (made for `threads` members when first
+  // asked, and again when the count changes); other parallel scans of the
+  // World (the run checks) run on it too.
+  StepTeam& team() const;
   // Thread t's disks [disk_cut(t), disk_cut(t + 1)) in the parallel step, so
   // that other parallel scans of the disks (the run checks) keep each
   // thread on its own cache lines; an even split before the first step.
@@ -87,7 +92,7 @@ class World {
   template <bool Friction, bool Ledger, TangentialLaw Law>
   void pair_forces();
   template <bool Friction, bool Ledger, TangentialLaw Law>
-  void pair_forces_team(bool owners_sum);
+  void pair_forces_team(int t, bool owners_sum);
   void sum_shared(int s);
   template <class F>
   void dispatch(F&& f);
@@ -104,6 +109,7 @@ class World {
   void derive_shares();  // the parallel loop's shares, for the current pairs and threads
   void drag_forces();
   std::unique_ptr<TimeIntegrator> integrator_;
+  mutable std::unique_ptr<StepTeam> team_;
   Integrator kind_ = Integrator::gear5;
   // Per wall contact (same index as contacts.walls), what step_parallel's
   // wall forces add later: force, torque subtracted, ledger terms.

@@ -1,13 +1,12 @@
-# The engine's OpenMP force loops under ThreadSanitizer. GCC's libgomp is not
-# instrumented (TSan would report its internal barriers as races), so this is
-# a project of its own built with clang against LLVM's libomp, whose OMPT tool
-# Archer (libarcher.so, from libomp-14-dev) tells TSan about OpenMP's
-# synchronisation. scripts/tsan.sh builds and runs it:
+# The engine's threaded step (its own team of std::threads and atomics,
+# engine/src/step_team.h) under ThreadSanitizer: the whole engine built with
+# clang -fsanitize=thread as a project of its own. scripts/tsan.sh builds and
+# runs it:
 #   CXX=clang++-14 cmake -S tests/tsan -B build-tsan -G Ninja && ninja -C build-tsan
 cmake_minimum_required(VERSION 3.25)
 project(ratchet_tsan LANGUAGES CXX)
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(FATAL_ERROR "the TSan build of the OpenMP path needs clang and libomp: configure with CXX=clang++-14")
+  message(FATAL_ERROR "the TSan build of the threaded step needs clang: configure with CXX=clang++-14")
 endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,12 +19,12 @@ string(REGEX MATCH "VERSION ([0-9.]+)" _ "${_project}")
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${RATCHET_ROOT}/engine/src/*.cpp)
 add_library(ratchet_engine_tsan STATIC ${ENGINE_SOURCES})
 target_include_directories(ratchet_engine_tsan PUBLIC ${RATCHET_ROOT}/engine/include PRIVATE ${RATCHET_ROOT}/engine/src)
-target_link_libraries(ratchet_engine_tsan PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(ratchet_engine_tsan PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(ratchet_engine_tsan PUBLIC RATCHET_VERSION="${CMAKE_MATCH_1}")
 target_compile_options(ratchet_engine_tsan PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
 # As in engine/CMakeLists.txt: the AVX2 pair loop runs here too (the threads' shares use it).
@@ -33,6 +32,6 @@ target_compile_options(ratchet_engine_tsan PRIVATE -ffp-contract=off)
 set_source_files_properties(${RATCHET_ROOT}/engine/src/pair_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
 target_link_options(ratchet_engine_tsan PUBLIC -fsanitize=thread)
 
-add_executable(omp_forces_tsan omp_forces_tsan.cpp)
-target_link_libraries(omp_forces_tsan PRIVATE ratchet_engine_tsan)
-target_compile_definitions(omp_forces_tsan PRIVATE RATCHET_SOURCE_DIR="${RATCHET_ROOT}")
+add_executable(step_threads_tsan step_threads_tsan.cpp)
+target_link_libraries(step_threads_tsan PRIVATE ratchet_engine_tsan)
+target_compile_definitions(step_threads_tsan PRIVATE RATCHET_SOURCE_DIR="${RATCHET_ROOT}")

@@ -1,6 +1,6 @@
-// The threaded force loops (world.cpp, OpenMP) on a dense packing, forced on
-// for every step (min_pairs = 0), under ThreadSanitizer with Archer: any data
-// race is a TSan report (and, with halt_on_error, a failure). The threaded
+// The threaded step (world.cpp, on the team of step_team.h) on a dense
+// packing, forced on for every step (min_pairs = 0), under ThreadSanitizer:
+// any data race is a TSan report (and, with halt_on_error, a failure). The threaded
 // run must also end in the serial run's exact state.
 #include <cstdio>
 
@@ -36,5 +36,17 @@ int main() {
   const bool same = serial.state_hash() == threaded.state_hash();
   std::printf("%d steps on 2 threads, %lld disk-disk contacts at the end: state %s the serial run's\n", 400, contacts,
               same ? "equals" : "DIFFERS FROM");
-  return same && contacts > 0 ? 0 : 1;
+  // Preparation: the threaded step's drag branch, and rebuilds shared out
+  // as a gas of 60 disks compresses.
+  Scene g;
+  g.name = "tsan-prep";
+  g.particles.count = 60;
+  Simulation gs(g), gt(g);
+  gt.set_threads(2, /*min_pairs=*/0);
+  gs.prepare();
+  gt.prepare();
+  const bool same_prep = gs.state_hash() == gt.state_hash();
+  std::printf("preparation of 60 disks on 2 threads, %lld rebuilds: state %s the serial run's\n",
+              static_cast<long long>(gt.contact_rebuilds()), same_prep ? "equals" : "DIFFERS FROM");
+  return same && same_prep && contacts > 0 ? 0 : 1;
 }

@@ -1,0 +1,57 @@
+// The threads of the parallel step: a team that stays up between steps, so
+// that a step costs no fork and join, with a barrier that spins briefly
+// before it sleeps. In this VM an OpenMP parallel region cost ~4.5 us to
+// start and join and an OpenMP barrier ~1.6 us, against ~0.15 us for this
+// barrier (bench/team_barriers.cpp): at 4000 disks a two-thread step is
+// ~90 us, and it had one region and two barriers per step plus a region for
+// the run checks every other step.
+//
+// Waiting follows OMP_WAIT_POLICY as OpenMP would read it: "active" spins
+// until released, "passive" sleeps at once (for machines with fewer free
+// cores than threads, e.g. tests run in parallel), unset spins ~0.5 ms
+// before it sleeps.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <thread>
+#include <vector>
+
+namespace ratchet {
+
+class StepTeam {
+ public:
+  explicit StepTeam(int size);  // starts size - 1 threads; the caller is member 0
+  ~StepTeam();
+  StepTeam(const StepTeam&) = delete;
+  StepTeam& operator=(const StepTeam&) = delete;
+  int size() const { return size_; }
+  // Runs fn(t) for every member t, t = 0 on the calling thread, and returns
+  // when every member has finished. Not reentrant.
+  void run(const std::function<void(int)>& fn);
+  // Inside run(): returns when every member has called it (as often).
+  void barrier();
+  // Inside run(): true for the first member to ask in this run, so work
+  // goes to whoever is free first.
+  bool claim() { return claim_.fetch_add(1, std::memory_order_relaxed) == 0; }
+
+ private:
+  void worker(int t);
+  void wait_change(const std::atomic<std::uint32_t>& word, std::uint32_t seen);
+  void publish(std::atomic<std::uint32_t>& word, std::uint32_t value);
+
+  int size_ = 1;
+  long spins_ = 0;
+  std::vector<std::thread> threads_;
+  const std::function<void(int)>* job_ = nullptr;  // written before epoch_ moves, read after
+  std::atomic<bool> stop_{false};
+  // Each on its own cache line: the members write them from different cores.
+  alignas(64) std::atomic<std::uint32_t> epoch_{0};  // one more per run()
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<std::uint32_t> phase_{0};  // one more per completed barrier
+  alignas(64) std::atomic<int> sleepers_{0};
+  alignas(64) std::atomic<int> claim_{0};
+};
+
+}  // namespace ratchet
