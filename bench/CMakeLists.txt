@@ -27,3 +27,14 @@ add_executable(ratchet-accuracy accuracy.cpp)
 target_include_directories(ratchet-accuracy PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(ratchet-accuracy PRIVATE ratchet_engine CLI11::CLI11)
 target_compile_definitions(ratchet-accuracy PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+# The parallel step's team against OpenMP: cost of a run and of a barrier
+# (engine/src/step_team.h, docs/performance.md "Threads").
+add_executable(ratchet-team-barriers team_barriers.cpp)
+target_include_directories(ratchet-team-barriers PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_link_libraries(ratchet-team-barriers PRIVATE ratchet_engine)
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(ratchet-team-barriers PRIVATE OpenMP::OpenMP_CXX)
+  target_compile_definitions(ratchet-team-barriers PRIVATE RATCHET_HAVE_OPENMP)
+endif()

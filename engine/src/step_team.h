@@ -1,10 +1,10 @@
 // The threads of the parallel step: a team that stays up between steps, so
 // that a step costs no fork and join, with a barrier that spins briefly
-// before it sleeps. In this VM an OpenMP parallel region cost ~4.5 us to
-// start and join and an OpenMP barrier ~1.6 us, against ~0.15 us for this
-// barrier (bench/team_barriers.cpp): at 4000 disks a two-thread step is
-// ~90 us, and it had one region and two barriers per step plus a region for
-// the run checks every other step.
+// before it sleeps. In this VM, with two threads spinning, an OpenMP
+// parallel region cost ~3.5 us to start and join and an OpenMP barrier
+// ~1.6 us, against ~1.1 us for a run of this team and ~0.4 us for its
+// barrier; sleeping, 26 and 12.5 us against 3.1 and 2.1 us
+// (bench/team_barriers.cpp). A two-thread step at 4000 disks is ~90 us.
 //
 // Waiting follows OMP_WAIT_POLICY as OpenMP would read it: "active" spins
 // until released, "passive" sleeps at once (for machines with fewer free
