@@ -8,7 +8,10 @@
 #        RATCHET (default ./build/headless/ratchet; a copy lets you rebuild meanwhile),
 #        SORT=1: also time ours on the same disks renumbered in Morton order
 #        (bench/sort_packing.py; LAMMPS sorts its atoms spatially itself),
-#        WARMUP (untimed steps before ours are timed, default 20000; see below).
+#        WARMUP (untimed steps before ours are timed, default 20000; see below),
+#        LAMMPS_SKIN (m): LAMMPS's neighbour skin instead of the anchor's 0.002 m (0.2 mean
+#        radii), from a copy of the anchor with that one line of prod.in changed, so that
+#        LAMMPS too can be timed at our default skin (0.05 mean radii = 0.0005 m).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 ANCHORS=${ANCHORS:-$ROOT/../shared/anchors}
@@ -20,6 +23,13 @@ STEPS=${STEPS:-20000}; REPEATS=${REPEATS:-3}
 # rebuild counts `ratchet bench` prints show whether it has (docs/performance.md).
 WARMUP=${WARMUP:-20000}
 export LAMMPS_WORK=${LAMMPS_WORK:-/tmp/lammps-anchor}
+if [ -n "${LAMMPS_SKIN:-}" ]; then
+  copy=$(mktemp -d); trap 'rm -rf "$copy"' EXIT
+  cp -r "$ANCHORS/lammps" "$copy/"
+  sed -i "s/^neighbor .*/neighbor        $LAMMPS_SKIN bin/" "$copy/lammps/prod.in"
+  grep -q "^neighbor        $LAMMPS_SKIN bin" "$copy/lammps/prod.in" || { echo "error: could not set the skin" >&2; exit 1; }
+  ANCHORS=$copy
+fi
 command -v lmp >/dev/null || { echo "error: LAMMPS not found: apt-get install -y lammps" >&2; exit 1; }
 sizes=("$@"); [ ${#sizes[@]} -gt 0 ] || sizes=(1000 4000 16000)
 RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
