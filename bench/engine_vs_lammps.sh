@@ -9,6 +9,9 @@
 #        SORT=1: also time ours on the same disks renumbered in Morton order
 #        (bench/sort_packing.py; LAMMPS sorts its atoms spatially itself),
 #        WARMUP (untimed steps before ours are timed, default 20000; see below),
+#        ROUNDS (default 1): the whole measurement (LAMMPS's REPEATS, then ours) this many times
+#        per N, each round's ratios printed and, at the end, their median: with REPEATS=1 LAMMPS
+#        and ours alternate, so a host that speeds up or slows down meanwhile moves both,
 #        LAMMPS_SKIN (m): LAMMPS's neighbour skin instead of the anchor's 0.002 m (0.2 mean
 #        radii), from a copy of the anchor with that one line of prod.in changed, so that
 #        LAMMPS too can be timed at our default skin (0.05 mean radii = 0.0005 m).
@@ -39,6 +42,9 @@ SORT=${SORT:-0}
 # clock), which do not depend on what else the machine runs.
 printf '%-6s %-8s %-8s %12s %12s %7s %14s %14s %7s  %s\n' N integr order lammps_pss ours_pss ratio lammps_cpu_pss ours_cpu_pss ratio \
   "our rebuilds per timed repeat (warmup)"
+ROUNDS=${ROUNDS:-1}
+declare -A ratios
+for round in $(seq "$ROUNDS"); do
 for n in "${sizes[@]}"; do
   lam=$(bash "$ANCHORS/lammps/run.sh" "$n" 1 "$STEPS" "$REPEATS" | sed -n 's/^MEDIAN.*particle-steps\/s=\([0-9.e+]*\).*/\1/p')
   lam_cpu=$(for r in $(seq "$REPEATS"); do
@@ -68,6 +74,15 @@ for n in "${sizes[@]}"; do
       printf '%-6s %-8s %-8s %12s %12s %7.2f %14s %14s %7.2f  %s (%s)\n' "$n" "$integ" "${pk%%:*}" "$lam" "$ours" \
         "$(awk -v a="$ours" -v b="$lam" 'BEGIN{print a/b}')" "$lam_cpu" "$ours_cpu" \
         "$(awk -v a="$ours_cpu" -v b="$lam_cpu" 'BEGIN{print a/b}')" "$rebuilds" "$warm"
+      ratios["$n ${pk%%:*} $integ"]+="$(awk -v a="$ours_cpu" -v b="$lam_cpu" 'BEGIN{printf "%.3f", a/b}') "
     done
   done
 done
+done
+if [ "$ROUNDS" -gt 1 ]; then
+  for key in $(printf '%s\n' "${!ratios[@]}" | sort -n | tr ' ' '_'); do
+    k=${key//_/ }
+    med=$(printf '%s\n' ${ratios[$k]} | sort -g | awk '{v[NR]=$1} END{print v[int((NR+1)/2)]}')
+    echo "MEDIAN of $ROUNDS rounds, CPU ratio ours/LAMMPS: N=${k%% *} ${k##* } $med (rounds: ${ratios[$k]% })"
+  done
+fi

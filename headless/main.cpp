@@ -161,6 +161,13 @@ int drive(Simulation& sim, RunOutput& out, int target, bool quiet, const RunHook
 
 }  // namespace
 
+
+// The --threads help of run and resume (figures: docs/performance.md, "Threads").
+constexpr const char* kThreadsHelp =
+    "threads for the engine (default 1; results identical for any count; 2 run 1.4-1.9x faster with 4000 "
+    "disks or more on two free cores, about as fast as 1 with 1000, and slower on a loaded machine; waiting "
+    "threads spin, then sleep, as OMP_WAIT_POLICY says: docs/performance.md#threads)";
+
 int main(int argc, char** argv) {
   CLI::App app{"Ratchet: granular ratcheting of a polydisperse disk packing under cyclic biaxial loading"};
   app.require_subcommand(1);
@@ -185,7 +192,7 @@ int main(int argc, char** argv) {
   run->add_option("--cycles", cycles, "loading cycles (overrides loading.cycles)")->check(kCount);
   run->add_option("--out", out_dir, "output directory (default out/<scene name>)");
   run->add_option("--set", sets, "override a scene key: section.key=value")->take_all();
-  run->add_option("--threads", threads, "threads for the engine (default 1; results identical for any count; 2 run 1.3-1.6x faster only on free cores with spinning waits, OMP_WAIT_POLICY=active, and slower on a loaded machine: docs/performance.md#threads)")->check(CLI::Range(1, 256));
+  run->add_option("--threads", threads, kThreadsHelp)->check(CLI::Range(1, 256));
   run->add_option("--vtk-every", vtk_every, "write VTK files every K cycles")->check(kCount);
   run->add_flag("--quiet", quiet, "no progress display");
   run->add_flag("--force", force, "overwrite an existing run in the output directory");
@@ -195,7 +202,7 @@ int main(int argc, char** argv) {
   resume->add_option("dir", out_dir, "the run's output directory")->required();
   resume->add_option("--cycles", cycles, "more cycles to run (default: up to loading.cycles)")
       ->check(kCount);
-  resume->add_option("--threads", threads, "threads for the engine (default 1; results identical for any count; 2 run 1.3-1.6x faster only on free cores with spinning waits, OMP_WAIT_POLICY=active, and slower on a loaded machine: docs/performance.md#threads)")->check(CLI::Range(1, 256));
+  resume->add_option("--threads", threads, kThreadsHelp)->check(CLI::Range(1, 256));
   resume->add_flag("--quiet", quiet, "no progress display");
   frame_options(resume);
 

@@ -11,7 +11,7 @@ long spins_from_environment() {
   const char* p = std::getenv("OMP_WAIT_POLICY");
   if (p && (std::strcmp(p, "active") == 0 || std::strcmp(p, "ACTIVE") == 0)) return LONG_MAX;
   if (p && (std::strcmp(p, "passive") == 0 || std::strcmp(p, "PASSIVE") == 0)) return 0;
-  return 20000;  // pauses of ~25 ns: ~0.5 ms, far above a step's wait, far below a frame
+  return 20000;  // pauses of ~20 ns here: ~0.4 ms, far above a step's wait, far below a frame
 }
 
 inline void cpu_relax() {

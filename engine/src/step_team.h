@@ -8,7 +8,7 @@
 //
 // Waiting follows OMP_WAIT_POLICY as OpenMP would read it: "active" spins
 // until released, "passive" sleeps at once (for machines with fewer free
-// cores than threads, e.g. tests run in parallel), unset spins ~0.5 ms
+// cores than threads, e.g. tests run in parallel), unset spins ~0.4 ms
 // before it sleeps.
 #pragma once
 

@@ -273,8 +273,9 @@ void World::dispatch(F&& f) {
 // and the run's end (more with a rebuild). Each member predicts and corrects
 // its own range of disks (the same ranges as its pair share), scans them for
 // the list's staleness, and runs its pair share; the list's rows are shared
-// out, and the walls' forces go to the first member done with its share. The same operations on the same values
-// as the serial step, in the same order, so the same bits.
+// out, and the walls' forces go to the first member done with its share.
+// The same operations on the same values as the serial step, in the same
+// order, so the same bits.
 void World::step_parallel() {
   const int n = static_cast<int>(disks.size());
   if (static_cast<int>(cut_.size()) != threads + 1 || cut_.back() != n) {
