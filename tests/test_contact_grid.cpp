@@ -19,19 +19,25 @@ std::set<std::pair<int, int>> brute_force(const Disks& d, double skin) {
       if (std::hypot(d.x[i] - d.x[j], d.y[i] - d.y[j]) < d.r[i] + d.r[j] + skin) out.insert({i, j});
   return out;
 }
-}  // namespace
 
-TEST(ContactGrid, EscapedDiskKeepsTheGridSmallAndThePairsRight) {
+// n disks of radius 0.02-0.03 at random in the unit square (overlaps allowed).
+Disks random_disks(int n, std::mt19937_64& rng) {
   Disks d;
-  const int n = 200;
   d.resize(n);
-  std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < n; ++i) {
     d.r[i] = 0.02 + 0.01 * u(rng);
     d.x[i] = u(rng);
     d.y[i] = u(rng);
   }
+  return d;
+}
+}  // namespace
+
+TEST(ContactGrid, EscapedDiskKeepsTheGridSmallAndThePairsRight) {
+  const int n = 200;
+  std::mt19937_64 rng(3);
+  Disks d = random_disks(n, rng);
   // Two disks far away, one of them next to a third, so the far cell must still find its pair.
   d.x[0] = 1e7;
   d.y[0] = 3e6;
@@ -55,16 +61,10 @@ TEST(ContactGrid, EscapedDiskKeepsTheGridSmallAndThePairsRight) {
 // with the history it had, the same wall contacts and incidence lists, for
 // part counts that do and do not divide N, and more parts than disks.
 TEST(ContactGrid, RebuildInPartsIsTheSerialRebuild) {
-  Disks d;
   const int n = 301;
-  d.resize(n);
   std::mt19937_64 rng(7);
+  Disks d = random_disks(n, rng);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int i = 0; i < n; ++i) {
-    d.r[i] = 0.02 + 0.01 * u(rng);
-    d.x[i] = u(rng);
-    d.y[i] = u(rng);
-  }
   Walls w;
   w.L[0] = w.L[1] = 1.0;
   ContactList first;
