@@ -280,8 +280,9 @@ void World::step_parallel() {
   const int n = static_cast<int>(disks.size());
   if (static_cast<int>(cut_.size()) != threads + 1 || cut_.back() != n) {
     // Ranges until the first derive_shares(): any split gives the same results.
-    cut_.assign(threads + 1, 0);
-    for (int t = 0; t <= threads; ++t) cut_[t] = static_cast<int>(static_cast<long long>(n) * t / threads);
+    std::vector<int> even(threads + 1);
+    for (int t = 0; t <= threads; ++t) even[t] = disk_cut(t);  // cut_ not valid: the even split
+    cut_.swap(even);
     derived_threads_ = 0;
   }
   const bool built = contacts.ref_x.size() == disks.size();
@@ -300,11 +301,11 @@ void World::step_parallel() {
       std::fill(disks.tq.begin() + b, disks.tq.begin() + e, 0.0);
     }
     team.barrier();
-    // Every member reaches the same verdict from the same numbers: nothing
-    // they read changes until all of them have passed the barrier below.
+    // Every member reaches the same verdict from the same numbers: what
+    // they read (max2_, the walls, the list's reference state) changes only
+    // in rebuild_end(), after the next barrier.
     const bool stale = !built || contacts.stale_given(*std::max_element(max2_.begin(), max2_.end()), walls);
     if (stale || setup) {
-      team.barrier();
       if (stale) {
         // The rows of the list shared out (the same list as one thread's);
         // a serial rebuild was the largest part of a threaded step that
