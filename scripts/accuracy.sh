@@ -4,9 +4,17 @@
 # scripts/accuracy_report.py writes docs/accuracy/*.csv, *.png and fills
 # docs/accuracy.md from docs/accuracy/report.md.in.
 #
-#   scripts/accuracy.sh            quick version (~25-40 min of CPU, 2 jobs)
-#   scripts/accuracy.sh --full     the full study (see docs/accuracy.md for its cost)
-#   scripts/accuracy.sh --report   only re-make the report from finished runs
+#   scripts/accuracy.sh                 quick version (~10 min of CPU)
+#   scripts/accuracy.sh --full          the full study (see docs/accuracy.md for its cost)
+#   scripts/accuracy.sh --parts first,rate
+#                                       only these parts (impact, lens, first, ensembles,
+#                                       rate; default: all of them, in --full all but the
+#                                       two-disk impact and the lens, which do not depend
+#                                       on the mode)
+#   scripts/accuracy.sh --report        only re-make the report from finished runs
+#
+# The report always reads both work folders: the quick study fills the main
+# sections, the full study's finished runs (any parts) its own section.
 #
 # Runs are cached in WORK (default /tmp/ratchet-accuracy-{quick,full}): a run
 # whose _run.json exists is not repeated, so an interrupted study resumes.
@@ -17,14 +25,27 @@ BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 JOBS=${JOBS:-2}
 MODE=quick
 REPORT_ONLY=0
-for a in "$@"; do
-  case "$a" in
+PARTS=""
+usage() { echo "usage: scripts/accuracy.sh [--full] [--parts impact,lens,first,ensembles,rate] [--report]" >&2; exit 2; }
+while [ $# -gt 0 ]; do
+  case "$1" in
     --full) MODE=full ;;
     --report) REPORT_ONLY=1 ;;
-    *) echo "usage: scripts/accuracy.sh [--full] [--report]" >&2; exit 2 ;;
+    --parts) [ $# -ge 2 ] || usage; PARTS=$2; shift ;;
+    *) usage ;;
   esac
+  shift
 done
-WORK=${WORK:-/tmp/ratchet-accuracy-$MODE}
+if [ -z "$PARTS" ]; then
+  if [ "$MODE" = full ]; then PARTS=first,ensembles,rate; else PARTS=impact,lens,first,ensembles,rate; fi
+fi
+for p in ${PARTS//,/ }; do
+  case "$p" in impact|lens|first|ensembles|rate) ;; *) echo "error: unknown part '$p' in --parts" >&2; usage ;; esac
+done
+want() { [[ ",$PARTS," == *",$1,"* ]]; }
+QUICK_WORK=${QUICK_WORK:-/tmp/ratchet-accuracy-quick}
+FULL_WORK=${FULL_WORK:-/tmp/ratchet-accuracy-full}
+if [ "$MODE" = full ]; then WORK=$FULL_WORK; else WORK=$QUICK_WORK; fi
 ACC=$BUILD_DIR/bench/ratchet-accuracy
 RATCHET=$BUILD_DIR/headless/ratchet
 OUT=$ROOT/docs/accuracy
@@ -76,60 +97,66 @@ prepared() {  # checkpoint scene sets...: prepare once, save the checkpoint
 
 if [ "$REPORT_ONLY" = 0 ]; then
   : > "$JOBFILE"
-  nice -n 10 "$ACC" impact --out "$OUT/impact.csv"
-  nice -n 10 "$ACC" lens --out "$OUT/lens_error.csv" --packings "$N400" "$N1000" --dist-out "$OUT/lens_u.csv" \
-    > "$OUT/lens_cost.csv"
+  if want impact; then nice -n 10 "$ACC" impact --out "$OUT/impact.csv"; fi
+  if want lens; then nice -n 10 "$ACC" lens --out "$OUT/lens_error.csv" --packings "$N400" "$N1000" --dist-out "$OUT/lens_u.csv" \
+    > "$OUT/lens_cost.csv"; fi
 
-  # 1. First loading cycle of the 1000-disk packing: every run starts from
-  # the same state, prepared with the reference integrator and step.
-  C1=$WORK/packings/n1000_t0_$FIRST_T0.ckpt
-  prepared "$C1" "$ROOT/bench/accuracy_n1000.json" particles.packing=$N1000 loading.t0=$FIRST_T0 \
-    output.series_per_cycle=200 integration.integrator=gear5 integration.dt_fraction=$FIRST_REF
-  job "first_gear5_ref" "$C1" 1 integration.integrator=gear5 integration.dt_fraction=$FIRST_REF
-  for f in $FIRST_GEAR; do
-    job "first_gear5_$f" "$C1" 1 integration.integrator=gear5 integration.dt_fraction=$f
-  done
-  for f in $FIRST_VERLET; do
-    job "first_verlet_$f" "$C1" 1 integration.integrator=verlet integration.dt_fraction=$f
-  done
-  # The sensitivity floor: steps 1 % apart have the same truncation error.
-  for cfg in gear5:0.505 verlet:0.505 verlet:0.0505; do
-    job "perturb_${cfg%%:*}_${cfg##*:}" "$C1" 1 integration.integrator=${cfg%%:*} integration.dt_fraction=${cfg##*:}
-  done
+  if want first; then
+    # 1. First loading cycle of the 1000-disk packing: every run starts from
+    # the same state, prepared with the reference integrator and step.
+    C1=$WORK/packings/n1000_t0_$FIRST_T0.ckpt
+    prepared "$C1" "$ROOT/bench/accuracy_n1000.json" particles.packing=$N1000 loading.t0=$FIRST_T0 \
+      output.series_per_cycle=200 integration.integrator=gear5 integration.dt_fraction=$FIRST_REF
+    job "first_gear5_ref" "$C1" 1 integration.integrator=gear5 integration.dt_fraction=$FIRST_REF
+    for f in $FIRST_GEAR; do
+      job "first_gear5_$f" "$C1" 1 integration.integrator=gear5 integration.dt_fraction=$f
+    done
+    for f in $FIRST_VERLET; do
+      job "first_verlet_$f" "$C1" 1 integration.integrator=verlet integration.dt_fraction=$f
+    done
+    # The sensitivity floor: steps 1 % apart have the same truncation error.
+    for cfg in gear5:0.505 verlet:0.505 verlet:0.0505; do
+      job "perturb_${cfg%%:*}_${cfg##*:}" "$C1" 1 integration.integrator=${cfg%%:*} integration.dt_fraction=${cfg##*:}
+    done
+  fi
 
-  # 3. Ensembles: per seed a packing prepared once (Verlet, cheaper), brought
-  # to rest once with Gear-5 at 0.25; every law x config starts from there.
-  for seed in $ENS_SEEDS; do
-    pk=$WORK/packings/n${ENS_N}_s$seed.xyr
-    if [ ! -f "$pk" ]; then
-      nice -n 10 "$RATCHET" prepare "$ROOT/bench/accuracy_n1000.json" --quiet --out "$pk" \
-        --set particles.count=$ENS_N --set particles.seed=$seed --set integration.integrator=verlet
-    fi
-    ck=$WORK/packings/n${ENS_N}_s$seed.ckpt
-    prepared "$ck" "$ROOT/bench/accuracy_n1000.json" particles.packing=$pk particles.count=$ENS_N \
-      particles.seed=$seed loading.t0=$ENS_T0 output.series_per_cycle=20 integration.integrator=gear5 \
-      integration.dt_fraction=0.25
-    for law in classic objective; do
-      for cfg in $ENS_CONFIGS; do
-        integ=${cfg%%:*} f=${cfg##*:}
-        job "ens_${law}_${integ}_${f}_s$seed" "$ck" $ENS_CYCLES contact.tangential=$law \
-          integration.integrator=$integ integration.dt_fraction=$f
+  if want ensembles; then
+    # 3. Ensembles: per seed a packing prepared once (Verlet, cheaper), brought
+    # to rest once with Gear-5 at 0.25; every law x config starts from there.
+    for seed in $ENS_SEEDS; do
+      pk=$WORK/packings/n${ENS_N}_s$seed.xyr
+      if [ ! -f "$pk" ]; then
+        nice -n 10 "$RATCHET" prepare "$ROOT/bench/accuracy_n1000.json" --quiet --out "$pk" \
+          --set particles.count=$ENS_N --set particles.seed=$seed --set integration.integrator=verlet
+      fi
+      ck=$WORK/packings/n${ENS_N}_s$seed.ckpt
+      prepared "$ck" "$ROOT/bench/accuracy_n1000.json" particles.packing=$pk particles.count=$ENS_N \
+        particles.seed=$seed loading.t0=$ENS_T0 output.series_per_cycle=20 integration.integrator=gear5 \
+        integration.dt_fraction=0.25
+      for law in classic objective; do
+        for cfg in $ENS_CONFIGS; do
+          integ=${cfg%%:*} f=${cfg##*:}
+          job "ens_${law}_${integ}_${f}_s$seed" "$ck" $ENS_CYCLES contact.tangential=$law \
+            integration.integrator=$integ integration.dt_fraction=$f
+        done
       done
     done
-  done
+  fi
 
-  # Loading-rate front: the shipped 400-disk packing, the default integrator.
-  integ=${RATE_INTEGRATOR%%:*} f=${RATE_INTEGRATOR##*:}
-  C3=$WORK/packings/n400_rate.ckpt
-  prepared "$C3" "$ROOT/assets/scenes/ratcheting.json" integration.integrator=$integ integration.dt_fraction=$f \
-    output.series_per_cycle=20
-  for t0 in $RATE_T0S; do
-    job "rate_t0_$t0" "$C3" $RATE_CYCLES loading.t0=$t0
-  done
-  # The same front with Verlet at 0.5 (8x cheaper per t_s), further in t0.
-  for t0 in $RATEV_T0S; do
-    job "ratev_t0_$t0" "$C3" $RATEV_CYCLES loading.t0=$t0 integration.integrator=verlet integration.dt_fraction=0.5
-  done
+  if want rate; then
+    # Loading-rate front: the shipped 400-disk packing, the default integrator.
+    integ=${RATE_INTEGRATOR%%:*} f=${RATE_INTEGRATOR##*:}
+    C3=$WORK/packings/n400_rate.ckpt
+    prepared "$C3" "$ROOT/assets/scenes/ratcheting.json" integration.integrator=$integ integration.dt_fraction=$f \
+      output.series_per_cycle=20
+    for t0 in $(printf "%s\n" $RATE_T0S | sort -rn); do  # longest first
+      job "rate_t0_$t0" "$C3" $RATE_CYCLES loading.t0=$t0
+    done
+    # The same front with Verlet at 0.5 (8x cheaper per t_s), further in t0.
+    for t0 in $(printf "%s\n" $RATEV_T0S | sort -rn); do
+      job "ratev_t0_$t0" "$C3" $RATEV_CYCLES loading.t0=$t0 integration.integrator=verlet integration.dt_fraction=0.5
+    done
+  fi
 
   echo "$(wc -l < "$JOBFILE") runs to do in $WORK/runs ($JOBS at a time)"
   # Longest first (the file is in that order within each study) keeps both jobs busy.
@@ -137,4 +164,4 @@ if [ "$REPORT_ONLY" = 0 ]; then
   rm -f "$JOBFILE"
 fi
 
-"${PYTHON:-/usr/bin/python3}" "$ROOT/scripts/accuracy_report.py" --work "$WORK" --mode "$MODE" --root "$ROOT"
+"${PYTHON:-/usr/bin/python3}" "$ROOT/scripts/accuracy_report.py" --work "$QUICK_WORK" --full-work "$FULL_WORK" --root "$ROOT"
