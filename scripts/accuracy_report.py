@@ -221,7 +221,7 @@ def packing_sections(runs, tag, cmd):
         tables[tag + "first_cycle"] = md_table(
             ["integrator", "dt / bound", "dt / t_s", "CPU s per cycle", "CPU s per t_s", "γ(t) error", "γ_P error",
              "M_R error", "ζ error"],
-            [[r["integrator"], f"{r['dt_fraction']:.3g}", f"{r['dt_ts']:.3g}", f"{r['cpu_s']:.1f}",
+            [[r["integrator"], f"{r['dt_fraction']:.3g}", f"{r['dt_ts']:.3g}", f"{r['cpu_s']:.2f}",
               f"{r['cpu_per_ts'] * 1e3:.2f}e-3", fmt(r["err_gamma_traj"]), fmt(r["err_gamma_p"]), fmt(r["err_m_r"]),
               fmt(r["err_zeta"])] for r in first_rows])
 
@@ -324,7 +324,7 @@ def packing_sections(runs, tag, cmd):
             ["law", "integrator", "dt / bound", "seeds", f"dγ_P/dN (cycles {window[0]}–{window[1]})", "Δσ/⟨γ_R⟩ (P0)",
              "CPU s per cycle"],
             [[s["law"], s["integrator"], s["dt_fraction"], s["seeds"], f"{fmt(s['rate_mean'])} ± {fmt(s['rate_se'], 2)}",
-              f"{s['m_r_mean']:.1f} ± {s['m_r_se']:.1f}", f"{s['cpu_per_cycle']:.1f}"] for s in stats.values()])
+              f"{s['m_r_mean']:.1f} ± {s['m_r_se']:.1f}", f"{s['cpu_per_cycle']:.2f}"] for s in stats.values()])
 
     # ---------------------------------------------------------- loading rate
     # Every run starts from the same prepared state, so cycle 1 differs only by
@@ -390,7 +390,7 @@ def packing_sections(runs, tag, cmd):
                 trows.append([lab, f"{r['t0_ts']:g}", f"{r['m_r_1']:.1f}", fmt(r["m_r_1"] / top["m_r_1"] - 1, 2),
                               f"{r['zeta_1']:.3f}", fmt(r["zeta_1"] / top["zeta_1"] - 1, 2), fmt(r["dgamma_1"]),
                               fmt(r["dgamma_1"] / top["dgamma_1"] - 1, 2), f"{r['m_r_last']:.1f}", f"{r['zeta_last']:.3f}",
-                              fmt(r["dgamma_last"]), f"{r['cpu_per_cycle']:.1f}"])
+                              fmt(r["dgamma_last"]), f"{r['cpu_per_cycle']:.2f}"])
         tables[tag + "loading_rate"] = md_table(
             ["integrator", "t0 (t_s)", "M_R (cycle 1)", "rel. to largest t0", "ζ (1)", "rel.", "Δγ_P (1)", "rel.",
              "M_R (last)", "ζ (last)", "Δγ_P (last)", "CPU s per cycle"], trows)
