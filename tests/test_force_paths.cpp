@@ -56,7 +56,7 @@ void expect_same_disks(const World& a, const World& b) {
 
 // The cluster's disks numbered at random (as in packings), so that the
 // parallel loop's shares have disks shared between threads; 24 x 24 disks
-// make ~600 pairs, two of the ledger's blocks (kLedgerBlock).
+// make ~600 pairs, several of the ledger's blocks (kLedgerBlock).
 World shuffled_cluster(TangentialLaw law) {
   World w = cluster(law, 18);
   std::vector<int> perm(w.disks.size());

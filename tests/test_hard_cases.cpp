@@ -467,6 +467,69 @@ TEST(HardCases, ThreadedRunChecksGiveTheSerialVerdicts) {
   }
 }
 
+// The parallel step's own scan of the disks (World::scan_with_step), which
+// check_world uses in place of a separate pass: for states the step itself
+// leaves spoiled, the same verdicts and messages as the serial checks, and a
+// scan of an earlier step is never taken for the current one.
+TEST(HardCases, ScanTakenWithTheStepGivesTheSerialVerdicts) {
+  std::vector<DiskSpec> spec;
+  for (int a = 0; a < 30; ++a)
+    for (int b = 0; b < 30; ++b) spec.push_back({0.01 + 0.0195 * a, 0.01 + 0.0195 * b, 0.01, 0.01 * (a - b), 0.0, 0.0});
+  struct Case {
+    const char* name;
+    std::function<void(World&)> spoil;  // before the step
+    double kinetic_max_factor;          // of the stepped state's kinetic energy; 0: no limit
+  } cases[] = {
+      {"intact", [](World&) {}, 0.0},
+      {"NaN velocity of disk 517", [](World& w) { w.disks.vx[517] = std::nan(""); }, 0.0},
+      {"disk 800 through the left wall", [](World& w) { w.disks.x[800] = -0.003; }, 0.0},
+      {"disk 300 through the top wall", [](World& w) { w.disks.y[300] = w.walls.L[1] + 0.003; }, 0.0},
+      {"energy at the limit", [](World&) {}, 1.0},
+      {"energy just above the limit", [](World&) {}, 1.0 - 1e-12},
+  };
+  for (const Case& c : cases) {
+    std::string verdict[2];
+    for (int threads : {1, 2}) {
+      World w = make_world(spec, 0.0195 * 30 + 0.001, 0.0195 * 30 + 0.001);
+      w.threads = threads;
+      w.parallel_min_pairs = 0;
+      w.start(Integrator::verlet, 1e-6);
+      w.step();
+      c.spoil(w);
+      w.scan_with_step = true;
+      w.step();
+      EXPECT_FALSE(w.scan_with_step) << "the step clears it";
+      if (threads == 2) {
+        EXPECT_EQ(w.disk_scan_step, w.steps) << c.name;
+        EXPECT_EQ(w.disk_scan.size(), 2u) << c.name;
+      }
+      RunLimits lim;
+      lim.kinetic_max = c.kinetic_max_factor * w.kinetic_energy();
+      try {
+        check_world(w, "t", lim);
+        verdict[threads - 1] = "pass";
+      } catch (const RunError& e) {
+        verdict[threads - 1] = e.what();
+      }
+    }
+    EXPECT_EQ(verdict[0], verdict[1]) << c.name;
+    const bool should_pass = std::string(c.name) == "intact" || c.kinetic_max_factor == 1.0;
+    EXPECT_EQ(should_pass, verdict[0] == "pass") << c.name << ": " << verdict[0];
+  }
+  // A scan from an earlier step: a disk spoiled after the step that took it,
+  // then a step without a scan, is still caught on two threads.
+  World w = make_world(spec, 0.0195 * 30 + 0.001, 0.0195 * 30 + 0.001);
+  w.threads = 2;
+  w.parallel_min_pairs = 0;
+  w.start(Integrator::verlet, 1e-6);
+  w.scan_with_step = true;
+  w.step();
+  w.disks.vx[517] = std::nan("");
+  w.step();
+  EXPECT_NE(w.disk_scan_step, w.steps);
+  EXPECT_THROW(check_world(w, "t", RunLimits{}), RunError);
+}
+
 // check_world skips the pair scan while no pair can have gone deeper than
 // r_max since its last full scan (World::pair_clearance): a disk pushed into
 // another after a passing check is still caught, on 1 and 2 threads, and the

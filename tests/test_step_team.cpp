@@ -63,3 +63,33 @@ TEST(StepTeam, SpinningWaitsRunEveryJobOnEveryMember) {
   Policy p("");  // unset-like: spins a while, then sleeps
   exercise(2);
 }
+
+// The share balance's rule: fractions in proportion to each share's pairs
+// per unit of time, moved half way, kept within [1/2, 3/2] of an even share.
+TEST(StepTeam, RebalanceSharesMovesHalfWayToEqualTimes) {
+  auto near = [](const std::vector<double>& a, const std::vector<double>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t t = 0; t < a.size(); ++t) EXPECT_NEAR(a[t], b[t], 1e-12) << "share " << t;
+  };
+  // Equal times: nothing to move.
+  near(rebalance_shares({0.5, 0.5}, {7.0, 7.0}), {0.5, 0.5});
+  near(rebalance_shares({0.3, 0.7}, {2.0, 2.0}), {0.3, 0.7});
+  // Share 0 took 1.1, share 1 0.9 with half the pairs each: rates 0.5/1.1
+  // and 0.5/0.9, so equal times at 0.45 / 0.55; half way: 0.475 / 0.525.
+  near(rebalance_shares({0.5, 0.5}, {1.1, 0.9}), {0.475, 0.525});
+  // Repeated with times that follow the fractions (time = fraction / speed),
+  // the fractions converge to equal times.
+  std::vector<double> f{0.5, 0.5};
+  const double speed[2] = {1.0, 1.5};
+  for (int k = 0; k < 40; ++k) f = rebalance_shares(f, {f[0] / speed[0], f[1] / speed[1]});
+  near(f, {0.4, 0.6});
+  // Far off: clamped to [0.25, 0.75] for two shares, still summing to 1.
+  near(rebalance_shares({0.3, 0.7}, {10.0, 1.0}), {0.25, 0.75});
+  // Three shares sum to 1.
+  const std::vector<double> g = rebalance_shares({1.0 / 3, 1.0 / 3, 1.0 / 3}, {1.0, 2.0, 3.0});
+  EXPECT_NEAR(g[0] + g[1] + g[2], 1.0, 1e-15);
+  EXPECT_GT(g[0], g[1]);
+  EXPECT_GT(g[1], g[2]);
+  // A missing time (a member that logged no step) leaves the fractions alone.
+  near(rebalance_shares({0.4, 0.6}, {0.0, 1.0}), {0.4, 0.6});
+}

@@ -134,7 +134,11 @@ bool cpu_has_avx2();
 // terms summed in pair order from zero, the block sums added in block order.
 // Any thread count makes the same sums, and threads can sum blocks in
 // parallel (one chain over every pair was the parallel loop's longest serial part).
-constexpr int kLedgerBlock = 512;
+// The threads' shares of the pairs are cut at whole blocks, so a block is
+// also the cuts' resolution: 512 pairs put up to 256 pairs, 6 % of a share
+// at 4000 disks, on one thread's side (one share 12 % larger than the other
+// when the list's half fell mid-block); 64 keep it below 1 %.
+constexpr int kLedgerBlock = 64;
 
 // Adds each pair's forces to its disks as it comes (the serial loop); call
 // flush() after the last pair.

@@ -72,41 +72,36 @@ void record_clearance(const World& w, double c, double moved2) {
 // to the serial sum. So whatever it returns, check_world's verdict and
 // message are the serial ones.
 bool all_pass_parallel(const World& w, const RunLimits& limits) {
-  const Disks& d = w.disks;
   const int np = static_cast<int>(w.contacts.pairs.size()), T = w.threads;
-  const double L1 = w.walls.L[0], L2 = w.walls.L[1];
-  // Per member, then combined in member order.
-  struct Part {
-    int bad = 0;
-    double ke = 0.0, moved2 = -1.0, clearance = 0.0;
-  };
-  std::vector<Part> part(T);
-  // One range of disks per member, the step's own (World::disk_cut): a
-  // thread reads the disks whose lines its core holds already.
-  w.team().run([&](int t) {
-    Part& p = part[t];
-    const int b = w.disk_cut(t), e = w.disk_cut(t + 1);
-    for (int i = b; i < e; ++i) {
-      const bool ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]) &&
-                      finite(d.fx[i], d.fy[i], d.tq[i]) && !(d.x[i] < 0.0) && !(d.x[i] > L1) && !(d.y[i] < 0.0) &&
-                      !(d.y[i] > L2);
-      p.bad += !ok;
-      p.ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
-    }
-    p.moved2 = moved_since_build(w, b, e);
-  });
+  // The step's own scan if it took one (World::scan_with_step), else one
+  // range of disks per member, the step's own (World::disk_cut): a thread
+  // reads the disks whose lines its core holds already.
+  std::vector<World::DiskScan> fresh;
+  const std::vector<World::DiskScan>* parts = &w.disk_scan;
+  if (w.disk_scan_step != w.steps || static_cast<int>(w.disk_scan.size()) != T) {
+    fresh.resize(T);
+    w.team().run([&](int t) { fresh[t] = w.scan_disks(w.disk_cut(t), w.disk_cut(t + 1)); });
+    parts = &fresh;
+  }
+  // Combined in member order. A centre outside [0, L] fails as the serial
+  // loop's comparisons would (a non-finite one is already counted bad).
   int bad = 0;
   double ke = 0.0, moved2 = -1.0;
-  for (const Part& p : part) bad += p.bad, ke += p.ke, moved2 = std::max(moved2, p.moved2);
+  for (const World::DiskScan& p : *parts) {
+    bad += p.bad + (p.x_min < 0.0) + (p.x_max > w.walls.L[0]) + (p.y_min < 0.0) + (p.y_max > w.walls.L[1]);
+    ke += p.ke;
+    moved2 = std::max(moved2, p.moved2);
+  }
   for (int m = 0; m < 2; ++m) ke += 0.5 * w.walls.mass[m] * w.walls.v[m] * w.walls.v[m];
   if (bad != 0 || !(limits.kinetic_max <= 0.0 || ke <= limits.kinetic_max * (1.0 - 1e-6))) return false;
   if (!pairs_need_scan(w, moved2)) return true;
+  std::vector<double> clear(T);
   w.team().run([&](int t) {
-    part[t].clearance = clearance(w, static_cast<int>(static_cast<long long>(np) * t / T),
-                                  static_cast<int>(static_cast<long long>(np) * (t + 1) / T));
+    clear[t] = clearance(w, static_cast<int>(static_cast<long long>(np) * t / T),
+                         static_cast<int>(static_cast<long long>(np) * (t + 1) / T));
   });
   double c = std::numeric_limits<double>::infinity();
-  for (const Part& p : part) c = std::min(c, p.clearance);
+  for (double ct : clear) c = std::min(c, ct);
   if (!(c > 0.0)) return false;
   record_clearance(w, c, moved2);
   return true;

@@ -334,6 +334,7 @@ void Simulation::prepare(const std::function<bool(double)>& progress) {
     const double t = (w.time - t_begin) / ts;
     const double ramp = std::min(1.0, t / scene_.prep.p0_ramp);
     w.walls.sigma[0] = w.walls.sigma[1] = p0 * ramp;
+    w.scan_with_step = s % check_every == 0;  // check_world follows this step
     w.step();
     if (s % check_every) continue;
     check_world(w, "preparation", run_limits(m, scene_));
@@ -499,12 +500,13 @@ bool Simulation::step() {
   const double phase = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(spc);
   w.walls.sigma[0] = p0;
   w.walls.sigma[1] = p0 * (1.0 + 0.5 * scene_.loading.delta_sigma * (1.0 - std::cos(phase)));
+  const long long check_every = std::max(1LL, static_cast<long long>(std::llround(scales_.t_s / scales_.dt)));
+  w.scan_with_step = k % check_every == 0;  // check_world follows this step
   w.step();
   w.time = (static_cast<double>(m.cycle) * static_cast<double>(spc) + static_cast<double>(k)) * scales_.dt;
   m.cycle_step = k;
 
   const long long every = spc / scene_.analysis.samples_per_cycle;
-  const long long check_every = std::max(1LL, static_cast<long long>(std::llround(scales_.t_s / scales_.dt)));
   if (k % check_every == 0) check_world(w, "cyclic loading", run_limits(m, scene_));
   if (k % every == 0) {
     m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});

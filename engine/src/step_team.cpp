@@ -1,5 +1,6 @@
 #include "step_team.h"
 
+#include <algorithm>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
@@ -88,6 +89,25 @@ void StepTeam::worker(int t) {
     (*job_)(t);
     barrier();
   }
+}
+
+std::vector<double> rebalance_shares(const std::vector<double>& f, const std::vector<double>& busy) {
+  const std::size_t T = f.size();
+  if (T == 0 || busy.size() != T) return f;
+  double rate_sum = 0.0;
+  for (std::size_t t = 0; t < T; ++t) {
+    if (!(busy[t] > 0.0) || !(f[t] > 0.0)) return f;
+    rate_sum += f[t] / busy[t];
+  }
+  std::vector<double> g(T);
+  double sum = 0.0;
+  for (std::size_t t = 0; t < T; ++t) {
+    const double aim = (f[t] / busy[t]) / rate_sum;
+    g[t] = std::clamp(0.5 * (f[t] + aim), 0.5 / static_cast<double>(T), 1.5 / static_cast<double>(T));
+    sum += g[t];
+  }
+  for (double& x : g) x /= sum;
+  return g;
 }
 
 }  // namespace ratchet

@@ -13,12 +13,35 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <thread>
 #include <vector>
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#endif
 
 namespace ratchet {
+
+// A cheap clock for the members' work times (World's share balance): the
+// time-stamp counter where there is one (~20 cycles a read; only ratios of
+// its counts are used), else the steady clock.
+inline std::uint64_t ticks() {
+#if defined(__x86_64__) || defined(__i386__)
+  return __rdtsc();
+#else
+  return static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+
+// The shares' new fractions of the pairs from their current fractions f
+// (summing to 1) and the typical work time per step each took with them:
+// share t did f[t] / busy[t] of the pairs per unit of time, so fractions in
+// proportion to those rates would take equal times. Moved half way there
+// (the timings are noisy), each kept within [1/2, 3/2] of an even share,
+// and summing to 1. Unchanged where a time is missing (not positive).
+std::vector<double> rebalance_shares(const std::vector<double>& f, const std::vector<double>& busy);
 
 class StepTeam {
  public:

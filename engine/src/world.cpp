@@ -3,6 +3,7 @@
 #include "pair_force.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -50,6 +51,7 @@ void World::step() {
     compute_forces();
     integrator_->correct(disks, walls);
   }
+  scan_with_step = false;
   if (ledger) {
     for (int m = 0; m < 2; ++m) {
       // The load pushes inward: its work is -sigma L_other dL (loads at the step's end).
@@ -72,7 +74,13 @@ bool World::default_simd() {
 void World::derive() {
   const std::size_t n = disks.size(), np = contacts.pairs.size();
   inv_r_.resize(n);
-  for (std::size_t a = 0; a < n; ++a) inv_r_[a] = 1.0 / disks.r[a];
+  mass_.resize(n);
+  inertia_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    inv_r_[a] = 1.0 / disks.r[a];
+    mass_[a] = 1.0 / disks.inv_m[a];
+    inertia_[a] = 1.0 / disks.inv_I[a];
+  }
   pair_meff_.resize(np);
   pair_inv_rs_.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
@@ -99,10 +107,32 @@ void World::derive_shares() {
   cut_.assign(T + 1, n);
   pair_cut_.assign(T + 1, np);
   cut_[0] = pair_cut_[0] = 0;
+  // Equal pair counts give the last share more disks (a pair is its lower
+  // disk's, so the last disks have few) and its member the shared disks'
+  // sums: at 4000 disks its step took ~6 % longer. So the fractions follow
+  // the members' measured work (median per step, robust to a preempted
+  // step) since the last cuts.
+  if (share_f_.size() != static_cast<std::size_t>(T)) share_f_.assign(T, 1.0 / T);
+  if (work_log_.size() != static_cast<std::size_t>(T)) work_log_.assign(T, WorkLog{});
+  if (balance_shares) {
+    std::vector<double> busy(T, 0.0);
+    for (int t = 0; t < T; ++t) {
+      std::vector<std::uint32_t> v = work_log_[t].ticks;
+      if (v.size() < 16) continue;  // too few steps to say: keep the fractions
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      busy[t] = v[v.size() / 2];
+    }
+    share_f_ = rebalance_shares(share_f_, busy);
+  } else {
+    share_f_.assign(T, 1.0 / T);
+  }
+  for (WorkLog& w : work_log_) w.ticks.clear(), w.next = 0;
   // Cuts at whole ledger blocks, so each block's ledger sum is one thread's
   // (ChunkSink); a disk whose pairs a cut divides is shared.
+  double f_below = 0.0;
   for (int t = 1; t < T; ++t) {
-    const long long target = static_cast<long long>(np) * t / T;
+    f_below += share_f_[t - 1];
+    const long long target = std::llround(static_cast<double>(np) * f_below);
     const int k = std::max(pair_cut_[t - 1], std::min(np, static_cast<int>((target + kLedgerBlock / 2) / kLedgerBlock) *
                                                                kLedgerBlock));
     pair_cut_[t] = k;
@@ -288,9 +318,15 @@ void World::step_parallel() {
   const bool built = contacts.ref_x.size() == disks.size();
   const bool setup = !parallel_ready();
   max2_.assign(threads, 0.0);
+  const bool scan = scan_with_step;
+  if (scan) disk_scan.assign(threads, DiskScan{}), disk_scan_step = steps + 1;
   TimeIntegrator& integ = *integrator_;
   StepTeam& team = this->team();
+  // Each member's work time in this step (its waits left out), for the
+  // share balance; not on steps that rebuild or set up.
+  const bool timed = balance_shares && drag == 0.0 && work_log_.size() == static_cast<std::size_t>(threads);
   team.run([&](int t) {
+    std::uint64_t start = ticks(), work = 0;
     {
       const int b = cut_[t], e = cut_[t + 1];
       integ.predict_disks(disks, b, e);
@@ -300,6 +336,7 @@ void World::step_parallel() {
       std::fill(disks.fy.begin() + b, disks.fy.begin() + e, 0.0);
       std::fill(disks.tq.begin() + b, disks.tq.begin() + e, 0.0);
     }
+    work += ticks() - start;
     team.barrier();
     // Every member reaches the same verdict from the same numbers: what
     // they read (max2_, the walls, the list's reference state) changes only
@@ -334,27 +371,68 @@ void World::step_parallel() {
       }
       team.barrier();
       integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+      if (scan) disk_scan[t] = scan_disks(cut_[t], cut_[t + 1]);
     } else {
       // The walls' forces into records while the shares run (they need only
       // the predicted state), by the first member done with its share;
       // after one barrier each member finishes its own disks: the shared
       // ones' pair sums, then the wall records, in the serial order, then
       // the corrector.
+      start = ticks();
       dispatch([&]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(t, true); });
       if (team.claim()) {
         if (ledger) wall_forces<true, true>();
         else wall_forces<false, true>();
       }
+      work += ticks() - start;
       team.barrier();
+      start = ticks();
       for (int q = shared_cut_[t]; q < shared_cut_[t + 1]; ++q) sum_shared(shared_list_[q]);
       add_wall_records(cut_[t], cut_[t + 1]);
       integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+      if (scan) disk_scan[t] = scan_disks(cut_[t], cut_[t + 1]);
       if (t == 0) {
         if (ledger) add_ledger_blocks(), add_wall_ledger();
         integ.correct_walls(walls);
       }
+      if (timed && !stale && !setup) log_work(t, work + (ticks() - start));
     }
   });
+}
+
+void World::log_work(int t, std::uint64_t ticks) {
+  WorkLog& w = work_log_[t];
+  const std::uint32_t v = static_cast<std::uint32_t>(std::min<std::uint64_t>(ticks, UINT32_MAX));
+  constexpr std::size_t kSteps = 256;  // the last steps since the cuts
+  if (w.ticks.size() < kSteps) w.ticks.push_back(v);
+  else w.ticks[w.next] = v, w.next = (w.next + 1) % kSteps;
+}
+
+World::DiskScan World::scan_disks(int begin, int end) const {
+  const Disks& d = disks;
+  DiskScan s;
+  // With the masses at hand (derive()), no division per disk: two of them
+  // were most of the scan's cost. m v^2 and v^2 / (1/m) differ in the last
+  // bit at most, far inside the margin check_world's verdict allows.
+  if (mass_.size() == d.size() && inertia_.size() == d.size()) {
+    for (int i = begin; i < end; ++i)
+      s.ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) * mass_[i] + 0.5 * d.w[i] * d.w[i] * inertia_[i];
+  } else {
+    for (int i = begin; i < end; ++i)
+      s.ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
+  }
+  for (int i = begin; i < end; ++i) {
+    const bool ok = std::isfinite(d.x[i]) && std::isfinite(d.y[i]) && std::isfinite(d.phi[i]) &&
+                    std::isfinite(d.vx[i]) && std::isfinite(d.vy[i]) && std::isfinite(d.w[i]) &&
+                    std::isfinite(d.fx[i]) && std::isfinite(d.fy[i]) && std::isfinite(d.tq[i]);
+    s.bad += !ok;
+    s.x_min = std::min(s.x_min, d.x[i]);
+    s.x_max = std::max(s.x_max, d.x[i]);
+    s.y_min = std::min(s.y_min, d.y[i]);
+    s.y_max = std::max(s.y_max, d.y[i]);
+  }
+  s.moved2 = contacts.ref_x.size() == disks.size() ? contacts.max_displacement2(disks, begin, end) : -1.0;
+  return s;
 }
 
 StepTeam& World::team() const {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 
 #include "contact_law.h"
@@ -39,6 +40,10 @@ class World {
   // join cost more than they save (and oversubscribed cores make it worse).
   // Results do not depend on it.
   int parallel_min_pairs = 2048;
+  // Cut the threads' shares where their measured work times per step say
+  // the shares take equal times (step_team.h, rebalance_shares), at each
+  // rebuild; else at equal pair counts. Results do not depend on it.
+  bool balance_shares = true;
   // The pair loop four pairs at a time in AVX2 registers (bit-identical to
   // the scalar loop; tests switch it off to compare). On where the CPU has
   // AVX2, unless the environment sets RATCHET_SIMD=0.
@@ -87,6 +92,28 @@ class World {
     double clearance = 0.0, moved = 0.0;
   };
   mutable PairClearance pair_clearance;
+  // The run checks' scan of the disks (check_world, run_checks.cpp) over
+  // [begin, end): how many have a non-finite state or force, their kinetic
+  // energy (summed in this range's order), the extent of their centres, and
+  // the largest squared displacement since the list's build (-1: no list).
+  struct DiskScan {
+    int bad = 0;
+    double ke = 0.0;
+    double x_min = std::numeric_limits<double>::infinity(), x_max = -std::numeric_limits<double>::infinity();
+    double y_min = std::numeric_limits<double>::infinity(), y_max = -std::numeric_limits<double>::infinity();
+    double moved2 = -1.0;
+  };
+  DiskScan scan_disks(int begin, int end) const;
+  // Set before a step that check_world follows: the parallel step's members
+  // then scan their own disks right after the corrector, while the lines
+  // are still in their caches, instead of a separate parallel pass after
+  // the step (which cost ~4 % of a two-thread step at 4000 disks). The step
+  // clears it. disk_scan holds the members' parts (together every disk) of
+  // the state the step left, the state of step disk_scan_step: check_world
+  // uses them when that is still the current step. A cache, never saved.
+  bool scan_with_step = false;
+  std::vector<DiskScan> disk_scan;
+  std::int64_t disk_scan_step = -1;
 
  private:
   template <bool Friction, bool Ledger, TangentialLaw Law>
@@ -124,6 +151,7 @@ class World {
   // contacts.pairs) the effective mass 1 / (1/m_i + 1/m_j) and 1 / (r_i + r_j).
   // Valid for the contact list of build derived_builds_.
   std::vector<double> inv_r_, pair_meff_, pair_inv_rs_;
+  std::vector<double> mass_, inertia_;  // 1 / inv_m and 1 / inv_I per disk (scan_disks)
   std::int64_t derived_builds_ = -1;
   // The parallel loop's shares (derive_shares()): thread t's disks
   // [cut_[t], cut_[t+1]) and pairs [pair_cut_[t], pair_cut_[t+1]); per disk
@@ -131,6 +159,15 @@ class World {
   // threads (0: not made for this contact list).
   std::vector<int> cut_, pair_cut_, shared_cut_;  // shared_cut_: thread t's shared disks, in shared_list_
   std::vector<double> max2_;  // per thread, the largest squared displacement in its disks (step_parallel)
+  // Per thread, its share's fraction of the pairs (derive_shares) and the
+  // work times (ticks, waits left out) of its last steps with that share.
+  struct WorkLog {
+    alignas(64) std::vector<std::uint32_t> ticks;
+    std::size_t next = 0;
+  };
+  std::vector<double> share_f_;
+  std::vector<WorkLog> work_log_;
+  void log_work(int t, std::uint64_t ticks);
   std::vector<std::uint8_t> shared_;
   std::vector<int> shared_list_;
   int derived_threads_ = 0;
