@@ -327,6 +327,7 @@ int run_bench(const Scene& scene, int steps, int repeats, int warmup) {
   std::vector<double> rates, cpu_rates;
   for (int rep = 0; rep < repeats; ++rep) {
     const std::int64_t builds0 = sim.contact_rebuilds();
+    sim.reset_team_times();
     const double t0 = now_s(), c0 = cpu_s();
     for (int k = 0; k < steps; ++k) sim.step();
     const double dt = now_s() - t0, dc = cpu_s() - c0;
@@ -338,6 +339,26 @@ int run_bench(const Scene& scene, int steps, int repeats, int warmup) {
                 scene.particles.count, to_string(scene.integration.integrator), sim.threads(), rep + 1, steps / dt,
                 steps / dt * scene.particles.count, steps / dc * scene.particles.count,
                 static_cast<long long>(sim.contact_rebuilds() - builds0));
+    // Where a threaded step's time went: the members' work against the
+    // step's time in the team (the rest is waiting), and the shares' cut.
+    const Simulation::TeamTimes tt = sim.team_times();
+    if (tt.steps > 0 && tt.step > 0.0) {
+      double work = 0.0;
+      std::string members, shares;
+      char buf[64];
+      for (std::size_t t = 0; t < tt.work_per_step.size(); ++t) {
+        work += tt.work_per_step[t];
+        std::snprintf(buf, sizeof buf, "%s%.3f", t ? "/" : "", tt.work_per_step[t] / tt.step);
+        members += buf;
+      }
+      for (std::size_t t = 0; t < tt.shares.size(); ++t) {
+        std::snprintf(buf, sizeof buf, "%s%.3f", t ? "/" : "", tt.shares[t]);
+        shares += buf;
+      }
+      std::printf("ratchet team repeat=%d timed-steps=%lld work/step-time=%s idle=%.1f%% pair-shares=%s\n", rep + 1,
+                  static_cast<long long>(tt.steps), members.c_str(),
+                  100.0 * (1.0 - work / (static_cast<double>(tt.work_per_step.size()) * tt.step)), shares.c_str());
+    }
   }
   long long touching = 0;  // contacts at the end: per-contact costs from the rates
   for (int z : sim.snapshot(false).z) touching += z;

@@ -573,6 +573,18 @@ std::size_t Simulation::contact_history_size() const {
   return impl_->world.contacts.pairs.size() + impl_->world.contacts.walls.size();
 }
 int Simulation::threads() const { return impl_->world.threads; }
+Simulation::TeamTimes Simulation::team_times() const {
+  const World::TeamTimes& w = impl_->world.team_times();
+  TeamTimes t;
+  t.shares = impl_->world.share_fractions();
+  t.steps = w.steps;
+  if (w.steps > 0) {
+    for (std::uint64_t x : w.work) t.work_per_step.push_back(static_cast<double>(x) / static_cast<double>(w.steps));
+    t.step = static_cast<double>(w.step) / static_cast<double>(w.steps);
+  }
+  return t;
+}
+void Simulation::reset_team_times() { impl_->world.reset_team_times(); }
 void Simulation::set_threads(int t, int min_pairs) {
   scene_.integration.threads = t;
   impl_->world.threads = t;

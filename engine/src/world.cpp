@@ -126,7 +126,7 @@ void World::derive_shares() {
   } else {
     share_f_.assign(T, 1.0 / T);
   }
-  for (WorkLog& w : work_log_) w.ticks.clear(), w.next = 0;
+  for (WorkLog& w : work_log_) w.ticks.clear(), w.next = 0;  // the totals stay
   // Cuts at whole ledger blocks, so each block's ledger sum is one thread's
   // (ChunkSink); a disk whose pairs a cut divides is shared.
   double f_below = 0.0;
@@ -325,6 +325,8 @@ void World::step_parallel() {
   // Each member's work time in this step (its waits left out), for the
   // share balance; not on steps that rebuild or set up.
   const bool timed = balance_shares && drag == 0.0 && work_log_.size() == static_cast<std::size_t>(threads);
+  const std::int64_t builds = contacts.builds;
+  const std::uint64_t run_start = ticks();
   team.run([&](int t) {
     std::uint64_t start = ticks(), work = 0;
     {
@@ -398,10 +400,23 @@ void World::step_parallel() {
       if (timed && !stale && !setup) log_work(t, work + (ticks() - start));
     }
   });
+  if (timed && !setup && contacts.builds == builds) {
+    const std::uint64_t span = ticks() - run_start;
+    team_times_.work.resize(threads);
+    for (int t = 0; t < threads; ++t) team_times_.work[t] = work_log_[t].total;
+    team_times_.step += span;
+    ++team_times_.steps;
+  }
+}
+
+void World::reset_team_times() {
+  team_times_ = TeamTimes{};
+  for (WorkLog& w : work_log_) w.total = 0;
 }
 
 void World::log_work(int t, std::uint64_t ticks) {
   WorkLog& w = work_log_[t];
+  w.total += ticks;
   const std::uint32_t v = static_cast<std::uint32_t>(std::min<std::uint64_t>(ticks, UINT32_MAX));
   constexpr std::size_t kSteps = 256;  // the last steps since the cuts
   if (w.ticks.size() < kSteps) w.ticks.push_back(v);

@@ -70,6 +70,17 @@ class World {
   // Disks whose pairs span more than one thread's share in the last parallel
   // force evaluation (for tests and benchmarks).
   std::size_t shared_disks() const { return shared_list_.size(); }
+  // Totals over the parallel steps timed for the share balance since the
+  // last reset: each member's work (ticks, waits left out), the steps' whole
+  // time in the team (from member 0), and their count.
+  struct TeamTimes {
+    std::vector<std::uint64_t> work;
+    std::uint64_t step = 0;
+    std::int64_t steps = 0;
+  };
+  const TeamTimes& team_times() const { return team_times_; }
+  void reset_team_times();
+  const std::vector<double>& share_fractions() const { return share_f_; }
   // The threads of the parallel step (made for `threads` members when first
   // asked, and again when the count changes); other parallel scans of the
   // World (the run checks) run on it too.
@@ -164,7 +175,9 @@ class World {
   struct WorkLog {
     alignas(64) std::vector<std::uint32_t> ticks;
     std::size_t next = 0;
+    std::uint64_t total = 0;  // for team_times_
   };
+  TeamTimes team_times_;
   std::vector<double> share_f_;
   std::vector<WorkLog> work_log_;
   void log_work(int t, std::uint64_t ticks);

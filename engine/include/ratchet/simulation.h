@@ -100,6 +100,19 @@ class Simulation {
   // Candidate pairs and wall contacts holding a tangential history (soak: must stay bounded).
   std::size_t contact_history_size() const;
   int threads() const;
+  // How the threads of the parallel step spent the steps they timed since
+  // the last reset (steps without a rebuild, in clock ticks: only ratios
+  // mean anything): each member's share of the pairs now, its work per step
+  // (its waits left out), and a step's whole time in the team. 1 - the sum
+  // of the works / (threads x step) is the time the members stood idle at
+  // barriers and the run's end. Empty with one thread. For `ratchet bench`.
+  struct TeamTimes {
+    std::vector<double> shares, work_per_step;
+    double step = 0.0;
+    std::int64_t steps = 0;
+  };
+  TeamTimes team_times() const;
+  void reset_team_times();
   // min_pairs: the smallest contact list run in parallel (tests set 0 to
   // exercise the threaded path on small packings).
   void set_threads(int threads, int min_pairs = 2048);
