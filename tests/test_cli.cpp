@@ -138,6 +138,37 @@ TEST(Cli, AFailedRunExitsWithThreeAndSaysWhy) {
   EXPECT_FALSE(fs::exists(tmp / "checkpoint.bin"));  // nothing pretends to be a prepared sample
 }
 
+// With threads, bench says how the team spent the steps: the members' work
+// as fractions of the step's time in the team (each in (0, 1]), the idle
+// share (1 - their mean) and the pair shares (summing to 1). Not with one
+// thread.
+TEST(Cli, BenchReportsTheTeamsTimes) {
+  std::string out;
+  const std::string packing = std::string(RATCHET_SOURCE_DIR) + "/assets/packings/n1000.xyr";
+  ASSERT_EQ(0, run("bench ratcheting --packing " + packing + " --steps 400 --repeats 1 --threads 2 --warmup 50", &out))
+      << out;
+  const std::size_t at = out.find("ratchet team repeat=1 timed-steps=");
+  ASSERT_NE(at, std::string::npos) << out;
+  long long steps = 0;
+  double w0 = 0, w1 = 0, idle = 0, f0 = 0, f1 = 0;
+  ASSERT_EQ(6, std::sscanf(out.c_str() + at,
+                           "ratchet team repeat=1 timed-steps=%lld work/step-time=%lf/%lf idle=%lf%% pair-shares=%lf/%lf",
+                           &steps, &w0, &w1, &idle, &f0, &f1))
+      << out.substr(at);
+  EXPECT_GT(steps, 300);  // all but rebuild steps
+  EXPECT_LE(steps, 400);
+  for (double w : {w0, w1}) {
+    EXPECT_GT(w, 0.0);
+    EXPECT_LE(w, 1.0);
+  }
+  EXPECT_NEAR(idle, 100.0 * (1.0 - 0.5 * (w0 + w1)), 0.15);  // printed to 3 digits
+  EXPECT_NEAR(f0 + f1, 1.0, 2e-3);
+  EXPECT_GE(f0, 0.25);  // rebalance_shares' bounds
+  EXPECT_GE(f1, 0.25);
+  ASSERT_EQ(0, run("bench ratcheting --packing " + packing + " --steps 50 --repeats 1 --threads 1 --warmup 0", &out));
+  EXPECT_EQ(out.find("ratchet team"), std::string::npos) << out;
+}
+
 TEST(Cli, BenchWarmupIsValidatedAndReported) {
   std::string out;
   ASSERT_EQ(0, run("bench ratcheting --steps 20 --repeats 1 --threads 1 --warmup 30", &out)) << out;
