@@ -429,9 +429,17 @@ tables["lens_cost"] = md_table(["u band", "10-term series", "12-term series", "a
                                [[c["band"], c["ns_series10"], c["ns_series12"], c["ns_angle"], c["ns_contact_law"]]
                                 for c in cost])
 dist = read_csv(os.path.join(OUT, "lens_u.csv"))
+
+
+def shown_path(p):
+    """A shipped packing by its path in the repository, wherever the study ran."""
+    k = p.find("/assets/")
+    return p[k + 1:] if k >= 0 else os.path.relpath(p, args.root)
+
+
 tables["lens_u"] = md_table(["packing", "contacts", "median u", "99th pct u", "max u", "share u < 0.15",
                              "share u < 0.25"],
-                            [[os.path.relpath(d["packing"], args.root), d["contacts"], d["u_median"], d["u_p99"],
+                            [[shown_path(d["packing"]), d["contacts"], d["u_median"], d["u_p99"],
                               d["u_max"], d["frac_below_0.15"], d["frac_below_0.25"]] for d in dist])
 
 
