@@ -343,6 +343,19 @@ int run_bench(const Scene& scene, int steps, int repeats, int warmup) {
     // step's time in the team (the rest is waiting), and the shares' cut.
     const Simulation::TeamTimes tt = sim.team_times();
     if (tt.steps > 0 && tt.step > 0.0) {
+      // The phases of a step, per member, in ticks per step (the TSC: about
+      // cycles): comparable between a one- and a two-thread run.
+      std::string ph;
+      char b[96];
+      for (std::size_t t = 0; t < tt.phases_per_step.size(); ++t) {
+        std::snprintf(b, sizeof b, " member%zu=%.0f/%.0f/%.0f", t, tt.phases_per_step[t][0], tt.phases_per_step[t][1],
+                      tt.phases_per_step[t][2]);
+        ph += b;
+      }
+      std::printf("ratchet phases repeat=%d timed-steps=%lld ticks/step predictor/forces/corrector:%s step=%.0f\n",
+                  rep + 1, static_cast<long long>(tt.steps), ph.c_str(), tt.step);
+    }
+    if (tt.steps > 0 && tt.step > 0.0 && !tt.shares.empty()) {
       double work = 0.0;
       std::string members, shares;
       char buf[64];

@@ -138,11 +138,11 @@ TEST(Cli, AFailedRunExitsWithThreeAndSaysWhy) {
   EXPECT_FALSE(fs::exists(tmp / "checkpoint.bin"));  // nothing pretends to be a prepared sample
 }
 
-// With threads, bench says how the team spent the steps: the members' work
-// as fractions of the step's time in the team (each in (0, 1]), the idle
-// share (1 - their mean) and the pair shares (summing to 1). Not with one
-// thread.
-TEST(Cli, BenchReportsTheTeamsTimes) {
+// bench says how a step's time went: per member, the predictor, forces and
+// corrector phases; with threads also the members' work as fractions of the
+// step's time in the team (each in (0, 1]), the idle share (1 - their mean)
+// and the pair shares (summing to 1).
+TEST(Cli, BenchReportsTheStepsPhasesAndTheTeamsTimes) {
   std::string out;
   const std::string packing = std::string(RATCHET_SOURCE_DIR) + "/assets/packings/n1000.xyr";
   ASSERT_EQ(0, run("bench ratcheting --packing " + packing + " --steps 400 --repeats 1 --threads 2 --warmup 50", &out))
@@ -165,8 +165,24 @@ TEST(Cli, BenchReportsTheTeamsTimes) {
   EXPECT_NEAR(f0 + f1, 1.0, 2e-3);
   EXPECT_GE(f0, 0.25);  // rebalance_shares' bounds
   EXPECT_GE(f1, 0.25);
+  // The phases per member: positive, and together the member's work.
+  const std::size_t ph = out.find("ratchet phases repeat=1");
+  ASSERT_NE(ph, std::string::npos) << out;
   ASSERT_EQ(0, run("bench ratcheting --packing " + packing + " --steps 50 --repeats 1 --threads 1 --warmup 0", &out));
   EXPECT_EQ(out.find("ratchet team"), std::string::npos) << out;
+  // One thread: one member, whose phases make the whole step.
+  const std::size_t p1 = out.find("ratchet phases repeat=1 timed-steps=");
+  ASSERT_NE(p1, std::string::npos) << out;
+  double a = 0, b = 0, c = 0, step = 0;
+  ASSERT_EQ(5, std::sscanf(out.c_str() + p1,
+                           "ratchet phases repeat=1 timed-steps=%lld ticks/step predictor/forces/corrector: "
+                           "member0=%lf/%lf/%lf step=%lf",
+                           &steps, &a, &b, &c, &step))
+      << out.substr(p1);
+  EXPECT_GT(a, 0.0);
+  EXPECT_GT(b, a);  // the forces are most of a step
+  EXPECT_GT(c, 0.0);
+  EXPECT_NEAR(a + b + c, step, 2.0);  // printed rounded
 }
 
 TEST(Cli, BenchWarmupIsValidatedAndReported) {

@@ -576,10 +576,14 @@ int Simulation::threads() const { return impl_->world.threads; }
 Simulation::TeamTimes Simulation::team_times() const {
   const World::TeamTimes& w = impl_->world.team_times();
   TeamTimes t;
-  t.shares = impl_->world.share_fractions();
+  if (impl_->world.threads > 1) t.shares = impl_->world.share_fractions();
   t.steps = w.steps;
   if (w.steps > 0) {
     for (std::uint64_t x : w.work) t.work_per_step.push_back(static_cast<double>(x) / static_cast<double>(w.steps));
+    for (const auto& p : w.phase)
+      t.phases_per_step.push_back({static_cast<double>(p[0]) / static_cast<double>(w.steps),
+                                   static_cast<double>(p[1]) / static_cast<double>(w.steps),
+                                   static_cast<double>(p[2]) / static_cast<double>(w.steps)});
     t.step = static_cast<double>(w.step) / static_cast<double>(w.steps);
   }
   return t;

@@ -38,6 +38,8 @@ void World::step() {
   } else {
     // The staleness scan right behind the predictor, a block at a time,
     // while the block's positions are still in cache.
+    const std::uint64_t t0 = ticks();
+    const std::int64_t builds = contacts.builds;
     const int n = static_cast<int>(disks.size());
     const bool built = contacts.ref_x.size() == disks.size();
     double max2 = 0.0;
@@ -47,9 +49,19 @@ void World::step() {
       if (built) max2 = std::max(max2, contacts.max_displacement2(disks, b, e));
     }
     integrator_->predict_walls(walls);
+    const std::uint64_t t1 = ticks();
     if (!built || contacts.stale_given(max2, walls)) contacts.rebuild(disks, walls);
     compute_forces();
+    const std::uint64_t t2 = ticks();
     integrator_->correct(disks, walls);
+    const std::uint64_t t3 = ticks();
+    if (contacts.builds == builds) {
+      team_times_.work.assign(1, (team_times_.work.empty() ? 0 : team_times_.work[0]) + (t3 - t0));
+      team_times_.phase.resize(1);
+      for (int q = 0; q < 3; ++q) team_times_.phase[0][q] += q == 0 ? t1 - t0 : q == 1 ? t2 - t1 : t3 - t2;
+      team_times_.step += t3 - t0;
+      ++team_times_.steps;
+    }
   }
   scan_with_step = false;
   if (ledger) {
@@ -328,7 +340,8 @@ void World::step_parallel() {
   const std::int64_t builds = contacts.builds;
   const std::uint64_t run_start = ticks();
   team.run([&](int t) {
-    std::uint64_t start = ticks(), work = 0;
+    std::uint64_t start = ticks();
+    std::array<std::uint64_t, 3> phase{};  // predictor, pairs, finish
     {
       const int b = cut_[t], e = cut_[t + 1];
       integ.predict_disks(disks, b, e);
@@ -338,7 +351,7 @@ void World::step_parallel() {
       std::fill(disks.fy.begin() + b, disks.fy.begin() + e, 0.0);
       std::fill(disks.tq.begin() + b, disks.tq.begin() + e, 0.0);
     }
-    work += ticks() - start;
+    phase[0] = ticks() - start;
     team.barrier();
     // Every member reaches the same verdict from the same numbers: what
     // they read (max2_, the walls, the list's reference state) changes only
@@ -386,7 +399,7 @@ void World::step_parallel() {
         if (ledger) wall_forces<true, true>();
         else wall_forces<false, true>();
       }
-      work += ticks() - start;
+      phase[1] = ticks() - start;
       team.barrier();
       start = ticks();
       for (int q = shared_cut_[t]; q < shared_cut_[t + 1]; ++q) sum_shared(shared_list_[q]);
@@ -397,13 +410,15 @@ void World::step_parallel() {
         if (ledger) add_ledger_blocks(), add_wall_ledger();
         integ.correct_walls(walls);
       }
-      if (timed && !stale && !setup) log_work(t, work + (ticks() - start));
+      phase[2] = ticks() - start;
+      if (timed && !stale && !setup) log_work(t, phase);
     }
   });
   if (timed && !setup && contacts.builds == builds) {
     const std::uint64_t span = ticks() - run_start;
     team_times_.work.resize(threads);
-    for (int t = 0; t < threads; ++t) team_times_.work[t] = work_log_[t].total;
+    team_times_.phase.resize(threads);
+    for (int t = 0; t < threads; ++t) team_times_.work[t] = work_log_[t].total, team_times_.phase[t] = work_log_[t].phase;
     team_times_.step += span;
     ++team_times_.steps;
   }
@@ -411,12 +426,14 @@ void World::step_parallel() {
 
 void World::reset_team_times() {
   team_times_ = TeamTimes{};
-  for (WorkLog& w : work_log_) w.total = 0;
+  for (WorkLog& w : work_log_) w.total = 0, w.phase = {};
 }
 
-void World::log_work(int t, std::uint64_t ticks) {
+void World::log_work(int t, const std::array<std::uint64_t, 3>& phase) {
   WorkLog& w = work_log_[t];
+  const std::uint64_t ticks = phase[0] + phase[1] + phase[2];
   w.total += ticks;
+  for (int q = 0; q < 3; ++q) w.phase[q] += phase[q];
   const std::uint32_t v = static_cast<std::uint32_t>(std::min<std::uint64_t>(ticks, UINT32_MAX));
   constexpr std::size_t kSteps = 256;  // the last steps since the cuts
   if (w.ticks.size() < kSteps) w.ticks.push_back(v);

@@ -3,6 +3,7 @@
 // energy accumulators the ledger needs; Simulation drives it.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -70,11 +71,15 @@ class World {
   // Disks whose pairs span more than one thread's share in the last parallel
   // force evaluation (for tests and benchmarks).
   std::size_t shared_disks() const { return shared_list_.size(); }
-  // Totals over the parallel steps timed for the share balance since the
-  // last reset: each member's work (ticks, waits left out), the steps' whole
-  // time in the team (from member 0), and their count.
+  // Totals over the steps timed since the last reset (steps without a
+  // rebuild; in a threaded run those the share balance timed): each
+  // member's work (ticks, waits left out) and its three phases (predictor
+  // and staleness scan; pair forces and walls; the corrector with what
+  // precedes it), the steps' whole time (in the team, from member 0), and
+  // their count. One member in a serial run.
   struct TeamTimes {
     std::vector<std::uint64_t> work;
+    std::vector<std::array<std::uint64_t, 3>> phase;
     std::uint64_t step = 0;
     std::int64_t steps = 0;
   };
@@ -176,11 +181,12 @@ class World {
     alignas(64) std::vector<std::uint32_t> ticks;
     std::size_t next = 0;
     std::uint64_t total = 0;  // for team_times_
+    std::array<std::uint64_t, 3> phase{};
   };
   TeamTimes team_times_;
   std::vector<double> share_f_;
   std::vector<WorkLog> work_log_;
-  void log_work(int t, std::uint64_t ticks);
+  void log_work(int t, const std::array<std::uint64_t, 3>& phase);
   std::vector<std::uint8_t> shared_;
   std::vector<int> shared_list_;
   int derived_threads_ = 0;

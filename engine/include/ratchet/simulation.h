@@ -4,6 +4,7 @@
 // viewer runs it in a worker thread and reads it through snapshot().
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -100,14 +101,18 @@ class Simulation {
   // Candidate pairs and wall contacts holding a tangential history (soak: must stay bounded).
   std::size_t contact_history_size() const;
   int threads() const;
-  // How the threads of the parallel step spent the steps they timed since
-  // the last reset (steps without a rebuild, in clock ticks: only ratios
-  // mean anything): each member's share of the pairs now, its work per step
-  // (its waits left out), and a step's whole time in the team. 1 - the sum
-  // of the works / (threads x step) is the time the members stood idle at
-  // barriers and the run's end. Empty with one thread. For `ratchet bench`.
+  // How the step's threads (one in a serial run) spent the steps timed
+  // since the last reset (steps without a rebuild; in clock ticks, the
+  // time-stamp counter where there is one): each member's share of the
+  // pairs now (empty in a serial run), its work per step (its waits left
+  // out) and that work's three phases (the predictor with the list's
+  // staleness scan; the pair forces with the walls'; the corrector with the
+  // shared disks' sums and the run checks' scan), and a step's whole time
+  // (in the team). 1 - the sum of the works / (threads x step) is the time
+  // the members stood idle at barriers and the run's end. For `ratchet bench`.
   struct TeamTimes {
     std::vector<double> shares, work_per_step;
+    std::vector<std::array<double, 3>> phases_per_step;
     double step = 0.0;
     std::int64_t steps = 0;
   };
