@@ -415,6 +415,17 @@ TEST(HardCases, NonFiniteValuesAreNamed) {
   }
 }
 
+// The 30 x 30 lattice of the run-check tests below (1 cm disks overlapping
+// 0.5 mm, >1000 pairs), started with Verlet on `threads` threads, the
+// parallel loops used at any size.
+static World lattice_world(const std::vector<DiskSpec>& spec, int threads) {
+  World w = make_world(spec, 0.0195 * 30 + 0.001, 0.0195 * 30 + 0.001);
+  w.threads = threads;
+  w.parallel_min_pairs = 0;
+  w.start(Integrator::verlet, 1e-6);
+  return w;
+}
+
 // check_world's parallel first scan (threads > 1) may only let through what
 // the serial checks pass: for each failure, the same message with 1 and 2
 // threads, and the kinetic-energy limit decided by the serial sum at the edge.
@@ -490,10 +501,7 @@ TEST(HardCases, ScanTakenWithTheStepGivesTheSerialVerdicts) {
   for (const Case& c : cases) {
     std::string verdict[2];
     for (int threads : {1, 2}) {
-      World w = make_world(spec, 0.0195 * 30 + 0.001, 0.0195 * 30 + 0.001);
-      w.threads = threads;
-      w.parallel_min_pairs = 0;
-      w.start(Integrator::verlet, 1e-6);
+      World w = lattice_world(spec, threads);
       w.step();
       c.spoil(w);
       w.scan_with_step = true;
@@ -518,10 +526,7 @@ TEST(HardCases, ScanTakenWithTheStepGivesTheSerialVerdicts) {
   }
   // A scan from an earlier step: a disk spoiled after the step that took it,
   // then a step without a scan, is still caught on two threads.
-  World w = make_world(spec, 0.0195 * 30 + 0.001, 0.0195 * 30 + 0.001);
-  w.threads = 2;
-  w.parallel_min_pairs = 0;
-  w.start(Integrator::verlet, 1e-6);
+  World w = lattice_world(spec, 2);
   w.scan_with_step = true;
   w.step();
   w.disks.vx[517] = std::nan("");
@@ -539,10 +544,7 @@ TEST(HardCases, PairScanSkipStillCatchesADiskPushedIntoAnother) {
   for (int a = 0; a < 30; ++a)
     for (int b = 0; b < 30; ++b) spec.push_back({0.01 + 0.0195 * a, 0.01 + 0.0195 * b, 0.01});
   for (int threads : {1, 2}) {
-    World w = make_world(spec, 0.0195 * 30 + 0.001, 0.0195 * 30 + 0.001);
-    w.threads = threads;
-    w.parallel_min_pairs = 0;
-    w.start(Integrator::verlet, 1e-6);
+    World w = lattice_world(spec, threads);
     w.step();
     check_world(w, "t", RunLimits{});
     EXPECT_EQ(w.pair_clearance.build, w.contacts.builds);
