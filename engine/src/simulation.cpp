@@ -574,7 +574,7 @@ std::size_t Simulation::contact_history_size() const {
 }
 int Simulation::threads() const { return impl_->world.threads; }
 Simulation::TeamTimes Simulation::team_times() const {
-  const World::TeamTimes& w = impl_->world.team_times();
+  const World::TeamTimes w = impl_->world.team_times();
   TeamTimes t;
   if (impl_->world.threads > 1) t.shares = impl_->world.share_fractions();
   t.steps = w.steps;

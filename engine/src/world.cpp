@@ -55,12 +55,11 @@ void World::step() {
     const std::uint64_t t2 = ticks();
     integrator_->correct(disks, walls);
     const std::uint64_t t3 = ticks();
-    if (contacts.builds == builds) {
-      team_times_.work.assign(1, (team_times_.work.empty() ? 0 : team_times_.work[0]) + (t3 - t0));
-      team_times_.phase.resize(1);
-      for (int q = 0; q < 3; ++q) team_times_.phase[0][q] += q == 0 ? t1 - t0 : q == 1 ? t2 - t1 : t3 - t2;
-      team_times_.step += t3 - t0;
-      ++team_times_.steps;
+    if (threads == 1 && contacts.builds == builds) {  // a serial step of a threaded World is not timed
+      if (work_log_.size() != 1) work_log_.assign(1, WorkLog{});
+      log_work(0, {t1 - t0, t2 - t1, t3 - t2});
+      timed_step_ticks_ += t3 - t0;
+      ++timed_steps_;
     }
   }
   scan_with_step = false;
@@ -121,7 +120,7 @@ void World::derive_shares() {
   cut_[0] = pair_cut_[0] = 0;
   // Equal pair counts give the last share more disks (a pair is its lower
   // disk's, so the last disks have few) and its member the shared disks'
-  // sums: at 4000 disks its step took ~6 % longer. So the fractions follow
+  // sums, so its member finished last. So the fractions follow
   // the members' measured work (median per step, robust to a preempted
   // step) since the last cuts.
   if (share_f_.size() != static_cast<std::size_t>(T)) share_f_.assign(T, 1.0 / T);
@@ -414,18 +413,20 @@ void World::step_parallel() {
       if (timed && !stale && !setup) log_work(t, phase);
     }
   });
-  if (timed && !setup && contacts.builds == builds) {
-    const std::uint64_t span = ticks() - run_start;
-    team_times_.work.resize(threads);
-    team_times_.phase.resize(threads);
-    for (int t = 0; t < threads; ++t) team_times_.work[t] = work_log_[t].total, team_times_.phase[t] = work_log_[t].phase;
-    team_times_.step += span;
-    ++team_times_.steps;
-  }
+  if (timed && !setup && contacts.builds == builds) timed_step_ticks_ += ticks() - run_start, ++timed_steps_;
+}
+
+World::TeamTimes World::team_times() const {
+  TeamTimes tt;
+  for (const WorkLog& w : work_log_) tt.work.push_back(w.total), tt.phase.push_back(w.phase);
+  tt.step = timed_step_ticks_;
+  tt.steps = timed_steps_;
+  return tt;
 }
 
 void World::reset_team_times() {
-  team_times_ = TeamTimes{};
+  timed_step_ticks_ = 0;
+  timed_steps_ = 0;
   for (WorkLog& w : work_log_) w.total = 0, w.phase = {};
 }
 

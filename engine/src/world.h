@@ -83,7 +83,7 @@ class World {
     std::uint64_t step = 0;
     std::int64_t steps = 0;
   };
-  const TeamTimes& team_times() const { return team_times_; }
+  TeamTimes team_times() const;  // from the members' work logs
   void reset_team_times();
   const std::vector<double>& share_fractions() const { return share_f_; }
   // The threads of the parallel step (made for `threads` members when first
@@ -123,7 +123,7 @@ class World {
   // Set before a step that check_world follows: the parallel step's members
   // then scan their own disks right after the corrector, while the lines
   // are still in their caches, instead of a separate parallel pass after
-  // the step (which cost ~4 % of a two-thread step at 4000 disks). The step
+  // the step, with its own start and cache misses. The step
   // clears it. disk_scan holds the members' parts (together every disk) of
   // the state the step left, the state of step disk_scan_step: check_world
   // uses them when that is still the current step. A cache, never saved.
@@ -180,10 +180,11 @@ class World {
   struct WorkLog {
     alignas(64) std::vector<std::uint32_t> ticks;
     std::size_t next = 0;
-    std::uint64_t total = 0;  // for team_times_
+    std::uint64_t total = 0;  // since reset_team_times(), for team_times()
     std::array<std::uint64_t, 3> phase{};
   };
-  TeamTimes team_times_;
+  std::uint64_t timed_step_ticks_ = 0;  // the timed steps' whole time (member 0), for team_times()
+  std::int64_t timed_steps_ = 0;
   std::vector<double> share_f_;
   std::vector<WorkLog> work_log_;
   void log_work(int t, const std::array<std::uint64_t, 3>& phase);
