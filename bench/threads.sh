@@ -11,16 +11,22 @@
 #        see bench/engine_vs_lammps.sh),
 #        OMP_WAIT_POLICY (default passive here: waiting threads sleep instead of spinning, so the CPU
 #        time is the work's, not a spinning barrier's; active: threads spin at barriers;
-#        default: unset, libgomp's own choice, which spins a while before sleeping)
+#        default: unset, libgomp's own choice, which spins a while before sleeping),
+#        PHASES=1 (also print each run's `ratchet phases` and `ratchet team` lines, with the time:
+#        where a slow round's time went)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 [ "$OMP_WAIT_POLICY" = default ] && unset OMP_WAIT_POLICY
 P=$1; ROUNDS=${2:-5}; STEPS=${3:-1000}; INTEGRATOR=${INTEGRATOR:-gear5}; CPUS=${CPUS:-0,1}; WARMUP=${WARMUP:-200}
+PHASES=${PHASES:-0}
 one() {
-  taskset -c "$CPUS" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" \
-    --steps "$STEPS" --repeats 1 --warmup "$WARMUP" --threads "$1" | grep '^MEDIAN'
+  local out
+  out=$(taskset -c "$CPUS" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" \
+    --steps "$STEPS" --repeats 1 --warmup "$WARMUP" --threads "$1")
+  if [ "$PHASES" = 1 ]; then grep -E '^ratchet (phases|team)' <<<"$out" | sed "s/^/$(date -u +%H:%M:%S) threads $1 /" >&2; fi
+  grep '^MEDIAN' <<<"$out"
 }
 w1=(); w2=(); c1=(); c2=()
 for r in $(seq "$ROUNDS"); do

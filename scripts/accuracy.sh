@@ -12,6 +12,9 @@
 #                                       two-disk impact and the lens, which do not depend
 #                                       on the mode)
 #   scripts/accuracy.sh --report        only re-make the report from finished runs
+#   env ACC_ENS_SEEDS="1 2", ACC_ENS_CONFIGS="verlet:0.5 gear5:0.5"
+#                                       only these seeds / integrator:dt_fraction pairs
+#                                       of the ensembles (the report takes whatever is done)
 #
 # The report always reads both work folders: the quick study fills the main
 # sections, the full study's finished runs (any parts) its own section.
@@ -76,6 +79,13 @@ else
   RATE_T0S="1000 2000 5000 10000 20000 40000 100000" RATE_CYCLES=5 RATE_INTEGRATOR=gear5:0.5
   RATEV_T0S="1000 2000 5000 10000 20000 40000 100000 200000" RATEV_CYCLES=5
 fi
+# A part of the ensembles at a time (the runs already done are kept either way),
+# e.g. ACC_ENS_CONFIGS="verlet:0.5 gear5:0.5" ACC_ENS_SEEDS="1 2 3 4" scripts/accuracy.sh --full --parts ensembles
+ENS_SEEDS=${ACC_ENS_SEEDS:-$ENS_SEEDS}
+ENS_CONFIGS=${ACC_ENS_CONFIGS:-$ENS_CONFIGS}
+for cfg in $ENS_CONFIGS; do
+  case "$cfg" in gear5:[0-9]*|verlet:[0-9]*) ;; *) echo "error: ACC_ENS_CONFIGS entry '$cfg' is not integrator:dt_fraction (gear5:0.5, verlet:0.25)" >&2; exit 2 ;; esac
+done
 
 JOBFILE=$WORK/jobs.$$.txt
 job() {  # name checkpoint cycles sets...: a run from a prepared checkpoint
