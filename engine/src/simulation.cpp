@@ -156,6 +156,13 @@ double mean_mass(const std::vector<double>& r, double density) {
   return s / static_cast<double>(r.size());
 }
 
+// Steps between the run checks (check_world): one t_s = sqrt(m / k_n), a
+// contact's time scale, so a blow-up is caught within the contact time it
+// began in.
+long long check_period(const TimeScales& t) {
+  return std::max(1LL, static_cast<long long>(std::llround(t.t_s / t.dt)));
+}
+
 TimeScales scales_for(const Scene& sc, const std::vector<double>& radii) {
   TimeScales t;
   const double kn = sc.contact.k_n, kt = sc.contact.k_n * sc.contact.kt_over_kn;
@@ -326,7 +333,7 @@ void Simulation::prepare(const std::function<bool(double)>& progress) {
   w.drag = scene_.prep.global_damping / ts;
   w.ledger = false;
   w.start(scene_.integration.integrator, scales_.dt);
-  const long long check_every = std::max(1LL, static_cast<long long>(std::llround(ts / scales_.dt)));
+  const long long check_every = check_period(scales_);
   const double ke_scale = static_cast<double>(w.disks.size()) * p0 * m.r_mean * m.r_mean;
   double rest_since = -1.0;
   const double t_begin = w.time;
@@ -500,7 +507,7 @@ bool Simulation::step() {
   const double phase = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(spc);
   w.walls.sigma[0] = p0;
   w.walls.sigma[1] = p0 * (1.0 + 0.5 * scene_.loading.delta_sigma * (1.0 - std::cos(phase)));
-  const long long check_every = std::max(1LL, static_cast<long long>(std::llround(scales_.t_s / scales_.dt)));
+  const long long check_every = check_period(scales_);
   w.scan_with_step = k % check_every == 0;  // check_world follows this step
   w.step();
   w.time = (static_cast<double>(m.cycle) * static_cast<double>(spc) + static_cast<double>(k)) * scales_.dt;
