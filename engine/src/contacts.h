@@ -51,6 +51,10 @@ class ContactList {
   // and the verdict from the largest over all disks.
   double max_displacement2(const Disks& d, int begin, int end) const;
   bool stale_given(double max2, const Walls& w) const;
+  // max_displacement2, or -1 before the first build (no reference state).
+  double moved2_since_build(const Disks& d, int begin, int end) const {
+    return ref_x.size() == d.size() ? max_displacement2(d, begin, end) : -1.0;
+  }
   void rebuild(const Disks& d, const Walls& w);
   // The same in three parts, for a team of threads: rebuild_begin (one
   // thread: the cell grid), then rebuild_rows(t, parts) for every t (any

@@ -26,12 +26,6 @@ void fail(const char* fmt, ...) {
 
 bool finite(double a, double b, double c) { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c); }
 
-// The largest displacement of a disk since the contact list's build, or -1
-// when there is no list for these disks.
-double moved_since_build(const World& w, int begin, int end) {
-  return w.contacts.ref_x.size() == w.disks.size() ? w.contacts.max_displacement2(w.disks, begin, end) : -1.0;
-}
-
 // Whether the pairs need scanning: no pair of this list can be deeper than
 // r_max (d < max(r_i, r_j)) if at the last full scan every pair had at
 // least `clearance` to spare and no disk has since moved more than
@@ -129,7 +123,7 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
       all_pass_parallel(w, limits))
     return;
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];
-  const double moved2 = moved_since_build(w, 0, static_cast<int>(d.size()));
+  const double moved2 = w.contacts.moved2_since_build(d, 0, static_cast<int>(d.size()));
   for (std::size_t i = 0; i < d.size(); ++i) {
     const bool state_ok = finite(d.x[i], d.y[i], d.phi[i]) && finite(d.vx[i], d.vy[i], d.w[i]);
     const bool force_ok = finite(d.fx[i], d.fy[i], d.tq[i]);

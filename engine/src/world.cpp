@@ -464,7 +464,7 @@ World::DiskScan World::scan_disks(int begin, int end) const {
     s.y_min = std::min(s.y_min, d.y[i]);
     s.y_max = std::max(s.y_max, d.y[i]);
   }
-  s.moved2 = contacts.ref_x.size() == disks.size() ? contacts.max_displacement2(disks, begin, end) : -1.0;
+  s.moved2 = contacts.moved2_since_build(disks, begin, end);
   return s;
 }
 
