@@ -234,14 +234,14 @@ def packing_sections(runs, tag, cmd):
         if not mt or not r:
             continue
         ens.setdefault((mt.group(1), mt.group(2), float(mt.group(3))), {})[int(mt.group(4))] = r
-    ens_rows = []
     if ens:
         ncyc = max(len(r[1]) for d in ens.values() for r in d.values())
         lo = 10 if ncyc >= 30 else max(2, ncyc // 2)  # quick: the second half
         window = (lo, ncyc)
         stats = {}
+        se = lambda a: float(np.std(a, ddof=1) / math.sqrt(len(a))) if len(a) > 1 else float("nan")  # noqa: E731
         for key, seeds in sorted(ens.items()):
-            rates, mrs, gps, cpus = [], [], [], []
+            rates, mrs, gps, cpus, used = [], [], [], [], []
             for seed, (m, cy, _) in sorted(seeds.items()):
                 cyc = [c for c in cy if window[0] <= int(c["cycle"]) <= window[1]]
                 if len(cyc) < 2:
@@ -255,13 +255,14 @@ def packing_sections(runs, tag, cmd):
                 mrs.append(dsig / np.mean([float(c["gamma_r"]) for c in cyc]))
                 gps.append(float(cy[-1]["gamma_p"]))
                 cpus.append(np.mean([float(c["cpu_s"]) for c in cy]))
+                used.append(seed)
             if not rates:
                 continue
             k = len(rates)
-            se = lambda a: float(np.std(a, ddof=1) / math.sqrt(len(a))) if len(a) > 1 else float("nan")  # noqa: E731
             stats[key] = dict(law=key[0], integrator=key[1], dt_fraction=key[2], seeds=k,
                               rate_mean=float(np.mean(rates)), rate_se=se(rates), m_r_mean=float(np.mean(mrs)),
-                              m_r_se=se(mrs), cpu_per_cycle=float(np.mean(cpus)), rates=rates, gps=gps)
+                              m_r_se=se(mrs), cpu_per_cycle=float(np.mean(cpus)), rates=rates, gps=gps,
+                              by_seed={sd: (rt, mr) for sd, rt, mr in zip(used, rates, mrs)})
         with open(os.path.join(OUT, tag + "ensemble.csv"), "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["law", "integrator", "dt_fraction", "seeds", "cycles_from", "cycles_to", "rate_mean", "rate_se",
@@ -273,10 +274,14 @@ def packing_sections(runs, tag, cmd):
         # Single trajectories: |gamma_P(N) - gamma_P,ref(N)| for the same seed,
         # against the spread between seeds (the ensemble's own scatter).
         fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+        refs = {}
         for law, ls in (("classic", "-"), ("objective", "--")):
-            refk = (law, "gear5", 0.25)
-            if refk not in ens:
+            # The reference: the smallest Gear-5 step run (0.25 of its bound
+            # in the quick study; the full one may have run 0.5 only).
+            gear = sorted(k for k in ens if k[0] == law and k[1] == "gear5")
+            if not gear:
                 continue
+            refk = refs[law] = gear[0]
             for key, seeds in ens.items():
                 if key[0] != law or key == refk:
                     continue
@@ -295,7 +300,8 @@ def packing_sections(runs, tag, cmd):
             spread = [np.std([float(c[i]["gamma_p"]) for c in cys]) for i in range(n)]
             axes[0].semilogy(range(1, n + 1), spread, ls, color="k", lw=2, label=f"{law}: spread between seeds")
         axes[0].set_xlabel("cycle N")
-        axes[0].set_ylabel("|γ_P − γ_P,ref| (same seed)")
+        axes[0].set_ylabel("|γ_P − γ_P,ref| (same seed; ref: "
+                           + ", ".join(sorted({f"Gear-5 at {k[2]:g}" for k in refs.values()})) + ")", fontsize=8)
         axes[0].legend(fontsize=6)
         axes[0].grid(alpha=0.3)
         labels, x = [], 0
@@ -315,11 +321,54 @@ def packing_sections(runs, tag, cmd):
             ax.set_ylabel(yl, fontsize=8)
             ax.grid(alpha=0.3)
         m0 = next(iter(next(iter(ens.values())).values()))[0]
-        fig.suptitle(f"Ensembles: {m0['disks']} disks, t0 = {m0['t0_ts']:g} t_s, {len(next(iter(ens.values())))} seeds")
+        counts = sorted({len(v) for v in ens.values()})
+        nseeds = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]}–{counts[-1]}"
+        fig.suptitle(f"Ensembles: {m0['disks']} disks, t0 = {m0['t0_ts']:g} t_s, {nseeds} seeds per configuration")
         fig.tight_layout(rect=(0, 0.03, 1, 1))
         footer(fig, f"{cmd}  (ens_* runs: build/bench/ratchet-accuracy cycles --from <seed checkpoint>)")
         fig.savefig(os.path.join(OUT, tag + "ensemble.png"), dpi=110)
         plt.close(fig)
+        # Paired: each configuration against its law's reference on the seeds
+        # both ran. Both start from the same state, so the difference per seed
+        # is the step's and integrator's effect plus the trajectories'
+        # divergence, without the spread between samples.
+        paired = []
+        for key, st in stats.items():
+            refk = refs.get(key[0])
+            if refk is None or key == refk or refk not in stats:
+                continue
+            rs = stats[refk]["by_seed"]
+            common = sorted(set(st["by_seed"]) & set(rs))
+            if not common:
+                continue
+            dr = [st["by_seed"][sd][0] - rs[sd][0] for sd in common]
+            dm = [100.0 * (st["by_seed"][sd][1] / rs[sd][1] - 1.0) for sd in common]
+            paired.append([key[0], f"{key[1]} {key[2]:g}", f"Gear-5 {refk[2]:g}", len(common),
+                           f"{fmt(float(np.mean(dr)))} ± {fmt(se(dr), 2)}",
+                           f"{fmt(stats[refk]['rate_se'], 2)}",
+                           f"{np.mean(dm):+.2f} ± {se(dm):.2f} %"])
+        tables[tag + "ensemble_paired"] = md_table(
+            ["law", "configuration", "against", "seeds (both ran)", "Δ dγ_P/dN, mean ± s.e. over seeds",
+             "s.e. of the reference's own mean", "Δ M_R, mean ± s.e."], paired) if paired else "(no pairs run)"
+        # The two laws on the same packings (each seed's runs of both laws
+        # start from the same checkpoint), per integrator and step.
+        laws = []
+        for key, st in stats.items():
+            other = ("objective",) + key[1:]
+            if key[0] != "classic" or other not in stats:
+                continue
+            cs, os_ = st["by_seed"], stats[other]["by_seed"]
+            common = sorted(set(cs) & set(os_))
+            if not common:
+                continue
+            dr = [os_[sd][0] - cs[sd][0] for sd in common]
+            dm = [100.0 * (os_[sd][1] / cs[sd][1] - 1.0) for sd in common]
+            laws.append([f"{key[1]} {key[2]:g}", len(common), f"{fmt(st['rate_mean'])} ± {fmt(st['rate_se'], 2)}",
+                         f"{fmt(stats[other]['rate_mean'])} ± {fmt(stats[other]['rate_se'], 2)}",
+                         f"{fmt(float(np.mean(dr)))} ± {fmt(se(dr), 2)}", f"{np.mean(dm):+.2f} ± {se(dm):.2f} %"])
+        tables[tag + "ensemble_laws"] = md_table(
+            ["configuration", "seeds (both laws)", "classic dγ_P/dN", "objective dγ_P/dN",
+             "objective − classic, paired", "Δ M_R, paired"], laws) if laws else "(no pairs run)"
         tables[tag + "ensemble"] = md_table(
             ["law", "integrator", "dt / bound", "seeds", f"dγ_P/dN (cycles {window[0]}–{window[1]})", "Δσ/⟨γ_R⟩ (P0)",
              "CPU s per cycle"],
