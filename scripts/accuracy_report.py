@@ -45,6 +45,24 @@ def run(name, runs=RUNS):
     return meta, cyc, ser
 
 
+def t_test_p(diffs):
+    """Two-sided p of a paired t test that the mean of `diffs` is zero (n - 1
+    degrees of freedom): the t density integrated by Simpson's rule, without
+    scipy."""
+    n = len(diffs)
+    if n < 2:
+        return float("nan")
+    sd = float(np.std(diffs, ddof=1))
+    if sd == 0.0:
+        return 0.0 if float(np.mean(diffs)) != 0.0 else 1.0
+    t, nu = abs(float(np.mean(diffs))) / (sd / math.sqrt(n)), n - 1
+    c = math.gamma((nu + 1) / 2) / (math.sqrt(nu * math.pi) * math.gamma(nu / 2))
+    x = np.linspace(0.0, t, 2001)
+    f = c * (1.0 + x * x / nu) ** (-(nu + 1) / 2)
+    inner = (x[1] - x[0]) / 3.0 * (f[0] + f[-1] + 4.0 * f[1:-1:2].sum() + 2.0 * f[2:-1:2].sum())
+    return max(0.0, 1.0 - 2.0 * inner)
+
+
 def fmt(v, digits=3):
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "–"
@@ -344,12 +362,12 @@ def packing_sections(runs, tag, cmd):
             dr = [st["by_seed"][sd][0] - rs[sd][0] for sd in common]
             dm = [100.0 * (st["by_seed"][sd][1] / rs[sd][1] - 1.0) for sd in common]
             paired.append([key[0], f"{key[1]} {key[2]:g}", f"Gear-5 {refk[2]:g}", len(common),
-                           f"{fmt(float(np.mean(dr)))} ± {fmt(se(dr), 2)}",
+                           f"{fmt(float(np.mean(dr)))} ± {fmt(se(dr), 2)}", f"{t_test_p(dr):.2f}",
                            f"{fmt(stats[refk]['rate_se'], 2)}",
-                           f"{np.mean(dm):+.2f} ± {se(dm):.2f} %"])
+                           f"{np.mean(dm):+.2f} ± {se(dm):.2f} %", f"{t_test_p(dm):.2f}"])
         tables[tag + "ensemble_paired"] = md_table(
-            ["law", "configuration", "against", "seeds (both ran)", "Δ dγ_P/dN, mean ± s.e. over seeds",
-             "s.e. of the reference's own mean", "Δ M_R, mean ± s.e."], paired) if paired else "(no pairs run)"
+            ["law", "configuration", "against", "seeds (both ran)", "Δ dγ_P/dN, mean ± s.e. over seeds", "p",
+             "s.e. of the reference's own mean", "Δ M_R, mean ± s.e.", "p"], paired) if paired else "(no pairs run)"
         # The two laws on the same packings (each seed's runs of both laws
         # start from the same checkpoint), per integrator and step.
         laws = []
@@ -365,10 +383,11 @@ def packing_sections(runs, tag, cmd):
             dm = [100.0 * (os_[sd][1] / cs[sd][1] - 1.0) for sd in common]
             laws.append([f"{key[1]} {key[2]:g}", len(common), f"{fmt(st['rate_mean'])} ± {fmt(st['rate_se'], 2)}",
                          f"{fmt(stats[other]['rate_mean'])} ± {fmt(stats[other]['rate_se'], 2)}",
-                         f"{fmt(float(np.mean(dr)))} ± {fmt(se(dr), 2)}", f"{np.mean(dm):+.2f} ± {se(dm):.2f} %"])
+                         f"{fmt(float(np.mean(dr)))} ± {fmt(se(dr), 2)}", f"{t_test_p(dr):.2f}",
+                         f"{np.mean(dm):+.2f} ± {se(dm):.2f} %", f"{t_test_p(dm):.2f}"])
         tables[tag + "ensemble_laws"] = md_table(
             ["configuration", "seeds (both laws)", "classic dγ_P/dN", "objective dγ_P/dN",
-             "objective − classic, paired", "Δ M_R, paired"], laws) if laws else "(no pairs run)"
+             "objective − classic, paired", "p", "Δ M_R, paired", "p"], laws) if laws else "(no pairs run)"
         tables[tag + "ensemble"] = md_table(
             ["law", "integrator", "dt / bound", "seeds", f"dγ_P/dN (cycles {window[0]}–{window[1]})", "Δσ/⟨γ_R⟩ (P0)",
              "CPU s per cycle"],
