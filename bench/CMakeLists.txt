@@ -38,3 +38,11 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(ratchet-team-barriers PRIVATE OpenMP::OpenMP_CXX)
   target_compile_definitions(ratchet-team-barriers PRIVATE RATCHET_HAVE_OPENMP)
 endif()
+
+# Do the two cores share a physical core or its caches? Register-only FMA,
+# an L2-sized and a DRAM-sized sum, each alone and on both cores at once
+# (bench/core_probe.sh prints it beside the engine's own probe).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_executable(ratchet-core-share core_share.cpp)
+  target_link_libraries(ratchet-core-share PRIVATE Threads::Threads)
+endif()

@@ -5,6 +5,8 @@
 # memory) to someone else, one or both slow down, and a two-thread figure
 # measured then says more about the host than about the engine. Run it
 # beside bench/threads.sh and quote it with the figure (docs/performance.md).
+# build/bench/ratchet-core-share tells which shared resource it is (the
+# cores' FMA units, L2, L3, memory, or the cache-line round trip between them).
 # usage: bench/core_probe.sh [PACKING.xyr] [STEPS=5000]   (default: LAMMPS's settled 4000 disks)
 #   env: RATCHET (default ./build/headless/ratchet), WARMUP (default 2000)
 set -euo pipefail

@@ -13,14 +13,21 @@
 #        time is the work's, not a spinning barrier's; active: threads spin at barriers;
 #        default: unset, libgomp's own choice, which spins a while before sleeping),
 #        PHASES=1 (also print each run's `ratchet phases` and `ratchet team` lines, with the time:
-#        where a slow round's time went)
+#        where a slow round's time went),
+#        SHARE=1 (before each round, print bench/core_share.cpp's fma, l2 and pingpong lines: whether
+#        the two cores shared one physical core, and what a cache line's round trip between them
+#        cost, just then; needs build/bench/ratchet-core-share)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 [ "$OMP_WAIT_POLICY" = default ] && unset OMP_WAIT_POLICY
 P=$1; ROUNDS=${2:-5}; STEPS=${3:-1000}; INTEGRATOR=${INTEGRATOR:-gear5}; CPUS=${CPUS:-0,1}; WARMUP=${WARMUP:-200}
-PHASES=${PHASES:-0}
+PHASES=${PHASES:-0}; SHARE=${SHARE:-0}
+SHARE_BIN=${SHARE_BIN:-$ROOT/build/bench/ratchet-core-share}
+if [ "$SHARE" = 1 ] && [ ! -x "$SHARE_BIN" ]; then
+  echo "error: SHARE=1 needs $SHARE_BIN (cmake --build build --target ratchet-core-share)" >&2; exit 1
+fi
 one() {
   local out
   out=$(taskset -c "$CPUS" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" \
@@ -30,6 +37,7 @@ one() {
 }
 w1=(); w2=(); c1=(); c2=()
 for r in $(seq "$ROUNDS"); do
+  if [ "$SHARE" = 1 ]; then "$SHARE_BIN" 1 fma,l2,pingpong | sed "s/^/round $r /" >&2; fi
   for t in 1 2; do
     line=$(one "$t")
     w=$(sed -n 's/.* particle-steps\/s=\([0-9.e+]*\).*/\1/p' <<<"$line")
