@@ -426,10 +426,11 @@ static World lattice_world(const std::vector<DiskSpec>& spec, int threads) {
   return w;
 }
 
-// check_world's parallel first scan (threads > 1) may only let through what
-// the serial checks pass: for each failure, the same message with 1 and 2
-// threads, and the kinetic-energy limit decided by the serial sum at the edge.
-TEST(HardCases, ThreadedRunChecksGiveTheSerialVerdicts) {
+// check_world's cheap first verdict (on one thread, or on the step's two)
+// may only let through what the scans that name failures pass: for each
+// failure, the same message as those scans alone, and the kinetic-energy
+// limit decided by the serial sum at the edge.
+TEST(HardCases, CheapVerdictGivesTheSerialVerdicts) {
   std::vector<DiskSpec> spec;
   for (int a = 0; a < 30; ++a)
     for (int b = 0; b < 30; ++b) spec.push_back({0.01 + 0.0195 * a, 0.01 + 0.0195 * b, 0.01, 0.01 * (a - b), 0.0, 0.0});
@@ -441,11 +442,11 @@ TEST(HardCases, ThreadedRunChecksGiveTheSerialVerdicts) {
   };
   World base = make();
   ASSERT_GT(base.contacts.pairs.size(), 1000u);
-  auto message = [](World& w, int threads, const RunLimits& lim) {
+  auto message = [](World& w, int threads, const RunLimits& lim, bool verdict_first = true) {
     w.threads = threads;
     w.parallel_min_pairs = 0;
     try {
-      check_world(w, "t", lim);
+      check_world(w, "t", lim, verdict_first);
     } catch (const RunError& e) {
       return std::string(e.what());
     }
@@ -471,7 +472,10 @@ TEST(HardCases, ThreadedRunChecksGiveTheSerialVerdicts) {
     c.spoil(w);
     RunLimits lim;
     lim.kinetic_max = c.kinetic_max;
-    const std::string serial = message(w, 1, lim), parallel = message(w, 2, lim);
+    // The scans that name the failure, alone; then the cheap verdict first,
+    // on one thread and on two.
+    const std::string serial = message(w, 1, lim, false), one = message(w, 1, lim), parallel = message(w, 2, lim);
+    EXPECT_EQ(serial, one) << c.name;
     EXPECT_EQ(serial, parallel) << c.name;
     const bool should_pass = std::string(c.name) == "intact" || c.kinetic_max == ke || c.kinetic_max == 2.0 * ke;
     EXPECT_EQ(should_pass, serial == "pass") << c.name << ": " << serial;
@@ -514,7 +518,7 @@ TEST(HardCases, ScanTakenWithTheStepGivesTheSerialVerdicts) {
       RunLimits lim;
       lim.kinetic_max = c.kinetic_max_factor * w.kinetic_energy();
       try {
-        check_world(w, "t", lim);
+        check_world(w, "t", lim, threads == 2);  // one thread: the scans that name failures, alone
         verdict[threads - 1] = "pass";
       } catch (const RunError& e) {
         verdict[threads - 1] = e.what();

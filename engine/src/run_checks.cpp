@@ -56,17 +56,22 @@ void record_clearance(const World& w, double c, double moved2) {
   if (moved2 >= 0.0) w.pair_clearance = {w.contacts.builds, c, std::sqrt(moved2)};
 }
 
-// The disks' checks below on w.threads threads, as one verdict: true only
-// when every disk passes them and the kinetic energy is clearly below its
-// limit; then the pairs, only if pairs_need_scan. The tests are the serial
-// loops' own, element by element, and the displacement and clearance are
-// maxima and minima (the same in any order); the kinetic energy is summed
-// in another order, so it passes only with a margin (1e-6 relative, far
-// above the ~N eps the order can change it by) and anything closer is left
-// to the serial sum. So whatever it returns, check_world's verdict and
-// message are the serial ones.
-bool all_pass_parallel(const World& w, const RunLimits& limits) {
-  const int np = static_cast<int>(w.contacts.pairs.size()), T = w.threads;
+// The disks' checks below as one verdict: true only when every disk passes
+// them and the kinetic energy is clearly below its limit; then the pairs,
+// only if pairs_need_scan. On w.threads threads when the step runs on them,
+// else on this one. It passes nothing the serial loops fail: its
+// finiteness flag catches every non-finite value (and, rarely, finite ones
+// whose sum overflows, left to the serial loops), the box and pair tests
+// are the serial loops' own on maxima and minima (the same in any order),
+// and the kinetic energy is summed in another order and
+// with the masses instead of their inverses, so it passes only with a
+// margin (1e-6 relative, far above the ~N eps either can change it by) and
+// anything closer is left to the serial sum. So whatever it returns,
+// check_world's verdict and message are the serial ones. It is the cheap
+// path: no division per disk, and no branch per disk and check.
+bool all_pass(const World& w, const RunLimits& limits) {
+  const int np = static_cast<int>(w.contacts.pairs.size());
+  const int T = w.threads > 1 && np >= w.parallel_min_pairs ? w.threads : 1;
   // The step's own scan if it took one (World::scan_with_step), else one
   // range of disks per member, the step's own (World::disk_cut): a thread
   // reads the disks whose lines its core holds already.
@@ -74,7 +79,8 @@ bool all_pass_parallel(const World& w, const RunLimits& limits) {
   const std::vector<World::DiskScan>* parts = &w.disk_scan;
   if (w.disk_scan_step != w.steps || static_cast<int>(w.disk_scan.size()) != T) {
     fresh.resize(T);
-    w.team().run([&](int t) { fresh[t] = w.scan_disks(w.disk_cut(t), w.disk_cut(t + 1)); });
+    if (T == 1) fresh[0] = w.scan_disks(0, static_cast<int>(w.disks.size()));
+    else w.team().run([&](int t) { fresh[t] = w.scan_disks(w.disk_cut(t), w.disk_cut(t + 1)); });
     parts = &fresh;
   }
   // Combined in member order. A centre outside [0, L] fails as the serial
@@ -90,10 +96,14 @@ bool all_pass_parallel(const World& w, const RunLimits& limits) {
   if (bad != 0 || !(limits.kinetic_max <= 0.0 || ke <= limits.kinetic_max * (1.0 - 1e-6))) return false;
   if (!pairs_need_scan(w, moved2)) return true;
   std::vector<double> clear(T);
-  w.team().run([&](int t) {
-    clear[t] = clearance(w, static_cast<int>(static_cast<long long>(np) * t / T),
-                         static_cast<int>(static_cast<long long>(np) * (t + 1) / T));
-  });
+  if (T == 1) {
+    clear[0] = clearance(w, 0, np);
+  } else {
+    w.team().run([&](int t) {
+      clear[t] = clearance(w, static_cast<int>(static_cast<long long>(np) * t / T),
+                           static_cast<int>(static_cast<long long>(np) * (t + 1) / T));
+    });
+  }
   double c = std::numeric_limits<double>::infinity();
   for (double ct : clear) c = std::min(c, ct);
   if (!(c > 0.0)) return false;
@@ -103,7 +113,7 @@ bool all_pass_parallel(const World& w, const RunLimits& limits) {
 
 }  // namespace
 
-void check_world(const World& w, const char* phase, const RunLimits& limits) {
+void check_world(const World& w, const char* phase, const RunLimits& limits, bool verdict_first) {
   const Disks& d = w.disks;
   const long long step = static_cast<long long>(w.steps);
   const double dt = w.law.dt;
@@ -116,12 +126,11 @@ void check_world(const World& w, const char* phase, const RunLimits& limits) {
            phase, name, step, w.walls.L[a], w.walls.v[a], w.walls.f_disks[a], w.walls.sigma[a], dt);
     }
   }
-  // With threads, one parallel scan first: a run that passes (nearly
-  // every call) skips the serial scans, which would otherwise be the largest
-  // serial part of a threaded run's step.
-  if (w.threads > 1 && static_cast<int>(w.contacts.pairs.size()) >= w.parallel_min_pairs &&
-      all_pass_parallel(w, limits))
-    return;
+  // The cheap verdict first: a run that passes (nearly every call) skips
+  // the scans below, which name what failed. They cost ~4 % of a
+  // one-thread step at N = 4000 (two divisions and nine branches per
+  // disk), and with threads they would be the largest serial part.
+  if (verdict_first && all_pass(w, limits)) return;
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];
   const double moved2 = w.contacts.moved2_since_build(d, 0, static_cast<int>(d.size()));
   for (std::size_t i = 0; i < d.size(); ++i) {

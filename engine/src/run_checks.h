@@ -28,7 +28,9 @@ struct RunLimits {
 //    no longer holds them apart);
 //  - kinetic energy above limits.kinetic_max.
 // `phase` prefixes the message ("preparation", "cyclic loading").
-void check_world(const World& w, const char* phase, const RunLimits& limits);
+// verdict_first = false skips the cheap verdict that passing runs stop at
+// (the verdicts and messages are the same; tests compare the two paths).
+void check_world(const World& w, const char* phase, const RunLimits& limits, bool verdict_first = true);
 
 // For input packings: the first pair (i < j) overlapping by more than the
 // smaller radius, as {i, j}, or {-1, -1}.

@@ -454,16 +454,19 @@ World::DiskScan World::scan_disks(int begin, int end) const {
     for (int i = begin; i < end; ++i)
       s.ke += 0.5 * (d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i]) / d.inv_m[i] + 0.5 * d.w[i] * d.w[i] / d.inv_I[i];
   }
+  // A value that is not finite makes its disk's sum times zero NaN, and the
+  // NaN stays: one add per disk where nine tests and branches were. A sum
+  // that overflows flags finite values too; check_world's serial scan then
+  // clears them.
+  double poison = 0.0;
   for (int i = begin; i < end; ++i) {
-    const bool ok = std::isfinite(d.x[i]) && std::isfinite(d.y[i]) && std::isfinite(d.phi[i]) &&
-                    std::isfinite(d.vx[i]) && std::isfinite(d.vy[i]) && std::isfinite(d.w[i]) &&
-                    std::isfinite(d.fx[i]) && std::isfinite(d.fy[i]) && std::isfinite(d.tq[i]);
-    s.bad += !ok;
+    poison += (d.x[i] + d.y[i] + d.phi[i] + d.vx[i] + d.vy[i] + d.w[i] + d.fx[i] + d.fy[i] + d.tq[i]) * 0.0;
     s.x_min = std::min(s.x_min, d.x[i]);
     s.x_max = std::max(s.x_max, d.x[i]);
     s.y_min = std::min(s.y_min, d.y[i]);
     s.y_max = std::max(s.y_max, d.y[i]);
   }
+  s.bad = !(poison == 0.0);
   s.moved2 = contacts.moved2_since_build(disks, begin, end);
   return s;
 }

@@ -109,9 +109,11 @@ class World {
   };
   mutable PairClearance pair_clearance;
   // The run checks' scan of the disks (check_world, run_checks.cpp) over
-  // [begin, end): how many have a non-finite state or force, their kinetic
-  // energy (summed in this range's order), the extent of their centres, and
-  // the largest squared displacement since the list's build (-1: no list).
+  // [begin, end): bad = 1 if any may have a non-finite state or force (also
+  // when a disk's values sum past the largest double: the serial scan then
+  // decides), their kinetic energy (summed in this range's order), the
+  // extent of their centres, and the largest squared displacement since the
+  // list's build (-1: no list).
   struct DiskScan {
     int bad = 0;
     double ke = 0.0;
