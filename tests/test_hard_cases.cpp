@@ -466,6 +466,9 @@ TEST(HardCases, CheapVerdictGivesTheSerialVerdicts) {
       {"energy at the limit", [](World&) {}, ke},
       {"energy just above the limit", [](World&) {}, ke * (1.0 - 1e-12)},
       {"energy well below the limit", [](World&) {}, 2.0 * ke},
+      // Finite, but their sum overflows: the cheap flag's false alarm, which
+      // the scans must clear.
+      {"huge finite forces on disk 10", [](World& w) { w.disks.fx[10] = w.disks.fy[10] = 1e308; }, 0.0},
   };
   for (const Case& c : cases) {
     World w = make();
@@ -477,7 +480,8 @@ TEST(HardCases, CheapVerdictGivesTheSerialVerdicts) {
     const std::string serial = message(w, 1, lim, false), one = message(w, 1, lim), parallel = message(w, 2, lim);
     EXPECT_EQ(serial, one) << c.name;
     EXPECT_EQ(serial, parallel) << c.name;
-    const bool should_pass = std::string(c.name) == "intact" || c.kinetic_max == ke || c.kinetic_max == 2.0 * ke;
+    const bool should_pass = std::string(c.name) == "intact" || std::string(c.name).starts_with("huge") ||
+                             c.kinetic_max == ke || c.kinetic_max == 2.0 * ke;
     EXPECT_EQ(should_pass, serial == "pass") << c.name << ": " << serial;
   }
 }
