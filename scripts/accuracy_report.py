@@ -294,9 +294,11 @@ def packing_sections(runs, tag, cmd):
         fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
         refs = {}
         for law, ls in (("classic", "-"), ("objective", "--")):
-            # The reference: the smallest Gear-5 step run (0.25 of its bound
-            # in the quick study; the full one may have run 0.5 only).
-            gear = sorted(k for k in ens if k[0] == law and k[1] == "gear5")
+            # The reference: the Gear-5 step run on the most packings, the
+            # smaller on a tie (0.25 of its bound in the quick study; 0.5 in
+            # the full one, where 0.25 ran on fewer packings and is compared
+            # with it on those).
+            gear = sorted((k for k in ens if k[0] == law and k[1] == "gear5"), key=lambda k: (-len(ens[k]), k[2]))
             if not gear:
                 continue
             refk = refs[law] = gear[0]
