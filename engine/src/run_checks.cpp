@@ -67,8 +67,8 @@ void record_clearance(const World& w, double c, double moved2) {
 // with the masses instead of their inverses, so it passes only with a
 // margin (1e-6 relative, far above the ~N eps either can change it by) and
 // anything closer is left to the serial sum. So whatever it returns,
-// check_world's verdict and message are the serial ones. It is the cheap
-// path: no division per disk, and no branch per disk and check.
+// check_world's verdict and message are the serial ones. No division and
+// no branch per disk.
 bool all_pass(const World& w, const RunLimits& limits) {
   const int np = static_cast<int>(w.contacts.pairs.size());
   const int T = w.threads > 1 && np >= w.parallel_min_pairs ? w.threads : 1;
@@ -127,9 +127,10 @@ void check_world(const World& w, const char* phase, const RunLimits& limits, boo
     }
   }
   // The cheap verdict first: a run that passes (nearly every call) skips
-  // the scans below, which name what failed. They cost ~4 % of a
-  // one-thread step at N = 4000 (two divisions and nine branches per
-  // disk), and with threads they would be the largest serial part.
+  // the scans below, which name what failed. They took ~5 % of a
+  // one-thread run's instructions at N = 4000 (two divisions and nine
+  // branches per disk; docs/performance.md, "Session 8"), and with threads
+  // they would be the largest serial part.
   if (verdict_first && all_pass(w, limits)) return;
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];
   const double moved2 = w.contacts.moved2_since_build(d, 0, static_cast<int>(d.size()));
