@@ -246,8 +246,9 @@ TEST(Sweep, ShippedSweepsExpandAndTheirPackingsExist) {
       if (line.rfind("runs/", 0) != 0) continue;
       ++runs;
       const auto keys = nlohmann::json::parse(line.substr(line.find(' ') + 1));
-      if (keys.contains("particles.packing") && !keys["particles.packing"].get<std::string>().empty())
+      if (keys.contains("particles.packing") && !keys["particles.packing"].get<std::string>().empty()) {
         EXPECT_TRUE(fs::exists(dir / keys["particles.packing"].get<std::string>())) << e.path() << ": " << line;
+      }
     }
     EXPECT_GT(runs, 0) << e.path();
   }
