@@ -167,6 +167,14 @@ double pingpong_ns(long trips) {
   return 1e9 * std::chrono::duration<double>(Clock::now() - t0).count() / static_cast<double>(trips);
 }
 
+// The time of day (UTC) for each line, to match runs against bench/threads.sh's.
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  char hms[16];
+  std::strftime(hms, sizeof hms, "%H:%M:%S", std::gmtime(&now));
+  return hms;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -225,12 +233,10 @@ int main(int argc, char** argv) {
       c1.push_back(both[1]);
     }
     const double x0 = median(a0), x1 = median(a1), b0 = median(c0), b1 = median(c1);
-    const std::time_t now = std::time(nullptr);
-    char hms[16];
-    std::strftime(hms, sizeof hms, "%H:%M:%S", std::gmtime(&now));
+    const std::string hms = utc_now();
     std::printf("SHARE %s %-4s %s: alone: core 0 %.2f, core 1 %.2f; together: core 0 %.2f, core 1 %.2f "
                 "(together/alone: %.2f, %.2f)\n",
-                hms, k.name, k.unit, x0, x1, b0, b1, b0 / x0, b1 / x1);
+                hms.c_str(), k.name, k.unit, x0, x1, b0, b1, b0 / x0, b1 / x1);
     std::fflush(stdout);
     for (auto& b : bufs) std::free(b);
   }
@@ -238,10 +244,8 @@ int main(int argc, char** argv) {
     std::vector<double> rt;
     pingpong_ns(100'000);
     for (int r = 0; r < repeats; ++r) rt.push_back(pingpong_ns(1'000'000));
-    const std::time_t now = std::time(nullptr);
-    char hms[16];
-    std::strftime(hms, sizeof hms, "%H:%M:%S", std::gmtime(&now));
-    std::printf("SHARE %s pingpong: a cache line core 0 -> core 1 -> core 0 in %.0f ns\n", hms, median(rt));
+    const std::string hms = utc_now();
+    std::printf("SHARE %s pingpong: a cache line core 0 -> core 1 -> core 0 in %.0f ns\n", hms.c_str(), median(rt));
   }
   return 0;
 }
