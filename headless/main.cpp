@@ -206,10 +206,14 @@ int main(int argc, char** argv) {
   resume->add_flag("--quiet", quiet, "no progress display");
   frame_options(resume);
 
-  auto* prepare = app.add_subcommand("prepare", "compress a sample to rest and save it as a packing file");
+  auto* prepare = app.add_subcommand("prepare", "compress a sample to rest at P0 and save it (packing or checkpoint)");
   prepare->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
   prepare->add_option("--set", sets, "override a scene key")->take_all();
-  prepare->add_option("--out", packing_out, "packing file to write (x y r text)")->required();
+  prepare->add_option("--out", packing_out,
+                      "file to write: FILE.xyr, the positions and radii (x y r text); any other name, a checkpoint of "
+                      "the prepared sample, which a scene starts from exactly as prepared with particles.packing = "
+                      "FILE and prep.start = \"as_prepared\"")
+      ->required();
   prepare->add_flag("--quiet", quiet, "no progress display");
 
   auto* bench = app.add_subcommand("bench", "time the engine: particle-steps per second");
@@ -331,7 +335,7 @@ int main(int argc, char** argv) {
         }
       }();
       make_frames(sim.scene());
-      out.truncate_to(meta);
+      out.truncate_to(meta, sim.scene().analysis.persistence_lags);
       const RunHooks hooks = frame_hooks(out_dir, false, sim.time(), quiet);
       if (threads > 0) sim.set_threads(threads);
       const int target = cycles >= 0 ? sim.cycle() + cycles : sim.scene().loading.cycles;
@@ -348,13 +352,22 @@ int main(int argc, char** argv) {
         return !g_interrupted.load();
       });
       progress.done();
-      write_packing(packing_out, sim.snapshot(false));
-      const Snapshot s = sim.snapshot(false);
-      double area = 0;
-      for (double r : s.r) area += M_PI * r * r;
-      std::fprintf(stderr, "wrote %s: %zu disks at rest at P0 = %g k_n, solid fraction %.4f, in %.1f s\n",
-                   packing_out.c_str(), s.r.size(), scene.loading.p0, area / (s.box_w * s.box_h),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      const bool as_text = fs::path(packing_out).extension() == ".xyr";
+      if (as_text) write_packing(packing_out, sim.snapshot(false));
+      else sim.save_checkpoint(packing_out);
+      const PackingState st = sim.prepared_state();
+      std::fprintf(stderr,
+                   "wrote %s (%s): %d disks at rest at P0 = %g k_n (prep.mu = %g), in %.1f s\n"
+                   "  solid fraction %.4f, z %.3f, without rattlers z %.3f; rattlers %d (%.1f %%); mean overlap "
+                   "%.3g mean radii\n",
+                   packing_out.c_str(), as_text ? "positions and radii" : "checkpoint, as prepared",
+                   scene.particles.count, scene.loading.p0, scene.prep.mu >= 0 ? scene.prep.mu : scene.contact.mu,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), st.phi, st.z,
+                   st.z_nr, st.rattlers, 100.0 * st.rattler_fraction, st.overlap_mean);
+      // The same on stdout, one line of key=value, for scripts (docs/model.md#preparation).
+      std::printf("phi=%.6f z=%.6f z_nr=%.6f rattler_fraction=%.6f overlap_mean=%.6g prep_mu=%g\n", st.phi, st.z,
+                  st.z_nr, st.rattler_fraction, st.overlap_mean,
+                  scene.prep.mu >= 0 ? scene.prep.mu : scene.contact.mu);
       return 0;
     }
     if (bench->parsed()) {

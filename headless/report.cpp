@@ -393,11 +393,13 @@ int run_report(const ReportOptions& o) {
         for (std::size_t i = 0; i < m.delta_sigma.size(); ++i) {
           const RegimeCell& c = m.at(i, j);
           regime_md += " " + c.majority + " (" + std::to_string(c.shakedown) + "/" + std::to_string(c.ratcheting) +
-                       "/" + std::to_string(c.collapse) + "/" + std::to_string(c.undetermined) + ") |";
+                       "/" + std::to_string(c.collapse) + "/" + std::to_string(c.relaxing) + "/" +
+                       std::to_string(c.undetermined) + ") |";
         }
         regime_md += "\n";
       }
-      regime_md += "\nRuns: shakedown/ratcheting/collapse/undetermined (fewer than 4 cycles); the rule is docs/model.md#regime.\n";
+      regime_md += "\nRuns: shakedown/ratcheting/collapse/relaxing (gamma_P falling)/undetermined (fewer than 4 cycles); "
+                   "the rule is docs/model.md#regime.\n";
       regime_figs.push_back({"regime_map.png", "Regime by majority over runs (delta sigma, mu)", m});
     }
 
@@ -510,7 +512,7 @@ int run_report(const ReportOptions& o) {
       Snapshot s = sim.snapshot(false);
       if (s.dx.size() == s.x.size() && !s.x.empty()) {
         VortexFigure v;
-        v.cells = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h);
+        v.cells = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, {}, s.rattler);
         // The ids of the run's tracking, from its cells file of this cycle.
         char name[64];
         std::snprintf(name, sizeof name, "fields/cells_%06d.csv", s.cycle);

@@ -196,6 +196,7 @@ void draw_regimes(const RegimeFigure& r, float W, float H) {
     if (name == "shakedown") return IM_COL32(120, 190, 120, 255);
     if (name == "ratcheting") return IM_COL32(240, 190, 80, 255);
     if (name == "collapse") return IM_COL32(220, 90, 80, 255);
+    if (name == "relaxing") return IM_COL32(130, 170, 220, 255);
     if (name == "none") return IM_COL32(245, 245, 245, 255);
     return IM_COL32(190, 190, 190, 255);
   };
@@ -207,7 +208,8 @@ void draw_regimes(const RegimeFigure& r, float W, float H) {
       dl->AddRectFilled(a, b, color(c.majority));
       dl->AddRect(a, b, IM_COL32(255, 255, 255, 255), 0, 0, 2);
       char t[96];
-      std::snprintf(t, sizeof t, "%s\n%d/%d/%d/%d", c.majority.c_str(), c.shakedown, c.ratcheting, c.collapse, c.undetermined);
+      std::snprintf(t, sizeof t, "%s\n%d/%d/%d/%d/%d", c.majority.c_str(), c.shakedown, c.ratcheting, c.collapse,
+                    c.relaxing, c.undetermined);
       dl->AddText(ImVec2(a.x + 6, a.y + 6), IM_COL32(20, 20, 20, 255), t);
     }
   char t[64];
@@ -220,7 +222,7 @@ void draw_regimes(const RegimeFigure& r, float W, float H) {
     dl->AddText(ImVec2(x0 - 40, y1 - ch * (static_cast<float>(j) + 0.5f) - 7), IM_COL32(30, 30, 30, 255), t);
   }
   dl->AddText(ImVec2(0.5f * (x0 + x1) - 60, y1 + 26), IM_COL32(30, 30, 30, 255),
-              "delta sigma / P0   (runs: shakedown/ratcheting/collapse/undetermined)");
+              "delta sigma / P0   (runs: shakedown/ratcheting/collapse/relaxing/undetermined)");
   dl->AddText(ImVec2(8, 0.5f * (y0 + y1)), IM_COL32(30, 30, 30, 255), "mu");
 }
 

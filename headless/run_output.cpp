@@ -48,7 +48,7 @@ void fault_point(const char* where, int cycle) {
 constexpr const char* kSeriesHeader = "t,sigma1,sigma2,sigma1_wall,sigma2_wall,eps1,eps2,gamma,q,sliding,kinetic\n";
 constexpr const char* kCyclesHeader =
     "cycle,t,gamma_p,rate,eps1,eps2,eps1_r,eps2_r,gamma_r,m_r,zeta,a_h,b_l,b_u,sliding_mean,sliding_peak,phi,z,"
-    "work,d_kinetic,d_elastic,friction,viscous,imbalance\n";
+    "work,d_kinetic,d_elastic,friction,viscous,imbalance,rattlers,z_nr,overlap_mean\n";
 
 std::int64_t file_size(std::FILE* f) {
   const long p = std::ftell(f);
@@ -91,7 +91,8 @@ RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create output directory '" + dir + "': " + ec.message());
-  for (const char* f : {"checkpoint.bin", "cycles.csv", "series.csv", "summary.json", "vortex.csv", "vortex_lives.csv"}) {
+  for (const char* f : {"checkpoint.bin", "cycles.csv", "series.csv", "summary.json", "vortex.csv", "vortex_lives.csv",
+                        "persistence.csv"}) {
     if (!fs::exists(fs::path(dir) / f)) continue;
     if (!force)
       throw std::invalid_argument("'" + dir + "' holds a run already (" + f +
@@ -110,7 +111,7 @@ RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool 
   std::fputs(kSeriesHeader, o.series_);
   std::fputs(kCyclesHeader, o.cycles_);
   o.flush();
-  if (sim.scene().output.fields) o.vortex_.create(dir);
+  if (sim.scene().output.fields) o.vortex_.create(dir, sim.scene().analysis.persistence_lags);
   return o;
 }
 
@@ -129,7 +130,7 @@ RunOutput RunOutput::reopen(const std::string& dir) {
   return o;
 }
 
-void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta) {
+void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta, int persistence_lags) {
   // Cut the CSV files back to what they held when the checkpoint was taken:
   // rows written after it are recomputed, bit for bit.
   for (const char* name : {"series.csv", "cycles.csv"}) {
@@ -148,7 +149,7 @@ void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta) {
   }
   open_appending();
   const auto c = meta.find("vortex.cycle");
-  vortex_.reopen(dir_, meta, c == meta.end() ? 0 : static_cast<int>(c->second));
+  vortex_.reopen(dir_, meta, c == meta.end() ? 0 : static_cast<int>(c->second), persistence_lags);
 }
 
 void RunOutput::open_appending() {
@@ -175,10 +176,10 @@ void RunOutput::series(const SeriesSample& s) {
 void RunOutput::cycle(const CycleRecord& c) {
   std::fprintf(cycles_,
                "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g\n",
                c.cycle, c.t, c.gamma_p, c.rate, c.eps1, c.eps2, c.eps1_r, c.eps2_r, c.gamma_r, c.m_r, c.zeta, c.a_h,
                c.b_l, c.b_u, c.sliding_mean, c.sliding_peak, c.phi, c.z, c.work, c.d_kinetic, c.d_elastic,
-               c.friction, c.viscous, c.imbalance);
+               c.friction, c.viscous, c.imbalance, static_cast<int>(c.rattlers), c.z_nr, c.overlap_mean);
   flush();
   fault_point("row", c.cycle);
 }
@@ -219,13 +220,15 @@ void RunOutput::fields(const Simulation& sim) {
   if (sc.output.fields) {
     // Displacement of each disk centre over the cycle just finished, at its
     // end position (the uniform box deformation is not removed here: it is
-    // a view's choice; eps1 and eps2 in cycles.csv give it).
+    // a view's choice; eps1 and eps2 in cycles.csv give it), and whether the
+    // disk was a rattler of the cycle (ratchet/rattlers.h).
     const Snapshot s = sim.snapshot(false);
-    std::string text = "i,x,y,r,dx,dy\n";
+    std::string text = "i,x,y,r,dx,dy,rattler\n";
     char row[256];
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      std::snprintf(row, sizeof row, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g\n", i, s.x[i], s.y[i], s.r[i],
-                    s.dx.empty() ? 0.0 : s.dx[i], s.dy.empty() ? 0.0 : s.dy[i]);
+      std::snprintf(row, sizeof row, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", i, s.x[i], s.y[i], s.r[i],
+                    s.dx.empty() ? 0.0 : s.dx[i], s.dy.empty() ? 0.0 : s.dy[i],
+                    s.rattler.empty() ? 0 : static_cast<int>(s.rattler[i]));
       text += row;
     }
     std::snprintf(name, sizeof name, "displacement_%06d.csv", sim.cycle());
@@ -297,6 +300,16 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim.state_hash()));
   j["state_hash"] = hash;
+  const PackingState& ps = sim.prepared_state();
+  j["preparation"] = {
+      {"note", "the packing when cyclic loading began (docs/model.md#preparation); z_nr and phi_nr without its "
+               "rattlers"},
+      {"mu", sim.scene().prep.mu >= 0 ? sim.scene().prep.mu : sim.scene().contact.mu},
+      {"start", to_string(sim.scene().prep.start)},
+      {"phi", ps.phi}, {"z", ps.z}, {"z_nr", ps.z_nr}, {"rattler_fraction", ps.rattler_fraction},
+      {"rattlers", ps.rattlers}, {"overlap_mean", ps.overlap_mean}};
+  j["late_means"]["rattlers"] = late_mean(c, [](const CycleRecord& x) { return x.rattlers; });
+  j["late_means"]["z_nr"] = late_mean(c, [](const CycleRecord& x) { return x.z_nr; });
   j["files"] = {"scene.json", "series.csv", "cycles.csv", "checkpoint.bin"};
   if (vortex_.active()) {
     j["vortex"] = vortex_.summary();

@@ -27,7 +27,7 @@ class RunOutput {
   void vtk(const Simulation& sim);
   void fields(const Simulation& sim);
   void summary(const Simulation& sim, double steps_per_s, const std::string& status);
-  void truncate_to(const std::map<std::string, std::int64_t>& meta);
+  void truncate_to(const std::map<std::string, std::int64_t>& meta, int persistence_lags);
 
   const std::string& dir() const { return dir_; }
   std::string checkpoint_path() const { return dir_ + "/checkpoint.bin"; }

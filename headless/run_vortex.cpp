@@ -1,6 +1,8 @@
 #include "run_vortex.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -15,7 +17,9 @@ namespace ratchet {
 namespace {
 
 constexpr const char* kVortexHeader =
-    "cycle,cells,cells_ccw,cells_cw,mean_radius,mean_abs_rotation,omega_rms,mean_age,max_age,ended\n";
+    "cycle,cells,cells_ccw,cells_cw,mean_radius,mean_abs_rotation,omega_rms,mean_age,max_age,ended,rattlers,box_w,"
+    "box_h\n";
+constexpr const char* kPersistenceHeader = "cycle,lag,disks,c_nonaffine,c_nonaffine_all,nodes,c_vorticity\n";
 constexpr const char* kLivesHeader = "id,sense,born,last,lifetime,mean_radius\n";
 constexpr const char* kCellsHeader = "id,sense,cx,cy,nodes,area,radius,circulation,rotation,peak,born,age,radius_sum\n";
 
@@ -39,6 +43,12 @@ std::vector<std::vector<double>> read_rows(const std::string& path) {
     rows.push_back(std::move(r));
   }
   return rows;
+}
+
+std::string displacement_path(const std::string& dir, int cycle) {
+  char name[64];
+  std::snprintf(name, sizeof name, "displacement_%06d.csv", cycle);
+  return (fs::path(dir) / "fields" / name).string();
 }
 
 std::string cells_path(const std::string& dir, int cycle) {
@@ -67,15 +77,64 @@ std::vector<VortexCell> read_vortex_cells(const std::string& path) {
   return cells;
 }
 
+DisplacementField read_displacement_field(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path + "': " + std::strerror(errno));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    std::string n;
+    while (std::getline(ss, n, ',')) names.push_back(n);
+  }
+  auto column = [&](const char* name) -> int {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+  };
+  const int cx = column("x"), cy = column("y"), cdx = column("dx"), cdy = column("dy"), cr = column("rattler");
+  if (cx < 0 || cy < 0 || cdx < 0 || cdy < 0)
+    throw std::invalid_argument("'" + path + "' lacks one of the columns x, y, dx, dy");
+  DisplacementField f;
+  f.has_rattlers = cr >= 0;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty()) continue;
+    std::vector<double> r;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) {
+      char* end = nullptr;
+      r.push_back(std::strtod(cell.c_str(), &end));
+      if (end == cell.c_str())
+        throw std::invalid_argument("'" + path + "' line " + std::to_string(row) + ": '" + cell + "' is not a number");
+    }
+    if (r.size() != names.size())
+      throw std::invalid_argument("'" + path + "' line " + std::to_string(row) + ": " + std::to_string(r.size()) +
+                                  " columns, the header has " + std::to_string(names.size()));
+    f.x.push_back(r[static_cast<std::size_t>(cx)]);
+    f.y.push_back(r[static_cast<std::size_t>(cy)]);
+    f.dx.push_back(r[static_cast<std::size_t>(cdx)]);
+    f.dy.push_back(r[static_cast<std::size_t>(cdy)]);
+    f.rattler.push_back(cr >= 0 && r[static_cast<std::size_t>(cr)] != 0.0);
+  }
+  return f;
+}
+
 RunVortex::RunVortex(RunVortex&& o) noexcept
-    : dir_(std::move(o.dir_)), vortex_(o.vortex_), lives_(o.lives_), tracker_(std::move(o.tracker_)) {
-  o.vortex_ = o.lives_ = nullptr;
+    : dir_(std::move(o.dir_)), vortex_(o.vortex_), lives_(o.lives_), persistence_(o.persistence_),
+      persistence_fields_(std::move(o.persistence_fields_)), params_(o.params_), tracker_(std::move(o.tracker_)) {
+  o.vortex_ = o.lives_ = o.persistence_ = nullptr;
 }
 
 RunVortex& RunVortex::operator=(RunVortex&& o) noexcept {
   std::swap(dir_, o.dir_);
   std::swap(vortex_, o.vortex_);
   std::swap(lives_, o.lives_);
+  std::swap(persistence_, o.persistence_);
+  std::swap(persistence_fields_, o.persistence_fields_);
+  std::swap(params_, o.params_);
   std::swap(tracker_, o.tracker_);
   return *this;
 }
@@ -83,10 +142,15 @@ RunVortex& RunVortex::operator=(RunVortex&& o) noexcept {
 RunVortex::~RunVortex() {
   if (vortex_) std::fclose(vortex_);
   if (lives_) std::fclose(lives_);
+  if (persistence_) std::fclose(persistence_);
 }
 
-void RunVortex::create(const std::string& dir) {
+void RunVortex::create(const std::string& dir, int lags) {
   dir_ = dir;
+  persistence_fields_ = FieldPersistence(lags);
+  persistence_ = std::fopen((dir + "/persistence.csv").c_str(), "w");
+  if (!persistence_) fail("write", dir + "/persistence.csv");
+  std::fputs(kPersistenceHeader, persistence_);
   vortex_ = std::fopen((dir + "/vortex.csv").c_str(), "w");
   if (!vortex_) fail("write", dir + "/vortex.csv");
   lives_ = std::fopen((dir + "/vortex_lives.csv").c_str(), "w");
@@ -96,11 +160,12 @@ void RunVortex::create(const std::string& dir) {
   flush();
 }
 
-void RunVortex::reopen(const std::string& dir, const std::map<std::string, std::int64_t>& meta, int cycle) {
+void RunVortex::reopen(const std::string& dir, const std::map<std::string, std::int64_t>& meta, int cycle,
+                       int lags) {
   dir_ = dir;
   const auto it_v = meta.find("vortex.csv.bytes");
   if (it_v == meta.end()) return;  // fields were off (or the run predates vortex output)
-  for (const char* name : {"vortex.csv", "vortex_lives.csv"}) {
+  for (const char* name : {"vortex.csv", "vortex_lives.csv", "persistence.csv"}) {
     const auto it = meta.find(std::string(name) + ".bytes");
     const fs::path p = fs::path(dir) / name;
     std::error_code ec;
@@ -115,6 +180,18 @@ void RunVortex::reopen(const std::string& dir, const std::map<std::string, std::
   if (!vortex_) fail("append to", dir + "/vortex.csv");
   lives_ = std::fopen((dir + "/vortex_lives.csv").c_str(), "a");
   if (!lives_) fail("append to", dir + "/vortex_lives.csv");
+  persistence_ = std::fopen((dir + "/persistence.csv").c_str(), "a");
+  if (!persistence_) fail("append to", dir + "/persistence.csv");
+  // The correlations' memory: the last `lags` cycles' fields, found again
+  // from their displacement files and the exact boxes vortex.csv keeps.
+  persistence_fields_ = FieldPersistence(lags);
+  for (const auto& r : read_rows(dir + "/vortex.csv")) {
+    if (r.size() < 13 || r[0] > cycle || r[0] <= cycle - lags) continue;
+    const int c = static_cast<int>(r[0]);
+    const DisplacementField f = read_displacement_field(displacement_path(dir, c));
+    const VortexCells cells = find_vortex_cells(f.x, f.y, f.dx, f.dy, r[11], r[12], params_, f.rattler);
+    persistence_fields_.update(make_cycle_field(c, f.x, f.y, f.dx, f.dy, f.rattler, cells));
+  }
   std::vector<VortexCell> live;
   if (cycle > 0 && fs::exists(cells_path(dir, cycle))) live = read_vortex_cells(cells_path(dir, cycle));
   const auto it_n = meta.find("vortex.next_id");
@@ -124,19 +201,27 @@ void RunVortex::reopen(const std::string& dir, const std::map<std::string, std::
 void RunVortex::flush() {
   if (std::fflush(vortex_) != 0) fail("write", dir_ + "/vortex.csv");
   if (std::fflush(lives_) != 0) fail("write", dir_ + "/vortex_lives.csv");
+  if (std::fflush(persistence_) != 0) fail("write", dir_ + "/persistence.csv");
 }
 
 void RunVortex::cycle(const Simulation& sim) {
   if (!vortex_) return;
   const Snapshot s = sim.snapshot(false);
   if (s.dx.size() != s.x.size()) return;
-  cycle(sim.cycle(), s.x, s.y, s.dx, s.dy, s.box_w, s.box_h);
+  cycle(sim.cycle(), s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, s.rattler);
 }
 
 void RunVortex::cycle(int cycle, const std::vector<double>& x, const std::vector<double>& y,
-                      const std::vector<double>& dx, const std::vector<double>& dy, double box_w, double box_h) {
+                      const std::vector<double>& dx, const std::vector<double>& dy, double box_w, double box_h,
+                      const std::vector<std::uint8_t>& excluded) {
   if (!vortex_) return;
-  VortexCells found = find_vortex_cells(x, y, dx, dy, box_w, box_h, params_);
+  VortexCells found = find_vortex_cells(x, y, dx, dy, box_w, box_h, params_, excluded);
+  for (const FieldCorrelation& c :
+       persistence_fields_.update(make_cycle_field(cycle, x, y, dx, dy, excluded, found)))
+    std::fprintf(persistence_, "%d,%d,%d,%.9g,%.9g,%d,%.9g\n", c.cycle, c.lag, c.disks, c.nonaffine, c.nonaffine_all,
+                 c.nodes, c.vorticity);
+  int n_rattlers = 0;
+  for (std::uint8_t v : excluded) n_rattlers += v;
   const std::size_t ended_before = tracker_.ended().size();
   tracker_.update(cycle, found);
   std::string text = kCellsHeader;
@@ -163,9 +248,10 @@ void RunVortex::cycle(int cycle, const std::vector<double>& x, const std::vector
   }
   const auto n = static_cast<double>(found.cells.size());
   const std::size_t ended = tracker_.ended().size() - ended_before;
-  std::fprintf(vortex_, "%d,%zu,%d,%zu,%.9g,%.9g,%.9g,%.9g,%d,%zu\n", cycle, found.cells.size(), ccw,
+  // The box at full precision: a resumed run finds the last cycles' fields again with it.
+  std::fprintf(vortex_, "%d,%zu,%d,%zu,%.9g,%.9g,%.9g,%.9g,%d,%zu,%d,%.17g,%.17g\n", cycle, found.cells.size(), ccw,
                found.cells.size() - static_cast<std::size_t>(ccw), n > 0 ? r_sum / n : 0.0, n > 0 ? rot_sum / n : 0.0,
-               found.omega_rms, n > 0 ? age_sum / n : 0.0, max_age, ended);
+               found.omega_rms, n > 0 ? age_sum / n : 0.0, max_age, ended, n_rattlers, box_w, box_h);
   for (std::size_t k = ended_before; k < tracker_.ended().size(); ++k) {
     const VortexLife& l = tracker_.ended()[k];
     std::fprintf(lives_, "%d,%d,%d,%d,%d,%.9g\n", l.id, l.sense, l.born, l.last, l.lifetime(), l.mean_radius);
@@ -178,6 +264,7 @@ void RunVortex::add_meta(std::map<std::string, std::int64_t>& meta) {
   flush();
   meta["vortex.csv.bytes"] = std::ftell(vortex_);
   meta["vortex_lives.csv.bytes"] = std::ftell(lives_);
+  meta["persistence.csv.bytes"] = std::ftell(persistence_);
   meta["vortex.next_id"] = tracker_.next_id();
 }
 
@@ -194,19 +281,44 @@ nlohmann::json RunVortex::summary() const {
   double mean_count = 0;
   for (double c : counts) mean_count += c;
   if (!counts.empty()) mean_count /= static_cast<double>(counts.size());
+  // Mean correlation per lag over the run's cycles (NaNs, where grids differ, left out).
+  std::map<int, std::array<double, 4>> by_lag;  // sum C_nonaffine, sum C_all, sum C_vorticity, rows with vorticity
+  std::map<int, int> rows_at;
+  for (const auto& r : read_rows(dir_ + "/persistence.csv")) {
+    if (r.size() < 7) continue;
+    const int lag = static_cast<int>(r[1]);
+    auto& acc = by_lag[lag];
+    acc[0] += r[3], acc[1] += r[4];
+    if (std::isfinite(r[6])) acc[2] += r[6], acc[3] += 1;
+    ++rows_at[lag];
+  }
+  json persistence = json::array();
+  for (const auto& [lag, acc] : by_lag) {
+    const double k = rows_at[lag];
+    persistence.push_back({{"lag", lag}, {"cycles", rows_at[lag]}, {"c_nonaffine", acc[0] / k},
+                           {"c_nonaffine_all_disks", acc[1] / k},
+                           {"c_vorticity", acc[3] > 0 ? json(acc[2] / acc[3]) : json(nullptr)}});
+  }
   std::sort(life.begin(), life.end());
   double mean_life = 0;
   for (int l : life) mean_life += l;
   if (!life.empty()) mean_life /= static_cast<double>(life.size());
-  return json{{"note", "cells of the per-cycle displacement field (ratchet/vortex.h); lifetimes in cycles, "
-                       "open cells counted up to the last cycle"},
+  return json{{"note", "cells of the per-cycle displacement field with each cycle's rattlers left out "
+                       "(ratchet/vortex.h, ratchet/rattlers.h); lifetimes in cycles, open cells counted up to the "
+                       "last cycle"},
+              {"persistence",
+               {{"note", "mean over cycles of the correlation between the fields of cycles N and N - lag "
+                         "(persistence.csv; docs/model.md#persistence): c_nonaffine, the rattler-free non-affine "
+                         "displacement per disk; c_vorticity, its coarse-grained vorticity per grid node; "
+                         "c_nonaffine_all_disks, the same field with rattlers kept in the fit and the sum"},
+                {"lags", persistence}}},
               {"mean_cells_per_cycle", mean_count},
               {"cells_tracked", life.size()},
               {"cells_ended", n_ended},
               {"mean_lifetime", mean_life},
               {"median_lifetime", life.empty() ? 0 : life[life.size() / 2]},
               {"max_lifetime", life.empty() ? 0 : life.back()},
-              {"files", {"vortex.csv", "vortex_lives.csv", "fields/cells_NNNNNN.csv"}}};
+              {"files", {"vortex.csv", "vortex_lives.csv", "persistence.csv", "fields/cells_NNNNNN.csv"}}};
 }
 
 }  // namespace ratchet

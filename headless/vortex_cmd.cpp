@@ -84,6 +84,15 @@ int run_vortex_cmd(const VortexCmdOptions& o) {
     const double L10 = sim.loading_box(0), L20 = sim.loading_box(1);
     if (!(L10 > 0 && L20 > 0)) throw std::invalid_argument("'" + dir.string() + "' has not started cyclic loading");
     const auto cyc = read_columns(dir / "cycles.csv");
+    // The boxes exactly as the run saw them (its vortex.csv), when it has them;
+    // else from L_k0 and the strains (the same to the last bits or so).
+    std::map<int, std::pair<double, double>> boxes;
+    if (fs::exists(dir / "vortex.csv")) {
+      const auto v = read_columns(dir / "vortex.csv");
+      if (v.count("box_w") && v.count("box_h") && v.count("cycle"))
+        for (std::size_t k = 0; k < v.at("cycle").size(); ++k)
+          boxes[static_cast<int>(v.at("cycle")[k])] = {v.at("box_w")[k], v.at("box_h")[k]};
+    }
     for (const char* k : {"cycle", "eps1", "eps2"})
       if (!cyc.count(k)) throw std::invalid_argument("'" + (dir / "cycles.csv").string() + "' has no column " + k);
     VortexParams vp;
@@ -97,31 +106,37 @@ int run_vortex_cmd(const VortexCmdOptions& o) {
     fs::create_directories(out);
     RunVortex rv;
     rv.set_params(vp, tp);
-    rv.create(out.string());
+    rv.create(out.string(), sim.scene().analysis.persistence_lags);
     int found = 0;
+    bool without_rattlers = false;
     for (std::size_t k = 0; k < cyc.at("cycle").size(); ++k) {
       const int c = static_cast<int>(cyc.at("cycle")[k]);
       char name[64];
       std::snprintf(name, sizeof name, "displacement_%06d.csv", c);
       const fs::path f = dir / "fields" / name;
       if (!fs::exists(f)) continue;
-      const auto d = read_columns(f);
-      for (const char* col : {"x", "y", "dx", "dy"})
-        if (!d.count(col)) throw std::invalid_argument("'" + f.string() + "' has no column " + col);
-      const double w = L10 * (1.0 - cyc.at("eps1")[k]), h = L20 * (1.0 - cyc.at("eps2")[k]);
+      const DisplacementField d = read_displacement_field(f.string());
+      if (!d.has_rattlers) without_rattlers = true;
+      const auto box = boxes.find(c);
+      const double w = box != boxes.end() ? box->second.first : L10 * (1.0 - cyc.at("eps1")[k]);
+      const double h = box != boxes.end() ? box->second.second : L20 * (1.0 - cyc.at("eps2")[k]);
       // Spacing and kernel are given in mean spacings of this cycle's box.
-      const double a = std::sqrt(w * h / static_cast<double>(d.at("x").size()));
+      const double a = std::sqrt(w * h / static_cast<double>(d.x.size()));
       rv.set_spacing(o.spacing * a, o.kernel * a);
-      rv.cycle(c, d.at("x"), d.at("y"), d.at("dx"), d.at("dy"), w, h);
+      rv.cycle(c, d.x, d.y, d.dx, d.dy, w, h, d.rattler);
       ++found;
     }
     if (found == 0)
       throw std::invalid_argument("'" + dir.string() + "' has no fields/displacement_NNNNNN.csv: run it with " +
                                   "--set output.fields=true");
+    if (without_rattlers)
+      std::fprintf(stderr, "note: some displacement files have no rattler column (written before rattlers were "
+                           "recorded): all their disks were used\n");
     const auto s = rv.summary();
     if (!o.quiet)
       std::printf("%d cycles re-analysed (kernel %s, threshold %s): %.2f cells per cycle, %d tracked, lifetime mean %.2f, "
-                  "median %d, longest %d cycles\nwritten: %s/{vortex.csv,vortex_lives.csv,fields/cells_NNNNNN.csv}\n",
+                  "median %d, longest %d cycles (rattlers left out)\nwritten: "
+                  "%s/{vortex.csv,vortex_lives.csv,persistence.csv,fields/cells_NNNNNN.csv}\n",
                   found, o.kernel > 0 ? (tag(o.kernel) + " spacings").c_str() : "= grid spacing", tag(o.threshold).c_str(),
                   s["mean_cells_per_cycle"].get<double>(), s["cells_tracked"].get<int>(),
                   s["mean_lifetime"].get<double>(), s["median_lifetime"].get<int>(), s["max_lifetime"].get<int>(),

@@ -13,7 +13,12 @@ prints the mean over n of the Pearson correlation between
     width KERNEL mean disk spacings on a grid (its analytic derivative;
     nodes closer than KERNEL to the packing's edge left out).
 Written in numpy from the displacement files alone, sharing no code with
-engine/src/vortex.cpp.
+engine/src/observe/vortex_cells.cpp.
+
+Rattlers (the files' `rattler` column, docs/model.md#rattlers) are left out
+of the affine fit, the coarse-graining and the per-disk correlation (a disk
+counts at lag k when it is no rattler in either cycle); --keep-rattlers keeps
+them, for comparison with a rattler-blind analysis.
 
 --from N drops the cycles before N (the post-compaction transient).
 --control RUN_B adds, per run, the same correlation between the run and
@@ -21,7 +26,7 @@ RUN_B at the same cycle (lag 0): for another run of the same packing (the
 other tangential law, a different step) that is the level two fields share
 through the packing's geometry alone, the baseline to read the lags against.
 
-usage: scripts/vortex_persistence.py [--kernel 3] [--lags 1 2 3 5 10] [--from N] [--control RUN_B]
+usage: scripts/vortex_persistence.py [--kernel 3] [--lags 1 2 3 5 10] [--from N] [--control RUN_B] [--keep-rattlers]
                                      RUN_DIR [RUN_DIR ...]
 """
 import argparse
@@ -32,15 +37,21 @@ import sys
 import numpy as np
 
 
-def load(path):
-    d = np.loadtxt(path, delimiter=",", skiprows=1)
-    return d[:, 1], d[:, 2], d[:, 3], d[:, 4], d[:, 5]  # x y r dx dy
+def load(path, keep_rattlers):
+    with open(path) as f:
+        names = f.readline().strip().split(",")
+    d = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    col = {n: d[:, k] for k, n in enumerate(names)}
+    rattler = col["rattler"] != 0 if ("rattler" in col and not keep_rattlers) else np.zeros(len(d), bool)
+    return col["x"], col["y"], col["r"], col["dx"], col["dy"], rattler
 
 
-def residual(x, y, dx, dy):
+def residual(x, y, dx, dy, rattler):
+    """The displacement minus its least-squares affine part, fitted to the non-rattlers."""
     A = np.column_stack([np.ones_like(x), x, y])
-    cx, *_ = np.linalg.lstsq(A, dx, rcond=None)
-    cy, *_ = np.linalg.lstsq(A, dy, rcond=None)
+    keep = ~rattler
+    cx, *_ = np.linalg.lstsq(A[keep], dx[keep], rcond=None)
+    cy, *_ = np.linalg.lstsq(A[keep], dy[keep], rcond=None)
     return dx - A @ cx, dy - A @ cy
 
 
@@ -71,6 +82,7 @@ def main():
     ap.add_argument("--lags", type=int, nargs="+", default=[1, 2, 3, 5, 10])
     ap.add_argument("--from", dest="first", type=int, default=1)
     ap.add_argument("--control")
+    ap.add_argument("--keep-rattlers", action="store_true")
     ap.add_argument("runs", nargs="+")
     a = ap.parse_args()
     print("run,lag,pairs,disk_displacement_corr,vorticity_corr")
@@ -82,10 +94,18 @@ def main():
                      "(run with output.fields=true)")
         fields = []
         for f in files:
-            x, y, r, dx, dy = load(f)
-            ux, uy = residual(x, y, dx, dy)
-            fields.append((x, y, r, ux, uy))
+            x, y, r, dx, dy, rat = load(f, a.keep_rattlers)
+            ux, uy = residual(x, y, dx, dy, rat)
+            fields.append((x, y, r, ux, uy, rat))
         return fields
+
+    def disk_corr(f, g):
+        keep = ~(f[5] | g[5])
+        return corr(np.concatenate([f[3][keep], f[4][keep]]), np.concatenate([g[3][keep], g[4][keep]]))
+
+    def vort(f, gx, gy, s):
+        keep = ~f[5]
+        return vorticity(f[0][keep], f[1][keep], f[3][keep], f[4][keep], gx, gy, s)
 
     control = read_run(a.control) if a.control else None
     for run in a.runs:
@@ -100,19 +120,16 @@ def main():
         gy1 = np.arange(lo_y, hi_y, a_sp)
         GX, GY = np.meshgrid(gx1, gy1)
         gx, gy = GX.ravel(), GY.ravel()
-        om = [vorticity(f[0], f[1], f[3], f[4], gx, gy, s) for f in fields]
+        om = [vort(f, gx, gy, s) for f in fields]
         if control:
             m = min(len(fields), len(control))
-            cd = [corr(np.concatenate([fields[n][3], fields[n][4]]), np.concatenate([control[n][3], control[n][4]]))
-                  for n in range(m)]
-            cv = [corr(om[n], vorticity(control[n][0], control[n][1], control[n][3], control[n][4], gx, gy, s))
-                  for n in range(m)]
+            cd = [disk_corr(fields[n], control[n]) for n in range(m)]
+            cv = [corr(om[n], vort(control[n], gx, gy, s)) for n in range(m)]
             print(f"{run} vs {a.control},0,{m},{np.mean(cd):.3f},{np.mean(cv):.3f}")
         for lag in a.lags:
             if lag >= len(fields):
                 continue
-            cd = [corr(np.concatenate([fields[n][3], fields[n][4]]), np.concatenate([fields[n + lag][3], fields[n + lag][4]]))
-                  for n in range(len(fields) - lag)]
+            cd = [disk_corr(fields[n], fields[n + lag]) for n in range(len(fields) - lag)]
             cv = [corr(om[n], om[n + lag]) for n in range(len(fields) - lag)]
             print(f"{run},{lag},{len(cd)},{np.mean(cd):.3f},{np.mean(cv):.3f}")
 

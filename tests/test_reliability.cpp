@@ -141,8 +141,10 @@ TEST(Checkpoint, ConsistentChecksumButImpossibleStateIsRefused) {
   const std::string bytes = slurp(path);
   // The file ends with: ... cycle (int32), cycle_step (int64), records
   // (count 0), samples (count ns, 3 doubles each), 8 doubles of cycle
-  // energies and peaks, six empty arrays (counts 0), meta (count 0), checksum.
-  const std::size_t tail = 8 * 8 + 6 * 8 + 8 + 8;
+  // energies and peaks, six empty arrays (counts 0), the cycle's rattlers
+  // (count, one byte per disk), the last cycle's (count 0), the prepared
+  // state, meta (count 0), checksum.
+  const std::size_t tail = 8 * 8 + 6 * 8 + (8 + 30) + 8 + sizeof(PackingState) + 8 + 8;
   std::size_t at = std::string::npos;
   for (std::uint64_t ns = 1; ns < 4; ++ns) {
     const std::size_t samples_at = bytes.size() - tail - 24 * ns - 8;

@@ -82,14 +82,16 @@ TEST(VortexCmd, KernelAndThresholdAreTheOnesAskedFor) {
   // L_k0 and cycle 2's strains, kernel 3 mean spacings.
   const auto disp = rows(d / "fields/displacement_000002.csv");
   std::vector<double> x, y, dx, dy;
-  for (const auto& r : disp) x.push_back(r[1]), y.push_back(r[2]), dx.push_back(r[4]), dy.push_back(r[5]);
+  std::vector<std::uint8_t> rattler;  // column 6: the run's rattlers of the cycle, left out
+  for (const auto& r : disp)
+    x.push_back(r[1]), y.push_back(r[2]), dx.push_back(r[4]), dy.push_back(r[5]), rattler.push_back(r[6] != 0);
   const auto cyc = rows(d / "cycles.csv");  // cycle,t,gamma_p,rate,eps1,eps2,...
   const ratchet::Simulation sim = ratchet::Simulation::load_checkpoint((d / "checkpoint.bin").string());
   const double w = sim.loading_box(0) * (1 - cyc[1][4]), h = sim.loading_box(1) * (1 - cyc[1][5]);
   ratchet::VortexParams p;
   p.kernel = 3 * std::sqrt(w * h / static_cast<double>(x.size()));
   p.okubo_weiss_k = 0.5;
-  const auto cells = ratchet::find_vortex_cells(x, y, dx, dy, w, h, p);
+  const auto cells = ratchet::find_vortex_cells(x, y, dx, dy, w, h, p, rattler);
   const auto got = rows(out / "vortex.csv");
   ASSERT_EQ(got.size(), 4u);
   EXPECT_EQ(got[1][1], static_cast<double>(cells.cells.size()));

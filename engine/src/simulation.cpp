@@ -6,6 +6,7 @@
 #include <limits>
 #include <cerrno>
 #include <cstdio>
+#include <cstddef>
 #include <cstring>
 #include <fstream>
 #include <numeric>
@@ -15,6 +16,7 @@
 #include "io/binary.h"
 #include "observe/cycle_analysis.h"
 #include "ratchet/durable_file.h"
+#include "ratchet/rattlers.h"
 #include "ratchet/scene_io.h"
 #include "run_checks.h"
 #include "world.h"
@@ -24,9 +26,11 @@ namespace ratchet {
 namespace {
 
 constexpr char kMagic[8] = {'R', 'A', 'T', 'C', 'H', 'C', 'K', 'P'};
-// 2: the disks in the engine's internal order, followed by their input ids
-// (integration.disk_order). 1 (still read): no ids, the disks in input order.
-constexpr std::uint32_t kCheckpointFormat = 2;
+// 3: the rattlers of the cycle so far and of the last one, and the cycle
+// records' rattler columns. 2 (still read): the disks in the engine's
+// internal order, followed by their input ids (integration.disk_order).
+// 1 (still read): no ids, the disks in input order.
+constexpr std::uint32_t kCheckpointFormat = 3;
 constexpr std::uint32_t kOldestCheckpointFormat = 1;
 
 // Gaussian radii from mt19937_64 (fully specified by the standard) through
@@ -52,6 +56,13 @@ std::uint64_t bounded(std::mt19937_64& rng, std::uint64_t n) {  // unbiased, in 
   while (v >= limit);
   return v % n;
 }
+
+// CycleRecord as checkpoint formats 1 and 2 stored it: the same fields up to
+// imbalance (a prefix of today's layout).
+struct CycleRecordFormat2 {
+  double v[24];
+};
+static_assert(offsetof(CycleRecord, imbalance) + sizeof(double) == sizeof(CycleRecordFormat2));
 
 struct Packing {
   std::vector<double> x, y, r;
@@ -233,6 +244,50 @@ struct Simulation::Impl {
   };
   std::vector<Embedded> embedded;
   std::vector<EmbeddedContactDisplacement> contact_disp;
+  // Rattlers (internal order): of the cycle so far (any of its samples), and
+  // of the last completed cycle (what its displacement field is read with).
+  std::vector<std::uint8_t> cycle_rattler, last_rattler;
+  PackingState prep_state;      // at the start of cyclic loading
+  bool from_prepared = false;   // prep.start = as_prepared: the state is the checkpoint's
+
+  // The rattlers at this instant (internal order).
+  std::vector<std::uint8_t> rattlers_now(int min_contacts) const {
+    std::vector<int> ci, cj, wall(world.disks.size(), 0);
+    for (const Pair& p : world.contacts.pairs)
+      if (p.touching && p.fn > 0.0) ci.push_back(p.i), cj.push_back(p.j);
+    for (const WallContact& c : world.contacts.walls)
+      if (c.touching && c.fn > 0.0) ++wall[static_cast<std::size_t>(c.disk)];
+    return find_rattlers(static_cast<int>(world.disks.size()), ci, cj, wall, min_contacts);
+  }
+  PackingState packing_state(int min_contacts) const {
+    const Disks& d = world.disks;
+    PackingState st;
+    const std::vector<std::uint8_t> rat = rattlers_now(min_contacts);
+    double area = 0.0;
+    for (double r : d.r) area += M_PI * r * r;
+    st.phi = area / (world.walls.L[0] * world.walls.L[1]);
+    long long touching = 0, backbone = 0;
+    double overlap = 0.0;
+    for (const Pair& p : world.contacts.pairs) {
+      if (!p.touching) continue;
+      ++touching;
+      if (!rat[static_cast<std::size_t>(p.i)] && !rat[static_cast<std::size_t>(p.j)]) ++backbone;
+      overlap += d.r[p.i] + d.r[p.j] - std::hypot(d.x[p.i] - d.x[p.j], d.y[p.i] - d.y[p.j]);
+    }
+    for (std::uint8_t v : rat) st.rattlers += v;
+    const auto n = static_cast<double>(d.size());
+    st.z = 2.0 * static_cast<double>(touching) / n;
+    const double n_nr = n - st.rattlers;
+    st.z_nr = n_nr > 0 ? 2.0 * static_cast<double>(backbone) / n_nr : 0.0;
+    st.rattler_fraction = st.rattlers / n;
+    st.overlap_mean = touching ? overlap / static_cast<double>(touching) / r_mean : 0.0;
+    return st;
+  }
+  void add_rattlers(const Scene& sc) {
+    const std::vector<std::uint8_t> now = rattlers_now(sc.analysis.rattler_contacts);
+    if (cycle_rattler.size() != now.size()) cycle_rattler.assign(now.size(), 0);
+    for (std::size_t k = 0; k < now.size(); ++k) cycle_rattler[k] |= now[k];
+  }
 
   double eps(int k) const { return (L0[k] - world.walls.L[k]) / L0[k]; }
   double wall_stress(int k) const { return world.walls.f_disks[k] / world.walls.L[1 - k]; }
@@ -313,6 +368,56 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), impl_(std::make_uniq
   }
   configure_world(w, scene_, scales_);
   w.ledger = scene_.output.energy;
+  if (scene_.prep.start == PrepStart::as_prepared) adopt_prepared();
+}
+
+// prep.start = as_prepared: the checkpoint's whole state replaces the one
+// built from its positions (which gave the scales and the wall masses above,
+// the same as the checkpoint's when its scene agrees). What must agree for
+// the state to be at rest under this scene is checked; the contact law's
+// other parameters may differ (a lower mu truncates the springs at the first
+// step, docs/model.md#preparation).
+void Simulation::adopt_prepared() {
+  const std::string& path = scene_.particles.packing;
+  if (!is_checkpoint(path))
+    throw std::invalid_argument("prep.start = \"as_prepared\": particles.packing '" + path +
+                                "' is not a checkpoint; write one with `ratchet prepare SCENE --out FILE.ckpt`, or "
+                                "set prep.start = \"compress\" to compress from its positions");
+  Simulation src = load_checkpoint(path);
+  const Scene& o = src.scene();
+  auto refuse = [&](const std::string& why) {
+    throw std::invalid_argument("prep.start = \"as_prepared\": '" + path + "' " + why);
+  };
+  if (!src.prepared() || src.step_in_cycle() != 0)
+    refuse("is not a prepared sample at rest (it was written during the preparation or mid-cycle); write one with "
+           "`ratchet prepare SCENE --out FILE.ckpt`");
+  if (o.contact.k_n != scene_.contact.k_n || o.loading.p0 != scene_.loading.p0) {
+    char msg[300];
+    std::snprintf(msg, sizeof msg,
+                  "was prepared at k_n = %g N/m, P0 = %g k_n; this scene has k_n = %g N/m, P0 = %g k_n: prepare a "
+                  "sample at this scene's k_n and P0",
+                  o.contact.k_n, o.loading.p0, scene_.contact.k_n, scene_.loading.p0);
+    refuse(msg);
+  }
+  if (o.particles.density != scene_.particles.density)
+    refuse("has another particles.density: set it to " + std::to_string(o.particles.density));
+  if (o.integration.disk_order != scene_.integration.disk_order)
+    refuse(std::string("keeps its disks in integration.disk_order = ") + to_string(o.integration.disk_order) +
+           ": set the same");
+  Impl& m = *impl_;
+  Impl& from = *src.impl_;
+  World& w = m.world;
+  const double mass[2] = {w.walls.mass[0], w.walls.mass[1]};
+  const double damping[2] = {w.walls.damping[0], w.walls.damping[1]};
+  w.disks = from.world.disks;
+  w.contacts = from.world.contacts;
+  w.walls = from.world.walls;
+  // The walls' inertia and damping are this scene's (walls.mass_rows, damping_ratio).
+  for (int k = 0; k < 2; ++k) w.walls.mass[k] = mass[k], w.walls.damping[k] = damping[k];
+  w.steps = from.world.steps;
+  w.time = from.world.time;
+  configure_world(w, scene_, scales_);
+  m.from_prepared = true;
 }
 
 bool Simulation::prepared() const { return impl_->prepared; }
@@ -327,44 +432,64 @@ static RunLimits run_limits(const Simulation::Impl& m, const Scene& sc) {
 void Simulation::prepare(const std::function<bool(double)>& progress) {
   Impl& m = *impl_;
   if (m.prepared) return;
+  if (m.from_prepared) {  // prep.start = as_prepared: at rest at P0 already
+    begin_loading();
+    return;
+  }
   World& w = m.world;
   const double ts = scales_.t_s;
   const double p0 = scene_.loading.p0 * scene_.contact.k_n;
   w.drag = scene_.prep.global_damping / ts;
   w.ledger = false;
-  w.start(scene_.integration.integrator, scales_.dt);
   const long long check_every = check_period(scales_);
   const double ke_scale = static_cast<double>(w.disks.size()) * p0 * m.r_mean * m.r_mean;
-  double rest_since = -1.0;
   const double t_begin = w.time;
-  for (long long s = 0;; ++s) {
-    const double t = (w.time - t_begin) / ts;
-    const double ramp = std::min(1.0, t / scene_.prep.p0_ramp);
-    w.walls.sigma[0] = w.walls.sigma[1] = p0 * ramp;
-    w.scan_with_step = s % check_every == 0;  // check_world follows this step
-    w.step();
-    if (s % check_every) continue;
-    check_world(w, "preparation", run_limits(m, scene_));
-    const double tn = (w.time - t_begin) / ts;
-    const bool quiet = w.kinetic_energy() < scene_.prep.rest_ke * ke_scale;
-    const bool loaded = ramp >= 1.0 && std::fabs(m.wall_stress(0) / p0 - 1.0) < scene_.prep.rest_stress &&
-                        std::fabs(m.wall_stress(1) / p0 - 1.0) < scene_.prep.rest_stress;
-    if (quiet && loaded) {
-      if (rest_since < 0) rest_since = tn;
-      if (tn - rest_since >= scene_.prep.rest_hold) break;
-    } else {
-      rest_since = -1.0;
+  // To rest at P0 (ramped over p0_ramp on the first pass): the documented
+  // criteria held for rest_hold.
+  auto relax = [&](const char* stage, bool ramped) {
+    w.start(scene_.integration.integrator, scales_.dt);
+    double rest_since = -1.0;
+    const double t_stage = w.time;
+    for (long long s = 0;; ++s) {
+      const double t = (w.time - t_stage) / ts;
+      const double ramp = ramped ? std::min(1.0, t / scene_.prep.p0_ramp) : 1.0;
+      w.walls.sigma[0] = w.walls.sigma[1] = p0 * ramp;
+      w.scan_with_step = s % check_every == 0;  // check_world follows this step
+      w.step();
+      if (s % check_every) continue;
+      check_world(w, "preparation", run_limits(m, scene_));
+      const double tn = (w.time - t_begin) / ts;
+      const bool quiet = w.kinetic_energy() < scene_.prep.rest_ke * ke_scale;
+      const bool loaded = ramp >= 1.0 && std::fabs(m.wall_stress(0) / p0 - 1.0) < scene_.prep.rest_stress &&
+                          std::fabs(m.wall_stress(1) / p0 - 1.0) < scene_.prep.rest_stress;
+      if (quiet && loaded) {
+        if (rest_since < 0) rest_since = tn;
+        if (tn - rest_since >= scene_.prep.rest_hold) return;
+      } else {
+        rest_since = -1.0;
+      }
+      if (progress && !progress(tn)) throw RunError("preparation aborted");
+      if (tn > scene_.prep.max_time) {
+        char msg[480];
+        std::snprintf(msg, sizeof msg,
+                      "preparation (%s) did not reach rest within prep.max_time = %g t_s (kinetic energy %.3g of "
+                      "the threshold, wall stresses %.4f and %.4f P0); raise prep.max_time or prep.global_damping",
+                      stage, scene_.prep.max_time, w.kinetic_energy() / (scene_.prep.rest_ke * ke_scale),
+                      m.wall_stress(0) / p0, m.wall_stress(1) / p0);
+        throw RunError(msg);
+      }
     }
-    if (progress && !progress(tn)) throw RunError("preparation aborted");
-    if (tn > scene_.prep.max_time) {
-      char msg[400];
-      std::snprintf(msg, sizeof msg,
-                    "preparation did not reach rest within prep.max_time = %g t_s (kinetic energy %.3g of the "
-                    "threshold, wall stresses %.4f and %.4f P0); raise prep.max_time or prep.global_damping",
-                    scene_.prep.max_time, w.kinetic_energy() / (scene_.prep.rest_ke * ke_scale),
-                    m.wall_stress(0) / p0, m.wall_stress(1) / p0);
-      throw RunError(msg);
-    }
+  };
+  // Compression with the preparation's friction; then, when that differs,
+  // the run's friction and rest again, so that loading starts from a state in
+  // equilibrium with the law it is loaded under (springs built at prep.mu
+  // above contact.mu are truncated here, not in the first loading step).
+  const double mu_prep = scene_.prep.mu >= 0.0 ? scene_.prep.mu : scene_.contact.mu;
+  w.law.mu = mu_prep;
+  relax(mu_prep == scene_.contact.mu ? "compression" : "compression at prep.mu", true);
+  if (mu_prep != scene_.contact.mu) {
+    w.law.mu = scene_.contact.mu;
+    relax("rest at contact.mu", false);
   }
   begin_loading();
 }
@@ -389,13 +514,19 @@ void Simulation::begin_loading() {
   m.prepared = true;
   m.cycle = 0;
   m.cycle_step = 0;
+  m.prep_state = m.packing_state(scene_.analysis.rattler_contacts);
 }
+
+PackingState Simulation::packing_state() const { return impl_->packing_state(scene_.analysis.rattler_contacts); }
+const PackingState& Simulation::prepared_state() const { return impl_->prep_state; }
 
 static void begin_cycle(Simulation::Impl& m, const Scene& sc) {
   World& w = m.world;
   m.samples.clear();
   const double p0 = sc.loading.p0 * sc.contact.k_n;
   m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
+  m.cycle_rattler.assign(w.disks.size(), 0);
+  m.add_rattlers(sc);
   if (w.ledger) {
     m.e_kin0 = w.kinetic_energy();
     m.e_el0 = w.elastic_energy();
@@ -517,6 +648,7 @@ bool Simulation::step() {
   if (k % check_every == 0) check_world(w, "cyclic loading", run_limits(m, scene_));
   if (k % every == 0) {
     m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
+    m.add_rattlers(scene_);
   }
   if (m.sink && k % (spc / scene_.output.series_per_cycle) == 0) m.sink(sample());
   if (2 * k == spc) {
@@ -537,12 +669,13 @@ bool Simulation::step() {
   rec.cycle = m.cycle + 1;
   rec.t = w.time;
   analyse_cycle(in, rec);
-  double area = 0.0;
-  long long touching = 0;
-  for (double r : w.disks.r) area += M_PI * r * r;
-  for (const Pair& p : w.contacts.pairs) touching += p.touching;
-  rec.phi = area / (w.walls.L[0] * w.walls.L[1]);
-  rec.z = 2.0 * static_cast<double>(touching) / static_cast<double>(w.disks.size());
+  const PackingState st = m.packing_state(scene_.analysis.rattler_contacts);
+  rec.phi = st.phi;
+  rec.z = st.z;
+  rec.z_nr = st.z_nr;
+  rec.overlap_mean = st.overlap_mean;
+  for (std::uint8_t v : m.cycle_rattler) rec.rattlers += v;
+  m.last_rattler = m.cycle_rattler;
   if (w.ledger && std::isfinite(m.e_kin0)) {  // e_kin0 is NaN when the ledger started mid-cycle
     rec.work = w.energy.boundary_work - m.acc0.boundary_work;
     rec.d_kinetic = w.kinetic_energy() - m.e_kin0;
@@ -647,6 +780,10 @@ Snapshot Simulation::snapshot(bool with_contacts) const {
   s.z.assign(n, 0);
   s.dx = input_order(d, m.field_dx);
   s.dy = input_order(d, m.field_dy);
+  if (m.last_rattler.size() == n) {
+    s.rattler.assign(n, 0);
+    for (std::size_t k = 0; k < n; ++k) s.rattler[static_cast<std::size_t>(d.id[k])] = m.last_rattler[k];
+  }
   for (const Pair& p : w.contacts.pairs) {
     if (!p.touching) continue;
     ++s.z[static_cast<std::size_t>(d.id[p.i])];
@@ -793,6 +930,9 @@ void Simulation::save_checkpoint(const std::string& path, const std::map<std::st
   b.put_vec(m.field_dy);
   b.put_vec(m.embedded);
   b.put_vec(m.contact_disp);
+  b.put_vec(m.cycle_rattler);
+  b.put_vec(m.last_rattler);
+  b.put(m.prep_state);
   b.put<std::uint64_t>(meta.size());
   for (const auto& [k, v] : meta) {
     b.put_str(k);
@@ -912,7 +1052,15 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   m.L0[1] = b.get<double>();
   m.cycle = b.get<int>();
   m.cycle_step = b.get<long long>();
-  m.records = b.get_vec<CycleRecord>();
+  if (format >= 3) {
+    m.records = b.get_vec<CycleRecord>();
+  } else {  // the records before the rattler columns
+    for (const auto& old : b.get_vec<CycleRecordFormat2>()) {
+      CycleRecord r;
+      std::memcpy(static_cast<void*>(&r), &old, sizeof old);
+      m.records.push_back(r);
+    }
+  }
   m.samples = b.get_vec<CycleSample>();
   m.eps_peak[0] = b.get<double>();
   m.eps_peak[1] = b.get<double>();
@@ -925,6 +1073,11 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   m.field_dy = b.get_vec<double>();
   m.embedded = b.get_vec<Impl::Embedded>();
   m.contact_disp = b.get_vec<EmbeddedContactDisplacement>();
+  if (format >= 3) {
+    m.cycle_rattler = b.get_vec<std::uint8_t>();
+    m.last_rattler = b.get_vec<std::uint8_t>();
+    m.prep_state = b.get<PackingState>();
+  }
   const auto nmeta = b.get<std::uint64_t>();
   if (nmeta > 1000) b.fail("implausible metadata");
   for (std::uint64_t k = 0; k < nmeta; ++k) {
@@ -972,6 +1125,8 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   if (!m.prepared && (m.cycle != 0 || m.cycle_step != 0)) b.fail("an unprepared sample cannot be mid-loading");
   for (const auto* v : {&m.x_start, &m.y_start, &m.field_dx, &m.field_dy})
     if (!v->empty() && v->size() != n) b.fail("per-disk field arrays have the wrong length");
+  for (const auto* v : {&m.cycle_rattler, &m.last_rattler})
+    if (!v->empty() && v->size() != n) b.fail("per-disk rattler arrays have the wrong length");
   for (const auto& e : m.embedded)
     if (e.i < 0 || e.j <= e.i || e.j >= static_cast<int>(n))
       b.fail("an embedded contact names a disk that does not exist");

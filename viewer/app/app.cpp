@@ -311,6 +311,14 @@ void App::status_bar(float x, float y, float w, float h) {
   ImGui::Text("|  %.3g steps/s  |  %.0f fps  |  %zu disks  |  dt %.2f of bound", f.steps_per_s, fps_,
               f.snapshot.x.size(), f.dt_bound > 0 ? f.dt / f.dt_bound : 0.0);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("dt = %.3g s, stability bound %.3g s", f.dt, f.dt_bound);
+  if (f.has_snapshot) {
+    ImGui::SameLine();
+    ImGui::Text("|  phi %.4f  z %.2f (%.2f w/o rattlers)", f.packing.phi, f.packing.z, f.packing.z_nr);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("solid fraction; contacts per disk, and among the non-rattlers (%d rattlers, %.1f %%; "
+                        "isostatic: 3 with friction, 4 without); mean overlap %.3g mean radii",
+                        f.packing.rattlers, 100.0 * f.packing.rattler_fraction, f.packing.overlap_mean);
+  }
   if (f.snapshot.cycle > 0) {
     ImGui::SameLine();
     ImGui::Text("|  %s", f.regime.name.c_str());

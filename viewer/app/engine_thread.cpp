@@ -102,7 +102,9 @@ struct EngineThread::Worker {
     vortex.reset();
     const Snapshot s = sim->snapshot(false);
     if (!s.dx.empty() && s.box_w > 0 && s.box_h > 0) {
-      auto cells = std::make_shared<VortexCells>(find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h));
+      // The cycle's rattlers left out, as the CLI's vortex files do.
+      auto cells =
+          std::make_shared<VortexCells>(find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, {}, s.rattler));
       tracker.update(sim->cycle(), *cells);
       vortex = std::move(cells);
     }
@@ -119,6 +121,7 @@ struct EngineThread::Worker {
     f.has_snapshot = sim != nullptr;
     if (sim) {
       f.snapshot = sim->snapshot(true);
+      f.packing = sim->packing_state();
       if (!f.snapshot.dx.empty()) f.snapshot.vortex = vortex;
       f.scene = sim->scene();
       f.period = sim->scene().loading.t0 * sim->scales().t_s;

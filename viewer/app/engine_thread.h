@@ -51,6 +51,7 @@ struct Frame {
   double dt = 0.0, dt_bound = 0.0;  // the time step and its stability bound, s
   int series_per_cycle = 0;
   Regime regime;             // the regime rule over the cycles so far
+  PackingState packing;      // solid fraction and coordination now (with and without rattlers)
   std::string message;       // the last error or notice, for the status bar
   std::uint64_t message_seq = 0;
 };

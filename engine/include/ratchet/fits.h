@@ -88,7 +88,7 @@ struct RegimePoint {
   double rate = 0.0;
 };
 struct RegimeCell {
-  int shakedown = 0, ratcheting = 0, collapse = 0, undetermined = 0;
+  int shakedown = 0, ratcheting = 0, collapse = 0, relaxing = 0, undetermined = 0;
   std::string majority = "none";    // none: no run here
   MeanError rate;
 };

@@ -37,6 +37,22 @@ struct CycleRecord {
   double d_kinetic = 0.0, d_elastic = 0.0;
   double friction = 0.0, viscous = 0.0;
   double imbalance = 0.0;         // work - d_kinetic - d_elastic - friction - viscous
+  // Rattlers of the cycle (ratchet/rattlers.h): disks that were one at any of
+  // its analysis samples; and, at its end, the packing without them.
+  double rattlers = 0.0;          // how many (a count, kept as a double for the raw record layout)
+  double z_nr = 0.0;              // contacts per disk among the non-rattlers, at the end
+  double overlap_mean = 0.0;      // mean disk-disk overlap / mean radius over touching contacts, at the end
+};
+
+// The packing at one instant (prepare's report, the viewer's status): solid
+// fraction, coordination with and without the rattlers of that instant.
+struct PackingState {
+  double phi = 0.0;               // disk area / box area
+  double z = 0.0;                 // 2 x touching disk-disk contacts / disks
+  double z_nr = 0.0;              // the same among the non-rattlers (isostatic: 3 with friction, 4 without)
+  double rattler_fraction = 0.0;  // rattlers / disks
+  double overlap_mean = 0.0;      // mean overlap of the touching disk-disk contacts / mean radius
+  int rattlers = 0;
 };
 
 // The regime of the run so far, with the rule in docs/model.md.

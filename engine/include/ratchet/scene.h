@@ -21,6 +21,13 @@ enum class TangentialLaw { classic, objective };
 // thread shares); input: the order of the packing (the behaviour before the
 // sort existed, kept so that older results reproduce bit for bit).
 enum class DiskOrder { spatial, input };
+// Where cyclic loading starts from (docs/model.md#preparation). compress: the
+// isotropic compression of the protocol, from a loose grid or from the
+// positions of particles.packing. as_prepared: particles.packing is a
+// checkpoint written by `ratchet prepare` (a sample at rest at P0); its whole
+// state (positions, velocities, rotations, tangential springs, walls) is
+// taken as it is, with no compression, ramp or reset of the springs.
+enum class PrepStart { compress, as_prepared };
 
 struct ParticleParams {
   int count = 400;
@@ -55,6 +62,12 @@ struct WallParams {
 };
 
 struct PrepParams {
+  // Friction between disks during the compression, then switched to
+  // contact.mu and relaxed to rest again before loading. -1: contact.mu.
+  // The control of the solid fraction: 0 (frictionless) gives the densest
+  // random packing, larger values looser ones (docs/model.md#preparation).
+  double mu = -1.0;
+  PrepStart start = PrepStart::compress;
   double p0_ramp = 200.0;         // t_s over which the confining stress is ramped up
   double global_damping = 0.05;   // extra drag on disks during preparation, in 1/t_s
   double rest_ke = 1.0e-8;        // at rest: kinetic energy / (N * P0 * R_mean^2) below this ...
@@ -99,6 +112,12 @@ struct AnalysisParams {
   // a steady drift gives at most sqrt(3) standard errors (docs/model.md#regime).
   double accel_sigmas = 3.0;
   double accel_ratio = 2.0;
+  // A rattler has fewer than this many load-bearing contacts once the other
+  // rattlers are removed (ratchet/rattlers.h); 3 for a frictionless packing.
+  int rattler_contacts = 2;
+  // The cycle-to-cycle correlations of the non-affine field and of the
+  // vorticity (output.fields) are reported at lags 1..persistence_lags.
+  int persistence_lags = 10;
 };
 
 struct Scene {
@@ -119,5 +138,6 @@ inline Scene DefaultScene() { return Scene{}; }
 const char* to_string(Integrator);
 const char* to_string(TangentialLaw);
 const char* to_string(DiskOrder);
+const char* to_string(PrepStart);
 
 }  // namespace ratchet

@@ -51,6 +51,10 @@ class Simulation {
   // gets the elapsed preparation time in t_s; returning false aborts.
   void prepare(const std::function<bool(double)>& progress = {});
   bool prepared() const;
+  // The packing now: solid fraction, coordination with and without rattlers,
+  // mean overlap; and as it was when cyclic loading began.
+  PackingState packing_state() const;
+  const PackingState& prepared_state() const;
   // Starts cyclic loading from the packing as it is (no compression): for
   // benchmarks and hand-built verification scenes.
   void skip_preparation();
@@ -127,6 +131,7 @@ class Simulation {
  private:
   Simulation();
   void begin_loading();
+  void adopt_prepared();
   Scene scene_;
   TimeScales scales_;
   std::unique_ptr<Impl> impl_;

@@ -45,6 +45,9 @@ struct Snapshot {
   // Per-cycle displacement of each disk centre over the last completed cycle
   // (empty unless fields are on).
   std::vector<double> dx, dy;
+  // The rattlers of that cycle (ratchet/rattlers.h), 1 per rattler; empty
+  // before the first cycle ends. Kinematic views leave them out.
+  std::vector<std::uint8_t> rattler;
   std::vector<SnapshotContact> contacts;
   // The contact picture of the last completed cycle (empty unless
   // output.contact_displacements is on).

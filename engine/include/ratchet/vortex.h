@@ -16,6 +16,13 @@
 // where the material turns as a block. A cell is a 4-connected cluster of
 // nodes with W < -okubo_weiss_k * sd(W) and the same sign of omega, of at
 // least min_nodes nodes.
+//
+// Rattlers (ratchet/rattlers.h) are left out of everything here when the
+// caller passes them as `excluded`: a loose disk moves 10-100 times as far
+// per cycle as the backbone around it, and one such disk dominates both the
+// least-squares affine fit and the coarse-grained field near it. The grid
+// spacing still comes from all disks, so that the grid does not change from
+// cycle to cycle with the number of rattlers.
 #pragma once
 
 #include <cstddef>
@@ -68,15 +75,64 @@ struct VortexCells {
 // The least-squares affine part of a displacement field, u ~ (a0 + a1 x +
 // a2 y, a3 + a4 x + a5 y): the uniform deformation of the box and any rigid
 // shift. n >= 1 points; a degenerate layout gives zero gradients.
+// excluded: 1 for a point left out (empty: none). A fit over fewer than 3
+// included points keeps only the mean shift (zero gradients).
 void affine_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& dx,
-                const std::vector<double>& dy, double a[6]);
+                const std::vector<double>& dy, double a[6], const std::vector<std::uint8_t>& excluded = {});
 
 // x, y: disk centres; dx, dy: their displacements over the cycle (n each);
 // the box [0, box_w] x [0, box_h]. Throws std::invalid_argument on
 // mismatched sizes or a non-positive box.
+// excluded: the rattlers of the cycle, 1 each (empty: none left out).
 VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<double>& y,
                               const std::vector<double>& dx, const std::vector<double>& dy, double box_w,
-                              double box_h, const VortexParams& params = {});
+                              double box_h, const VortexParams& params = {},
+                              const std::vector<std::uint8_t>& excluded = {});
+
+// Persistence without detection parameters: how much of one cycle's field
+// the cycle `lag` cycles later repeats. For two fields a, b on a common set
+// S (disks that are no rattler in either cycle; grid nodes valid in both)
+//   C = sum_S a.b / sqrt(sum_S |a|^2 sum_S |b|^2),
+// 1 for the same field, 0 for unrelated ones, -1 for a reversed one. The
+// mean is not removed: the non-affine field has none (the affine fit takes
+// the mean shift out) and the vorticity's sign is the information.
+struct CycleField {
+  int cycle = 0;
+  std::vector<double> ux, uy;            // per disk: displacement minus the (rattler-free) affine fit
+  std::vector<double> ux_all, uy_all;    // per disk: the same with the fit over all disks (for comparison)
+  std::vector<std::uint8_t> excluded;    // per disk: 1 for a rattler of the cycle
+  int nx = 0, ny = 0;
+  std::vector<double> omega;             // per grid node (VortexCells::omega)
+  std::vector<std::uint8_t> valid;
+};
+// The field of a cycle from its displacements and its VortexCells (already
+// found with the same `excluded`).
+CycleField make_cycle_field(int cycle, const std::vector<double>& x, const std::vector<double>& y,
+                            const std::vector<double>& dx, const std::vector<double>& dy,
+                            const std::vector<std::uint8_t>& excluded, const VortexCells& cells);
+
+struct FieldCorrelation {
+  int cycle = 0, lag = 0;
+  int disks = 0;                 // |S| for the non-affine field
+  double nonaffine = 0.0;        // C of the rattler-free non-affine fields
+  double nonaffine_all = 0.0;    // C over all disks with the all-disk fit (what a rattler-blind analysis sees)
+  int nodes = 0;                 // |S| for the vorticity (0: grids differ, vorticity is NaN)
+  double vorticity = 0.0;
+};
+FieldCorrelation correlate_fields(const CycleField& later, const CycleField& earlier);
+
+// The last `lags` cycles' fields, and each new cycle's correlations with
+// them (lag 1..lags, only for cycles present and consecutive in the run).
+class FieldPersistence {
+ public:
+  explicit FieldPersistence(int lags = 10) : lags_(lags) {}
+  std::vector<FieldCorrelation> update(CycleField field);
+  int lags() const { return lags_; }
+
+ private:
+  int lags_;
+  std::vector<CycleField> history_;  // oldest first
+};
 
 struct VortexTrackParams {
   // A cell continues a cell of the previous cycle of the same sense when

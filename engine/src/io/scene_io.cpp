@@ -53,6 +53,14 @@ const char* to_string(DiskOrder order) {
   return "unknown";
 }
 
+const char* to_string(PrepStart start) {
+  switch (start) {
+    case PrepStart::compress: return "compress";
+    case PrepStart::as_prepared: return "as_prepared";
+  }
+  return "unknown";
+}
+
 namespace {
 
 // Ordered, so that scene_to_json lists keys in the order of scene.h.
@@ -183,6 +191,9 @@ constexpr std::array<TangentialLaw, 2> all_values(TangentialLaw) {
 constexpr std::array<DiskOrder, 2> all_values(DiskOrder) {
   return {DiskOrder::spatial, DiskOrder::input};
 }
+constexpr std::array<PrepStart, 2> all_values(PrepStart) {
+  return {PrepStart::compress, PrepStart::as_prepared};
+}
 
 template <class Enum>
   requires std::is_enum_v<Enum>
@@ -260,7 +271,8 @@ const std::vector<Section>& sections() {
         RATCHET_FIELD(contact, ContactParams, inv_gamma_b), RATCHET_FIELD(contact, ContactParams, tangential)}},
       {"walls", {RATCHET_FIELD(walls, WallParams, mass_rows), RATCHET_FIELD(walls, WallParams, damping_ratio)}},
       {"prep",
-       {RATCHET_FIELD(prep, PrepParams, p0_ramp), RATCHET_FIELD(prep, PrepParams, global_damping),
+       {RATCHET_FIELD(prep, PrepParams, mu), RATCHET_FIELD(prep, PrepParams, start),
+        RATCHET_FIELD(prep, PrepParams, p0_ramp), RATCHET_FIELD(prep, PrepParams, global_damping),
         RATCHET_FIELD(prep, PrepParams, rest_ke), RATCHET_FIELD(prep, PrepParams, rest_stress),
         RATCHET_FIELD(prep, PrepParams, rest_hold), RATCHET_FIELD(prep, PrepParams, max_time)}},
       {"loading",
@@ -281,7 +293,9 @@ const std::vector<Section>& sections() {
         RATCHET_FIELD(analysis, AnalysisParams, shakedown_ratio),
         RATCHET_FIELD(analysis, AnalysisParams, collapse_strain),
         RATCHET_FIELD(analysis, AnalysisParams, accel_sigmas),
-        RATCHET_FIELD(analysis, AnalysisParams, accel_ratio)}},
+        RATCHET_FIELD(analysis, AnalysisParams, accel_ratio),
+        RATCHET_FIELD(analysis, AnalysisParams, rattler_contacts),
+        RATCHET_FIELD(analysis, AnalysisParams, persistence_lags)}},
   };
   return table;
 }
@@ -465,6 +479,8 @@ void check_walls(const Ranges& r, const WallParams& w) {
 }
 
 void check_prep(const Ranges& r, const PrepParams& p) {
+  if (p.mu != -1.0)
+    r.closed("prep.mu", p.mu, 0.0, 10.0, "friction during the compression; -1 = contact.mu");
   r.positive("prep.p0_ramp", p.p0_ramp);
   r.positive("prep.global_damping", p.global_damping);
   r.positive("prep.rest_ke", p.rest_ke);
@@ -503,6 +519,9 @@ void check_analysis(const Ranges& r, const AnalysisParams& a) {
            "below sqrt(3) = 1.73 a single jump on a steady drift counts as an acceleration");
   r.open_closed("analysis.accel_ratio", a.accel_ratio, 1.0, 1000.0,
                 "at 1 or below a rate that has not grown counts as an acceleration");
+  r.closed("analysis.rattler_contacts", a.rattler_contacts, 1, 6,
+           "load-bearing contacts a disk needs not to be a rattler: 2 with friction, 3 without");
+  r.closed("analysis.persistence_lags", a.persistence_lags, 0, 1000, "0 = no persistence correlations");
 }
 
 void validate_scene(const Scene& scene, const std::string& origin) {
@@ -512,6 +531,9 @@ void validate_scene(const Scene& scene, const std::string& origin) {
   check_contact(ranges, scene.contact);
   check_walls(ranges, scene.walls);
   check_prep(ranges, scene.prep);
+  if (scene.prep.start == PrepStart::as_prepared && scene.particles.packing.empty())
+    ranges.fail_here("prep.start = \"as_prepared\" needs particles.packing: a checkpoint written by "
+                     "`ratchet prepare SCENE --out FILE.ckpt`");
   check_loading(ranges, scene.loading);
   check_integration(ranges, scene.integration);
   check_output(ranges, scene.output);

@@ -176,6 +176,14 @@ Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& pa
   if (std::fabs(r.rate) < params.shakedown_ratio * std::fabs(r.gamma_r)) {
     r.name = "shakedown";
     r.reason = "|d gamma_P/dN| < analysis.shakedown_ratio * gamma_R over the second half";
+  } else if (r.rate < 0.0) {
+    // Ratcheting is strain accumulating in the direction of the load: gamma
+    // grows under the vertical load. A permanent strain that falls cycle
+    // after cycle is the sample giving back strain (relaxing from its
+    // preparation, or an anisotropy left by it), not ratcheting.
+    r.name = "relaxing";
+    r.reason = "gamma_P falls over the second half (d gamma_P/dN < 0, beyond the shakedown bound): the sample "
+               "gives strain back against the load, it does not ratchet";
   } else {
     r.name = "ratcheting";
     r.reason = testable ? "steady permanent strain per cycle over the second half"

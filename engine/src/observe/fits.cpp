@@ -222,6 +222,7 @@ RegimeMap regime_map(const std::vector<RegimePoint>& points) {
     if (p.regime == "shakedown") ++cell.shakedown;
     else if (p.regime == "ratcheting") ++cell.ratcheting;
     else if (p.regime == "collapse") ++cell.collapse;
+    else if (p.regime == "relaxing") ++cell.relaxing;
     else ++cell.undetermined;
     rates[c].push_back(p.rate);
   }
@@ -229,7 +230,8 @@ RegimeMap regime_map(const std::vector<RegimePoint>& points) {
     RegimeCell& cell = m.cells[c];
     cell.rate = mean_error(rates[c]);
     const std::pair<int, const char*> counts[] = {{cell.shakedown, "shakedown"}, {cell.ratcheting, "ratcheting"},
-                                                  {cell.collapse, "collapse"}, {cell.undetermined, "undetermined"}};
+                                                  {cell.collapse, "collapse"}, {cell.relaxing, "relaxing"},
+                                                  {cell.undetermined, "undetermined"}};
     int best = 0;
     for (const auto& [k, name] : counts) {
       if (k > best) best = k, cell.majority = name;

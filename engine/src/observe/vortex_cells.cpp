@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -11,12 +12,21 @@ namespace ratchet {
 // In centred coordinates: the constant decouples and the 2x2 normal
 // equations stay well conditioned.
 void affine_fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& dx,
-                const std::vector<double>& dy, double a[6]) {
+                const std::vector<double>& dy, double a[6], const std::vector<std::uint8_t>& excluded) {
   const std::size_t n = x.size();
-  const double xm = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(n);
-  const double ym = std::accumulate(y.begin(), y.end(), 0.0) / static_cast<double>(n);
+  if (!excluded.empty() && excluded.size() != n)
+    throw std::invalid_argument("affine_fit: excluded must have one entry per point (or none)");
+  auto in = [&](std::size_t i) { return excluded.empty() || !excluded[i]; };
+  double xm = 0, ym = 0, used = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (in(i)) xm += x[i], ym += y[i], used += 1;
+  for (int k = 0; k < 6; ++k) a[k] = 0.0;
+  if (used == 0) return;
+  xm /= used;
+  ym /= used;
   double sxx = 0, sxy = 0, syy = 0, su[2] = {0, 0}, sxu[2] = {0, 0}, syu[2] = {0, 0};
   for (std::size_t i = 0; i < n; ++i) {
+    if (!in(i)) continue;
     const double X = x[i] - xm, Y = y[i] - ym;
     const double u[2] = {dx[i], dy[i]};
     sxx += X * X, sxy += X * Y, syy += Y * Y;
@@ -25,13 +35,13 @@ void affine_fit(const std::vector<double>& x, const std::vector<double>& y, cons
   const double det = sxx * syy - sxy * sxy;
   for (int k = 0; k < 2; ++k) {
     double gx = 0, gy = 0;
-    if (det > 0) {
+    if (det > 0 && used >= 3) {
       gx = (syy * sxu[k] - sxy * syu[k]) / det;
       gy = (sxx * syu[k] - sxy * sxu[k]) / det;
     }
     a[3 * k + 1] = gx;
     a[3 * k + 2] = gy;
-    a[3 * k + 0] = su[k] / static_cast<double>(n) - gx * xm - gy * ym;
+    a[3 * k + 0] = su[k] / used - gx * xm - gy * ym;
   }
 }
 
@@ -60,8 +70,12 @@ bool solve3(const double M[3][3], const double r[3], double c[3]) {
 
 VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<double>& y,
                               const std::vector<double>& dx, const std::vector<double>& dy, double box_w,
-                              double box_h, const VortexParams& p) {
+                              double box_h, const VortexParams& p, const std::vector<std::uint8_t>& excluded) {
   const std::size_t n = x.size();
+  if (!excluded.empty() && excluded.size() != n)
+    throw std::invalid_argument("find_vortex_cells: excluded must have one entry per disk (got " +
+                                std::to_string(excluded.size()) + " for " + std::to_string(n) + ")");
+  auto in = [&](std::size_t i) { return excluded.empty() || !excluded[i]; };
   if (y.size() != n || dx.size() != n || dy.size() != n)
     throw std::invalid_argument("find_vortex_cells: x, y, dx, dy must have the same length (got " +
                                 std::to_string(n) + ", " + std::to_string(y.size()) + ", " +
@@ -82,7 +96,7 @@ VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<do
   const int nx = out.nx, ny = out.ny;
   const std::size_t nodes = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
 
-  if (p.remove_affine) affine_fit(x, y, dx, dy, out.affine);
+  if (p.remove_affine) affine_fit(x, y, dx, dy, out.affine, excluded);
   auto residual = [&](std::size_t i, double& ux, double& uy) {
     ux = dx[i] - (out.affine[0] + out.affine[1] * x[i] + out.affine[2] * y[i]);
     uy = dy[i] - (out.affine[3] + out.affine[4] * x[i] + out.affine[5] * y[i]);
@@ -97,6 +111,7 @@ VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<do
   std::vector<Moments> mom(nodes);
   const double cut = 3.0 * sigma, inv2s2 = 1.0 / (2.0 * sigma * sigma);
   for (std::size_t k = 0; k < n; ++k) {
+    if (!in(k)) continue;
     double ux, uy;
     residual(k, ux, uy);
     const int i0 = std::max(0, static_cast<int>(std::floor((x[k] - cut) / out.hx - 0.5)));
@@ -154,9 +169,10 @@ VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<do
 
   // A rounding floor: a field that is affine to machine precision has no
   // cells, however its rounding noise is distributed.
-  double u2 = 0;
-  for (std::size_t k = 0; k < n; ++k) u2 += dx[k] * dx[k] + dy[k] * dy[k];
-  const double omega_floor = 1e-9 * std::sqrt(u2 / static_cast<double>(n)) / spacing;
+  double u2 = 0, used = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (in(k)) u2 += dx[k] * dx[k] + dy[k] * dy[k], used += 1;
+  const double omega_floor = 1e-9 * std::sqrt(u2 / std::max(used, 1.0)) / spacing;
   auto in_cell = [&](std::size_t q) {
     return out.valid[q] && out.okubo_weiss[q] < out.w_threshold && out.okubo_weiss[q] < 0 &&
            std::abs(out.omega[q]) > omega_floor;
@@ -222,6 +238,76 @@ VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<do
     out.cells.push_back(cells[order[k]]);
     for (int q : cell_nodes[order[k]]) out.label[q] = static_cast<int>(k);
   }
+  return out;
+}
+
+CycleField make_cycle_field(int cycle, const std::vector<double>& x, const std::vector<double>& y,
+                            const std::vector<double>& dx, const std::vector<double>& dy,
+                            const std::vector<std::uint8_t>& excluded, const VortexCells& cells) {
+  CycleField f;
+  f.cycle = cycle;
+  const std::size_t n = x.size();
+  f.excluded = excluded.empty() ? std::vector<std::uint8_t>(n, 0) : excluded;
+  double all[6];
+  affine_fit(x, y, dx, dy, all);
+  const double* a = cells.affine;
+  f.ux.resize(n), f.uy.resize(n), f.ux_all.resize(n), f.uy_all.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.ux[i] = dx[i] - (a[0] + a[1] * x[i] + a[2] * y[i]);
+    f.uy[i] = dy[i] - (a[3] + a[4] * x[i] + a[5] * y[i]);
+    f.ux_all[i] = dx[i] - (all[0] + all[1] * x[i] + all[2] * y[i]);
+    f.uy_all[i] = dy[i] - (all[3] + all[4] * x[i] + all[5] * y[i]);
+  }
+  f.nx = cells.nx, f.ny = cells.ny;
+  f.omega = cells.omega;
+  f.valid = cells.valid;
+  return f;
+}
+
+FieldCorrelation correlate_fields(const CycleField& b, const CycleField& a) {
+  FieldCorrelation c;
+  c.cycle = b.cycle;
+  c.lag = b.cycle - a.cycle;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto ratio = [&](double ab, double aa, double bb) { return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : nan; };
+  if (a.ux.size() == b.ux.size()) {
+    double ab = 0, aa = 0, bb = 0, ab_all = 0, aa_all = 0, bb_all = 0;
+    for (std::size_t i = 0; i < a.ux.size(); ++i) {
+      ab_all += a.ux_all[i] * b.ux_all[i] + a.uy_all[i] * b.uy_all[i];
+      aa_all += a.ux_all[i] * a.ux_all[i] + a.uy_all[i] * a.uy_all[i];
+      bb_all += b.ux_all[i] * b.ux_all[i] + b.uy_all[i] * b.uy_all[i];
+      if (a.excluded[i] || b.excluded[i]) continue;
+      ++c.disks;
+      ab += a.ux[i] * b.ux[i] + a.uy[i] * b.uy[i];
+      aa += a.ux[i] * a.ux[i] + a.uy[i] * a.uy[i];
+      bb += b.ux[i] * b.ux[i] + b.uy[i] * b.uy[i];
+    }
+    c.nonaffine = ratio(ab, aa, bb);
+    c.nonaffine_all = ratio(ab_all, aa_all, bb_all);
+  } else {
+    c.nonaffine = c.nonaffine_all = nan;
+  }
+  c.vorticity = nan;
+  if (a.nx == b.nx && a.ny == b.ny && a.omega.size() == b.omega.size()) {
+    double ab = 0, aa = 0, bb = 0;
+    for (std::size_t q = 0; q < a.omega.size(); ++q) {
+      if (!a.valid[q] || !b.valid[q]) continue;
+      ++c.nodes;
+      ab += a.omega[q] * b.omega[q], aa += a.omega[q] * a.omega[q], bb += b.omega[q] * b.omega[q];
+    }
+    c.vorticity = ratio(ab, aa, bb);
+  }
+  return c;
+}
+
+std::vector<FieldCorrelation> FieldPersistence::update(CycleField field) {
+  std::vector<FieldCorrelation> out;
+  if (lags_ <= 0) return out;
+  // A gap in the cycles (fields switched off for a while) starts afresh.
+  if (!history_.empty() && history_.back().cycle != field.cycle - 1) history_.clear();
+  for (auto it = history_.rbegin(); it != history_.rend(); ++it) out.push_back(correlate_fields(field, *it));
+  history_.push_back(std::move(field));
+  if (static_cast<int>(history_.size()) > lags_) history_.erase(history_.begin());
   return out;
 }
 

@@ -20,6 +20,8 @@ double mean_radius(const Snapshot& s) {
   return std::accumulate(s.r.begin(), s.r.end(), 0.0) / static_cast<double>(s.r.size());
 }
 
+bool rattlers_known(const Snapshot& s) { return !s.rattler.empty() && s.rattler.size() == s.x.size(); }
+
 bool has_displacement(const Snapshot& s) { return !s.dx.empty() && s.dx.size() == s.x.size() && s.dy.size() == s.x.size(); }
 
 Rgba pale(Rgba c, float amount) {
@@ -34,7 +36,7 @@ Rgba pale(Rgba c, float amount) {
 std::shared_ptr<const VortexCells> vortex_cells_of(const Snapshot& s) {
   if (s.vortex) return s.vortex;
   if (!has_displacement(s) || !(s.box_w > 0) || !(s.box_h > 0)) return nullptr;
-  return std::make_shared<const VortexCells>(find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h));
+  return std::make_shared<const VortexCells>(find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, {}, s.rattler));
 }
 
 std::vector<double> disk_vorticity(const Snapshot& s, const VortexCells& c) {
@@ -220,6 +222,15 @@ std::vector<DiskInstance> disk_instances(const Snapshot& s, const DrawParams& p,
     out[i] = {static_cast<float>(s.x[i]), static_cast<float>(s.y[i]), static_cast<float>(s.r[i]),
               static_cast<float>(i < s.phi.size() ? s.phi[i] : 0.0), to_rgba8(pale(c, paleness))};
   }
+  // The vortex view leaves the rattlers out of its field: they are drawn as
+  // hollow grey rings (a grey disk under a smaller one of the background).
+  if (p.vortex && rattlers_known(s)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!s.rattler[i]) continue;
+      out[i].color = to_rgba8(p.rattler_color);
+      out.push_back({out[i].x, out[i].y, out[i].r * (1.0f - p.rattler_ring), out[i].phi, to_rgba8(p.background)});
+    }
+  }
   return out;
 }
 
@@ -273,14 +284,22 @@ VortexField vortex_field(const Snapshot& s, const DrawParams& p) {
   VortexField f;
   if (!has_displacement(s) || s.x.size() < 3) return f;
   const std::size_t n = s.x.size();
-  affine_fit(s.x, s.y, s.dx, s.dy, f.affine);  // the same fit the vortex cells remove
+  // The same fit the vortex cells remove, without the rattlers; they get no
+  // arrow (their motion is the rattling, not the field).
+  const bool skip = rattlers_known(s);
+  affine_fit(s.x, s.y, s.dx, s.dy, f.affine, skip ? s.rattler : std::vector<std::uint8_t>{});
   f.ux.resize(n);
   f.uy.resize(n);
-  std::vector<double> len(n);
+  std::vector<double> len;
+  len.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
+    if (skip && s.rattler[i]) {
+      f.ux[i] = f.uy[i] = 0.0;
+      continue;
+    }
     f.ux[i] = s.dx[i] - (f.affine[0] + f.affine[1] * s.x[i] + f.affine[2] * s.y[i]);
     f.uy[i] = s.dy[i] - (f.affine[3] + f.affine[4] * s.x[i] + f.affine[5] * s.y[i]);
-    len[i] = std::hypot(f.ux[i], f.uy[i]);
+    len.push_back(std::hypot(f.ux[i], f.uy[i]));
   }
   f.clip_length = quantile(len, p.vortex_clip);
   for (double l : len) f.clipped += l > f.clip_length;

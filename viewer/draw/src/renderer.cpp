@@ -361,7 +361,7 @@ DrawResult Renderer::draw(const Snapshot& s, const DrawParams& p, const ViewTran
   if (p.disks) {
     const auto disks = disk_instances(s, p, r.scale, r.cells.get());
     draw_disks(disks, p, v, fb_w, fb_h);
-    r.disks = static_cast<int>(disks.size());
+    r.disks = static_cast<int>(std::min(disks.size(), s.x.size()));  // disks, not the rattlers' inner rings
   }
   std::vector<SegmentInstance> segs;
   if (p.contacts) {

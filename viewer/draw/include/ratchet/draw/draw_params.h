@@ -38,6 +38,9 @@ struct DrawParams {
   double vortex_clip = 0.90;          // arrows longer than this quantile of lengths are clipped to it
   float arrow_width_px = 1.4f;
   Rgba arrow_color{0.05f, 0.15f, 0.55f, 1.0f};
+  // Rattlers in the vortex view: a grey ring of this width (fraction of the radius).
+  Rgba rattler_color{0.55f, 0.55f, 0.55f, 1.0f};
+  float rattler_ring = 0.3f;
   // Under the arrows: the coarse-grained vorticity as shading (red turning
   // counter-clockwise, blue clockwise) and the detected vortex cells as
   // circles of their equivalent radius (ratchet/vortex.h).
