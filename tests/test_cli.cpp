@@ -201,3 +201,87 @@ TEST(Cli, BenchWarmupIsValidatedAndReported) {
   EXPECT_EQ(2, run("bench ratcheting --steps 20 --repeats 1 --warmup many", &out));
   EXPECT_NE(out.find("--warmup"), std::string::npos) << out;
 }
+
+namespace {
+// 150 disks, 5 short cycles, fields on: a few disks are rattlers every cycle.
+const char* kFields =
+    R"({"name": "fields", "particles": {"count": 150}, "loading": {"t0": 2000, "cycles": 5},
+        "output": {"fields": true, "checkpoint_every": 1}})";
+
+std::vector<std::vector<double>> csv_rows(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) r.push_back(std::stod(cell));
+    rows.push_back(r);
+  }
+  return rows;
+}
+}  // namespace
+
+TEST(Cli, RattlerFreeFieldPersistsMoreThanTheAllDiskOne) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_persistence";
+  fs::remove_all(tmp);
+  ASSERT_EQ(0, run("run " + scene_file(kFields).string() + " --quiet --out " + tmp.string()));
+  const auto cycles = csv_rows(tmp / "cycles.csv");  // rattlers: column 24
+  ASSERT_EQ(cycles.size(), 5u);
+  for (const auto& c : cycles) EXPECT_GT(c[24], 0) << "no rattler in cycle " << c[0] << ": the test has no teeth";
+  // persistence.csv: cycle,lag,disks,c_nonaffine,c_nonaffine_all,nodes,c_vorticity
+  const auto rows = csv_rows(tmp / "persistence.csv");
+  ASSERT_EQ(rows.size(), 4u + 3u + 2u + 1u);  // lags 1..4 for cycles 2..5
+  int lag1 = 0;
+  for (const auto& r : rows) {
+    if (r[1] != 1) continue;
+    ++lag1;
+    EXPECT_GT(r[3], r[4]) << "cycle " << r[0];
+    EXPECT_GT(r[3], 0.5) << "cycle " << r[0];
+    EXPECT_LT(r[2], 150);  // the rattlers of either cycle left out
+  }
+  EXPECT_EQ(lag1, 4);
+  // Every disk's row says whether it was a rattler, and they add up.
+  const auto disp = csv_rows(tmp / "fields" / "displacement_000003.csv");
+  double flagged = 0;
+  for (const auto& r : disp) flagged += r.at(6);
+  EXPECT_EQ(flagged, cycles[2][24]);
+  const std::string summary = slurp(tmp / "summary.json");
+  for (const char* key : {"\"persistence\"", "\"c_nonaffine\"", "\"c_vorticity\"", "\"preparation\"", "\"z_nr\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+}
+
+TEST(Cli, ResumeContinuesTheVortexFilesAndCorrelationsBitExactly) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_resume_fields";
+  fs::remove_all(tmp);
+  const fs::path scene = scene_file(kFields);
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --out " + (tmp / "full").string()));
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --cycles 3 --out " + (tmp / "split").string()));
+  ASSERT_EQ(0, run("resume " + (tmp / "split").string() + " --quiet --cycles 2"));
+  for (const char* f : {"cycles.csv", "vortex.csv", "vortex_lives.csv", "persistence.csv"})
+    EXPECT_EQ(slurp(tmp / "full" / f), slurp(tmp / "split" / f)) << f;
+}
+
+TEST(Cli, APreparedCheckpointRunsAsTheDirectRunDoes) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_as_prepared";
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  const fs::path scene = scene_file(kTiny);
+  std::string out;
+  ASSERT_EQ(0, run("prepare " + scene.string() + " --set prep.mu=0 --out " + (tmp / "s.ckpt").string(), &out));
+  EXPECT_NE(out.find("z_nr="), std::string::npos) << out;
+  EXPECT_NE(out.find("phi="), std::string::npos) << out;
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --set prep.mu=0 --out " + (tmp / "direct").string()));
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --set prep.mu=0 --set particles.packing=" +
+                   (tmp / "s.ckpt").string() + " --set prep.start=as_prepared --out " + (tmp / "from").string()));
+  EXPECT_EQ(slurp(tmp / "direct" / "cycles.csv"), slurp(tmp / "from" / "cycles.csv"));
+  EXPECT_EQ(slurp(tmp / "direct" / "series.csv"), slurp(tmp / "from" / "series.csv"));
+  // A text packing cannot be started from as prepared: refused as bad input, naming the fix.
+  ASSERT_EQ(0, run("prepare " + scene.string() + " --out " + (tmp / "s.xyr").string()));
+  EXPECT_EQ(2, run("run " + scene.string() + " --quiet --set particles.packing=" + (tmp / "s.xyr").string() +
+                       " --set prep.start=as_prepared --out " + (tmp / "bad").string(),
+                   &out));
+  EXPECT_NE(out.find("ratchet prepare SCENE --out FILE.ckpt"), std::string::npos) << out;
+}

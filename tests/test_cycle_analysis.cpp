@@ -61,6 +61,12 @@ TEST(CycleAnalysis, RegimeRule) {
   EXPECT_EQ(classify(records(1e-5, 0.3), p).name, "collapse");  // accelerating
   EXPECT_EQ(classify(records(1e-2, 0), p).name, "collapse");  // beyond collapse_strain
   EXPECT_EQ(classify(std::vector<CycleRecord>(2), p).name, "undetermined");
+  // The sign: gamma_P falling at a ratcheting rate gives strain back; not ratcheting.
+  const Regime back = classify(records(-1e-5, 0), p);
+  EXPECT_EQ(back.name, "relaxing");
+  EXPECT_NEAR(back.rate, -1e-5, 1e-12);
+  EXPECT_NE(back.reason.find("falls"), std::string::npos) << back.reason;
+  EXPECT_EQ(classify(records(-1e-8, 0), p).name, "shakedown");  // too slow to say, either sign
 }
 
 // ------------------------------------------- the accelerating test (collapse)
