@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Times LAMMPS (shared/anchors/lammps/run.sh) and this engine on the same dense
+# Times LAMMPS (bench/lammps/run.sh) and this engine on the same dense
 # packing, back to back in one run, and prints the ratio of their median
 # particle-steps/s. Needs the Debian package lammps and a built ./build.
 # usage: bench/engine_vs_lammps.sh [N ...]        (default: 1000 4000 16000)
 #   env: STEPS (LAMMPS steps per repeat, default 20000), REPEATS (3),
-#        ANCHORS (default ../shared/anchors), LAMMPS_WORK (/tmp/lammps-anchor),
+#        ANCHORS (the directory holding lammps/, default bench/), LAMMPS_WORK (/tmp/lammps-anchor),
 #        RATCHET (default ./build/headless/ratchet; a copy lets you rebuild meanwhile),
 #        SORT=1: also time ours on the same disks renumbered in Morton order
 #        (bench/sort_packing.py; LAMMPS sorts its atoms spatially itself),
@@ -17,7 +17,7 @@
 #        LAMMPS too can be timed at our default skin (0.05 mean radii = 0.0005 m).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-ANCHORS=${ANCHORS:-$ROOT/../shared/anchors}
+ANCHORS=${ANCHORS:-$ROOT/bench}
 STEPS=${STEPS:-20000}; REPEATS=${REPEATS:-3}
 # LAMMPS times its packing settled at its own pressure (prep.in relaxed it);
 # ours starts from the same positions jammed at ~30x our P0 and relaxes it

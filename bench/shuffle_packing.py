@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes a packing file (box line, then x y r) with its disks in a random
 order (seeded): the same disks numbered as a generator that places them at
-random numbers them (LAMMPS's create_atoms random, shared/anchors/lammps), for
+random numbers them (LAMMPS's create_atoms random, bench/lammps), for
 timing integration.disk_order = spatial against input on a worst-case order.
 usage: bench/shuffle_packing.py IN.xyr OUT.xyr [SEED=1]"""
 import random
