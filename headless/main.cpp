@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
 
   auto* bench = app.add_subcommand("bench", "time the engine: particle-steps per second");
   bench->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
-  bench->add_option("--packing", bench_packing, "x y r packing to time (e.g. from shared/anchors/lammps/run.sh)");
+  bench->add_option("--packing", bench_packing, "x y r packing to time (e.g. from bench/lammps/run.sh)");
   bench->add_option("--set", sets, "override a scene key")->take_all();
   bench->add_option("--steps", bench_steps, "steps per repeat")->check(kPositiveCount);
   bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(kPositiveCount);

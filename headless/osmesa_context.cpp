@@ -69,7 +69,7 @@ OsmesaContext::OsmesaContext(int width, int height) : impl_(std::make_unique<Imp
                                 std::to_string(kMaxSide) + " pixels");
   const OsmesaApi& a = api();
   if (!a.error.empty()) throw OsmesaUnavailable(a.error);
-  // Core 3.3 is what we ask; llvmpipe answers with 4.5 core (trap 4).
+  // Core 3.3 is what we ask; llvmpipe answers with 4.5 core (docs/building.md §4).
   const int attribs[] = {OSMESA_FORMAT,        OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                          OSMESA_PROFILE,       OSMESA_CORE_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};

@@ -2,7 +2,7 @@
 // `ratchet snapshot` and the image tests render with it, no display needed.
 // libOSMesa is opened at run time (dlopen), not linked: a machine without it
 // still runs every other `ratchet` command and gets a clear message here, and
-// no second GL provider enters the binary (STACK.md trap 3). GL calls then go
+// no second GL provider enters the binary (docs/building.md §3). GL calls then go
 // through the glad loader fed by OSMesaGetProcAddress.
 #pragma once
 
@@ -47,7 +47,7 @@ class OsmesaContext {
   static draw::GetProcAddress proc_address();
 
   // glFinish, then the picture as RGB8 rows top-down (OSMesa's buffer is
-  // bottom-up, STACK.md trap 7: flipped here, never with stb's global flag).
+  // bottom-up, docs/building.md §7: flipped here, never with stb's global flag).
   std::vector<std::uint8_t> read_rgb() const;
 
  private:

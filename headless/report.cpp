@@ -105,7 +105,7 @@ struct Axis {
   std::string label;
 };
 
-// Paper values for the fits table (MODEL.md §7).
+// Paper values for the fits table (docs/model.md §10).
 std::string paper_value(const std::string& q, const std::string& x) {
   if (q == "rate" && x == "loading.delta_sigma") return "exponent 3 (polygons 2.7-2.9)";
   if (q == "rate" && x == "loading.p0") return "exponent 1";

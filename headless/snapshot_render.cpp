@@ -100,7 +100,7 @@ const draw::plot::Frame* RenderedImage::plot(const std::string& name) const {
 
 namespace {
 
-// ImGui with no window system (trap 6: no input queue in 1.86, so the state is
+// ImGui with no window system (docs/building.md §6: no input queue in 1.86, so the state is
 // set directly; the mouse is parked off-screen so nothing hovers).
 class HeadlessImGui {
  public:

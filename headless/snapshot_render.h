@@ -66,7 +66,7 @@ struct RenderedImage {
 // An OSMesa context, the renderer's GL objects and an ImGui context, created
 // once and reused for many pictures of one size (`ratchet run
 // --snapshot-every`). Everything lives on the constructing thread: ImGui's
-// context is global (STACK.md trap 8), so one OffscreenRenderer at a time.
+// context is global (docs/building.md §8), so one OffscreenRenderer at a time.
 // Throws OsmesaUnavailable, std::invalid_argument (size) or std::runtime_error.
 class OffscreenRenderer {
  public:

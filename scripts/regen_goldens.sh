@@ -10,7 +10,7 @@
 #   BUILD_DIR   a configured build tree (default: build-viewer, then build).
 #
 # Renders with the OSMesa path (no display; llvmpipe is bit-exact run to run,
-# STACK.md trap 12), so the pictures are what `ctest -R images` compares
+# docs/building.md §12), so the pictures are what `ctest -R images` compares
 # against. Look at the new PNGs before committing them: a golden is a claim
 # that the picture is right.
 set -euo pipefail

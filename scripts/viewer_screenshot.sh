@@ -9,7 +9,7 @@
 #   xvfb-run -a -s "-screen 0 1280x800x24" BUILD/viewer/app/ratchet-viewer assets/golden/input \
 #       --run --frames 120 --width 1280 --height 800 --screenshot OUT.png
 # Scripted mode parks ImGui's mouse off-screen, so the Xvfb pointer (mid-screen)
-# raises no hover tooltip (STACK.md trap 5). The engine runs while the frames
+# raises no hover tooltip (docs/building.md §5). The engine runs while the frames
 # are drawn, so time, step and steps/s in the status bar differ between runs.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"

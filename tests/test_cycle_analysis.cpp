@@ -1,5 +1,5 @@
 // The cycle measurements on a synthetic loop built from the paper's branch
-// formulas (MODEL.md §6): the analysis must give back what built it.
+// formulas (docs/model.md §8.3-8.4): the analysis must give back what built it.
 #include <gtest/gtest.h>
 
 #include <gmock/gmock.h>

@@ -1,5 +1,5 @@
 // The tangential law: Coulomb bound, sliding along a wall, and the closed
-// contact path that separates the classic and objective variants (MODEL.md §8).
+// contact path that separates the classic and objective variants (docs/model.md §3.4).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -11,8 +11,8 @@ endif()
 enable_testing()
 
 find_package(PkgConfig REQUIRED)
-# libimgui-dev ships pkg-config only (STACK.md). Its libimgui.a was built with
-# the stock imconfig.h: we define nothing IMGUI_* anywhere (trap 1).
+# libimgui-dev ships pkg-config only (docs/building.md). Its libimgui.a was built with
+# the stock imconfig.h: we define nothing IMGUI_* anywhere (docs/building.md §1).
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
 # GLOBAL: headless/ and tests/images link these too.
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)

@@ -1,4 +1,4 @@
-// The contact law of MODEL.md §2-3 in one place: lens-area normal force,
+// The contact law of docs/model.md §3-4 in one place: lens-area normal force,
 // Cundall-Strack tangential spring with Coulomb truncation (classic and
 // objective variants), viscous damping with the effective mass, and the
 // disk-wall law. Inline: these run in the innermost loop.

@@ -34,7 +34,7 @@ struct Disks {
 
 // The biaxial box [0, L1] x [0, L2]: left and bottom walls fixed, right (index
 // 0, coordinate L1) and top (index 1, coordinate L2) walls stress-controlled,
-// each a body of mass M obeying M a = F_disks - sigma L_other - c v (MODEL.md §3).
+// each a body of mass M obeying M a = F_disks - sigma L_other - c v (docs/model.md §4.2).
 struct Walls {
   double L[2] = {0.0, 0.0};        // L1 (right wall x), L2 (top wall y)
   double v[2] = {0.0, 0.0};        // outward velocities

@@ -2,8 +2,8 @@
 //   predict()  -> positions and velocities at which forces are evaluated,
 //   (forces)   -> Disks::fx, fy, tq and Walls::f_disks,
 //   correct()  -> the state at the end of the step.
-// gear5: fifth-order Gear predictor-corrector (Allen & Tildesley, MODEL.md §4).
-// verlet: velocity Verlet; forces see x(t+dt) and the half-step velocity.
+// gear5: fifth-order Gear predictor-corrector (Allen & Tildesley, docs/model.md §5.1).
+// verlet: velocity Verlet (docs/model.md §5.2); forces see x(t+dt) and the half-step velocity.
 #pragma once
 
 #include <memory>
@@ -42,7 +42,7 @@ class TimeIntegrator {
   virtual std::vector<double> save() const = 0;
   virtual void load(const std::vector<double>& blob) = 0;
   double dt() const { return dt_; }
-  // Largest stable omega * dt for an undamped oscillator (docs/model.md).
+  // Largest stable omega * dt for an undamped oscillator (docs/model.md §5.3).
   static double stability_limit(Integrator kind);
 
  protected:

@@ -68,7 +68,7 @@ inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double 
   if constexpr (Ledger) viscous = friction = 0.0;
   if constexpr (Friction) {
     const double tx = -ny, ty = nx;
-    // Branch lengths and the centre-line arm: see docs/model.md, "tangential variants".
+    // Branch lengths and the centre-line arm: docs/model.md §3.3 (classic), §3.4 (objective).
     double bi, bj, s;
     if constexpr (Law == TangentialLaw::classic) {
       bi = g.a_i;

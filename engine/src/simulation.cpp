@@ -1,4 +1,4 @@
-// The protocol of MODEL.md §5 around a World, and the measurements of §6.
+// The protocol of docs/model.md §7 around a World, and the measurements of §8.
 #include "ratchet/simulation.h"
 
 #include <algorithm>
@@ -302,7 +302,7 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), impl_(std::make_uniq
   w.walls.L[0] = k.w;
   w.walls.L[1] = k.h;
   // Wall mass: mass_rows rows of mean disks along the expected final box edge;
-  // damping: damping_ratio of critical against a stiffness k_n (docs/model.md).
+  // damping: damping_ratio of critical against a stiffness k_n (docs/model.md §4.2).
   const double m_mean = mean_mass(k.r, m.density);
   double area = 0.0;
   for (double r : k.r) area += M_PI * r * r;

@@ -29,8 +29,8 @@ Diff compare(const Image& a, const Image& b, int threshold);
 // |a - b| amplified x8, for a look at what changed.
 Image diff_image(const Image& a, const Image& b);
 
-// The golden tolerance: exact on llvmpipe (bit-identical run to run, STACK.md
-// trap 12); a Mesa update may move antialiased edges by a level or two, so we
+// The golden tolerance: exact on llvmpipe (bit-identical run to run, docs/building.md
+// §12); a Mesa update may move antialiased edges by a level or two, so we
 // accept at most 0.1 % of the pixels off by more than 16 levels and a mean
 // difference of at most 0.25 levels.
 constexpr int kThreshold = 16;

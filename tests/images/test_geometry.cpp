@@ -157,7 +157,7 @@ TEST(Plot, NiceTicks) {
 }
 
 TEST(Plot, DecimationKeepsTheEnvelopeWithFewPoints) {
-  // 50,000 points over 500 columns (STACK.md trap 9).
+  // 50,000 points over 500 columns (docs/building.md §9).
   std::vector<ImVec2> pts;
   for (int k = 0; k < 50000; ++k)
     pts.push_back(ImVec2(static_cast<float>(k) * 0.01f, 100.0f + 50.0f * std::sin(static_cast<float>(k) * 0.37f)));

@@ -2,7 +2,7 @@
 # A single-node Slurm (Debian's slurm-wlm and munge) on localhost, started in a
 # temporary directory, runs a tiny sweep emitted by `ratchet sweep --emit slurm`
 # through `sbatch --wait`; the collect step runs as a Slurm job too; the table
-# must list every run as finished. Follows shared/notes/SLURM.md. Stops only the
+# must list every run as finished. Stops only the
 # daemons it started (their PIDs). Exit 77 (ctest SKIP) only when the packages
 # are missing and cannot be installed.
 #   usage: slurm_sweep.sh RATCHET_EXECUTABLE
@@ -42,7 +42,7 @@ cleanup() {
     [ $alive = 0 ] && break
     sleep 0.1
   done
-  # slurmd ignores SIGTERM when munge went first (SLURM.md)
+  # slurmd ignores SIGTERM when munge went first: whatever is left gets SIGKILL
   for p in "${PIDS[@]}"; do kill -0 "$p" 2> /dev/null && kill -KILL "$p" 2> /dev/null; done
   rm -rf "$T"
 }

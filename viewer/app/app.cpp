@@ -123,7 +123,7 @@ std::string App::take_screenshot_request() {
 }
 
 void App::save_screenshot(const std::string& path, int w, int h, std::vector<std::uint8_t> rgb, bool wait) {
-  // Encoding a busy 1024^2 frame takes 0.15-0.35 s (trap 11): off the UI thread.
+  // Encoding a busy 1024^2 frame takes 0.15-0.35 s (docs/building.md §11): off the UI thread.
   auto job = [path, w, h, px = std::move(rgb)]() -> std::string {
     try {
       draw::write_png(path, w, h, draw::flip_rows(px, w, h, 3));

@@ -1,5 +1,5 @@
 // The viewer's UI, run on the UI thread only (ImGui's context is global,
-// STACK.md trap 8): panels (parameters, run control, presets, view, plots,
+// docs/building.md §8): panels (parameters, run control, presets, view, plots,
 // status), the scene view with pan and zoom, screenshots. It reads frames
 // from the engine thread and sends it commands; it never touches the
 // Simulation.

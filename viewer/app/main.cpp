@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
   glfwMakeContextCurrent(window);
   glfwSwapInterval(scripted ? 0 : 1);
   // Every GL call of ours and of the ImGui backend goes through glad, fed by
-  // GLFW's loader (STACK.md traps 2 and 3).
+  // GLFW's loader (docs/building.md §2, §3).
   if (draw::load_gl(reinterpret_cast<draw::GetProcAddress>(&glfwGetProcAddress)) < 33) {
     std::fprintf(stderr, "error: the context does not provide OpenGL 3.3 core\n");
     return 1;
@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
       glfwPollEvents();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
-      // Scripted: the Xvfb pointer sits mid-screen and would raise tooltips (trap 5).
+      // Scripted: the Xvfb pointer sits mid-screen and would raise tooltips (docs/building.md §5).
       if (scripted) {
         float hx = 0, hy = 0;
         io.MousePos = o.hover_disk >= 0 && app.pixel_of_disk(o.hover_disk, hx, hy) ? ImVec2(hx, hy)

@@ -2,7 +2,7 @@
 # committed) and initialised from a getProcAddress the caller provides, so the
 # same GL code runs under GLFW (glfwGetProcAddress) and OSMesa
 # (OSMesaGetProcAddress). No binary of ours links libGL or libOSMesa for the
-# gl* symbols, which avoids the silent symbol clash of STACK.md trap 3.
+# gl* symbols, which avoids the silent symbol clash of docs/building.md §3.
 find_program(GLAD_EXECUTABLE glad PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)  # python3-glad, not a pyenv one
 set(RATCHET_GLAD_DIR ${CMAKE_CURRENT_BINARY_DIR}/glad)
 add_custom_command(
@@ -21,7 +21,7 @@ target_include_directories(ratchet_gl PUBLIC include)
 target_link_libraries(ratchet_gl PUBLIC ${CMAKE_DL_LIBS})
 
 # The ImGui OpenGL3 backend compiled from the system source, unmodified, on our
-# loader (trap 2: the prebuilt one in libimgui.a loads libGL.so.1 and fails
+# loader (docs/building.md §2: the prebuilt one in libimgui.a loads libGL.so.1 and fails
 # under OSMesa). Our object defines every ImGui_ImplOpenGL3_* symbol, so the
 # archive's copy is never pulled in.
 set(RATCHET_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)

@@ -1,4 +1,4 @@
-// The fits of the paper's analysis (MODEL.md §6-7), with uncertainties:
+// The fits of the paper's analysis (docs/model.md §8.4, §9), with uncertainties:
 // power laws (and the range used), polynomials, the k-theta law of the
 // resilient modulus, the limit-loop branch fits with M_R, B_L, B_U free, means
 // over seeds, and the regime map over (delta_sigma, mu). Pure functions.
@@ -57,7 +57,7 @@ PowerLawFit fit_k_theta(const std::vector<double>& p0, const std::vector<double>
                         const std::vector<double>& m_r, const std::vector<double>& m_r_sigma = {});
 
 // One limit loop: the samples of a cycle (q from the wall stresses, gamma),
-// loading half first, with the scaled variables of MODEL.md §6:
+// loading half first, with the scaled variables of docs/model.md §8.4:
 // gamma* = gamma0 + gamma_R/2 - gamma, q* = delta_sigma/2 - q, fitted jointly as
 // gamma*_L = q*/M_R + B_L u and gamma*_U = q*/M_R - B_U u, u = (delta_sigma/2)^2 - q*^2
 // (M_R, B_L, B_U free, unlike cycle_analysis, which takes M_R from the end points).

@@ -28,7 +28,7 @@ struct CycleRecord {
   double m_r = 0.0;               // resilient modulus Delta sigma / gamma_R (units of P0)
   double zeta = 0.0;              // -eps1_R / eps2_R
   double a_h = 0.0;               // loop area: closed integral of q dgamma (q from the wall forces)
-  double b_l = 0.0, b_u = 0.0;    // loading / unloading branch curvature fits (MODEL.md §6)
+  double b_l = 0.0, b_u = 0.0;    // loading / unloading branch curvature fits (docs/model.md §8.4)
   double sliding_mean = 0.0, sliding_peak = 0.0;
   double phi = 0.0;               // solid fraction at the end
   double z = 0.0;                 // mean disk-disk contacts per disk at the end

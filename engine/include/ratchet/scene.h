@@ -1,7 +1,7 @@
 // Scene: every parameter of a run, as plain data with the defaults a user gets
 // when a key is absent. Units are SI (2D: masses per area in kg/m^2, stresses
 // and stiffnesses in N/m). Times given "in t_s" are multiples of
-// t_s = sqrt(mean disk mass / k_n) (MODEL.md §4). Documented key by key in
+// t_s = sqrt(mean disk mass / k_n) (docs/model.md §1.1). Documented key by key in
 // docs/scenes.md; parsed and validated by scene_io.h.
 #pragma once
 
@@ -11,7 +11,7 @@
 namespace ratchet {
 
 enum class Integrator { gear5, verlet };
-// MODEL.md §2 and §8. classic: the paper (branch vectors to the contact point,
+// docs/model.md §3.3-3.4. classic: the paper (branch vectors to the contact point,
 // stored spring projected on the new tangent). objective: constant branch
 // vectors R n, spring carried with the pair (an exact function of the state).
 enum class TangentialLaw { classic, objective };
@@ -25,7 +25,7 @@ enum class DiskOrder { spatial, input };
 struct ParticleParams {
   int count = 400;
   double radius_mean = 0.01;      // m
-  double radius_sd = 0.2;         // standard deviation / mean (MODEL.md §1: "variance 0.36" is ambiguous)
+  double radius_sd = 0.2;         // standard deviation / mean (docs/model.md §2: "variance 0.36" is ambiguous)
   double radius_min = 0.5;        // truncation, / mean (resampled outside)
   double radius_max = 1.5;        // truncation, / mean
   double density = 25.0;          // kg/m^2 (glass, 1 cm thick)
@@ -50,7 +50,7 @@ struct WallParams {
   // (L / (2 R_mean) disks). Heavier walls are slower but never ring.
   double mass_rows = 2.0;
   // Wall viscous damping as a damping ratio of the wall on a packing of
-  // stiffness ~ k_n (the wall mode of the box); see docs/model.md.
+  // stiffness ~ k_n (the wall mode of the box); see docs/model.md §4.2.
   double damping_ratio = 1.0;
 };
 
@@ -96,7 +96,7 @@ struct AnalysisParams {
   // per-cycle increments d gamma_P grow with N by more than accel_sigmas
   // standard errors of their fitted slope, and the median increment of the
   // last third exceeds accel_ratio times that of the first third. One jump on
-  // a steady drift gives at most sqrt(3) standard errors (docs/model.md#regime).
+  // a steady drift gives at most sqrt(3) standard errors (docs/model.md §8.8).
   double accel_sigmas = 3.0;
   double accel_ratio = 2.0;
 };

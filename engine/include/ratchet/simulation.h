@@ -1,4 +1,4 @@
-// Simulation: a scene run through the protocol of MODEL.md §5 (generation,
+// Simulation: a scene run through the protocol of docs/model.md §7 (generation,
 // isotropic compression to rest at P0, cyclic loading of sigma2) with the
 // measurements of §6. Single-threaded from the caller's point of view; the
 // viewer runs it in a worker thread and reads it through snapshot().
@@ -133,7 +133,7 @@ class Simulation {
 };
 
 // Reads "x y r" packing text (an optional first line "box Lx Ly"): the format
-// of shared/anchors/lammps and of assets/packings.
+// of bench/lammps/run.sh and of assets/packings.
 struct PackingFile {
   double box_w = 0.0, box_h = 0.0;
   std::vector<double> x, y, r;

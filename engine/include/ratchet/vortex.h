@@ -1,4 +1,4 @@
-// Vortex cells of the per-cycle displacement field (MODEL.md §6, last item):
+// Vortex cells of the per-cycle displacement field (docs/model.md §8.7):
 // the displacement of each disk centre over one loading cycle, with the
 // uniform (affine) deformation of the box removed, coarse-grained on a grid;
 // its vorticity; the cells (clusters of disks rotating as a whole) found in

@@ -1,5 +1,5 @@
 // Plain-text packings: an optional "box Lx Ly" line, then "x y r" per disk
-// (SI units). The format of shared/anchors/lammps and of assets/packings.
+// (SI units). The format of bench/lammps/run.sh and of assets/packings.
 #include <cerrno>
 #include <cmath>
 #include <cstdio>

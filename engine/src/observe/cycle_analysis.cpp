@@ -67,7 +67,7 @@ void analyse_cycle(const CycleInput& in, CycleRecord& rec) {
   rec.sliding_mean = s.size() > 1 ? sl_sum / static_cast<double>(s.size() - 1) : 0.0;
   rec.sliding_peak = sl_peak;
 
-  // Scaled loop variables and the branch fits of MODEL.md §6:
+  // Scaled loop variables and the branch fits of docs/model.md §8.4:
   // gamma*_L - q*/M_R = +B_L ((ds/2)^2 - q*^2), gamma*_U - q*/M_R = -B_U (...).
   const double half = 0.5 * in.delta_sigma;
   const std::size_t mid = (s.size() - 1) / 2;
@@ -111,7 +111,7 @@ Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& pa
   r.rate_error = l.slope_error;
   r.gamma_r = gr / static_cast<double>(n - first);
   if (r.name == "collapse") return r;
-  // Accelerating. The paper's incremental collapse (MODEL.md §7, at high
+  // Accelerating. The paper's incremental collapse (docs/model.md §8.8, at high
   // delta_sigma) is strain accumulating at a high rate until the structure
   // fails: strain without bound, which collapse_strain catches once gamma_P is
   // large. A per-cycle strain that keeps growing is our earlier sign of it (not

@@ -1,4 +1,4 @@
-// The per-cycle measurements of MODEL.md §6 from the samples of one cycle,
+// The per-cycle measurements of docs/model.md §8.3-8.4 from the samples of one cycle,
 // and the regime rule. Pure functions of their inputs: tested on synthetic loops.
 #pragma once
 
@@ -26,7 +26,7 @@ struct CycleInput {
 // Fills the strain, resilient, loop and sliding fields of `rec`.
 void analyse_cycle(const CycleInput& in, CycleRecord& rec);
 
-// Shakedown, ratcheting or collapse from the records so far (docs/model.md).
+// Shakedown, ratcheting or collapse from the records so far (docs/model.md §8.8).
 Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& params);
 
 }  // namespace ratchet

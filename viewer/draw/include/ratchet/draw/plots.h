@@ -1,6 +1,6 @@
 // XY plots of our own on ImGui's ImDrawList (ImGui 1.86 only plots y against
-// the index, STACK.md trap 13): frame, grid, nice ticks, clipped polylines,
-// decimated to about two points per pixel column (trap 9: one AddPolyline of
+// the index, docs/building.md §13): frame, grid, nice ticks, clipped polylines,
+// decimated to about two points per pixel column (docs/building.md §9: one AddPolyline of
 // ~50k points silently breaks), and a hover readout in the widget form.
 // The plots of the run (stress-strain loop, gamma_P(N), sliding fraction,
 // M_R and zeta) are built from SeriesSample / CycleRecord vectors.

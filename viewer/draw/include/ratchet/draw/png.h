@@ -1,7 +1,7 @@
 // PNG output through stb (the implementation is compiled into libstb.so; we
 // never define STB_IMAGE_WRITE_IMPLEMENTATION). Rows are top-down: GL's are
 // bottom-up, flip them with flip_rows, never with stb's process-wide flag
-// (STACK.md trap 7).
+// (docs/building.md §7).
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // The renderer: draws a Snapshot into a viewport of the current GL 3.3 core
 // framebuffer. Disks are one draw call of a quad each, the circle cut in
-// the fragment shader (STACK.md trap 10: ~30 ms for 10,000 disks at 1024^2 on
+// the fragment shader (docs/building.md §10: ~30 ms for 10,000 disks at 1024^2 on
 // llvmpipe, 5-8x faster than ImDrawList circles); contacts, arrows and walls
 // are one draw call of line-segment quads. The quads are expanded on the CPU
 // into one indexed triangle list per layer rather than instanced (cheaper on
