@@ -4,8 +4,7 @@
 # (bench/core_share.cpp's pingpong) and one 1-thread and one 2-thread
 # `ratchet bench` on the same packing, with their ratio. The two-thread
 # speed-up at N = 4000 moves with the round trip (docs/performance.md,
-# "Session 8"); a log over an hour shows both modes and which one a figure
-# was taken in.
+# "Threads"); a log over an hour shows which round trip a figure was taken at.
 # usage: bench/host_log.sh PACKING.xyr [SAMPLES=12] [INTERVAL=300] [STEPS=3000]
 #   env: RATCHET (default ./build/headless/ratchet), SHARE_BIN (default ./build/bench/ratchet-core-share),
 #        INTEGRATOR (verlet), WARMUP (20000), OMP_WAIT_POLICY (active),

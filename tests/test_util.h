@@ -1,4 +1,4 @@
-// Helpers shared by the tests that drive the `ratchet` command or read its
+// Functions shared by the tests that drive the `ratchet` command or read its
 // files: ctest runs each test in its own process, concurrently, so every
 // temporary name carries the test's name.
 #pragma once

@@ -129,7 +129,7 @@ void check_world(const World& w, const char* phase, const RunLimits& limits, boo
   // The cheap verdict first: a run that passes (nearly every call) skips
   // the scans below, which name what failed. They took ~5 % of a
   // one-thread run's instructions at N = 4000 (two divisions and nine
-  // branches per disk; docs/performance.md, "Session 8"), and with threads
+  // branches per disk; docs/performance.md, "Where a step's time goes"), and with threads
   // they would be the largest serial part.
   if (verdict_first && all_pass(w, limits)) return;
   const double L1 = w.walls.L[0], L2 = w.walls.L[1];

@@ -5,7 +5,7 @@
 #                        with scripts/regen_goldens.sh), pixel semantics (a disk
 #                        where it is, gaps empty, sliding contacts red, the loop
 #                        where its data are, vortex arrows at the centres), the
-#                        geometry helpers, the snapshot command's errors, and
+#                        geometry functions, the snapshot command's errors, and
 #                        the frames of `ratchet run --snapshot-every`.
 include(GoogleTest)
 add_executable(ratchet_image_tests

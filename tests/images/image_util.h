@@ -1,4 +1,4 @@
-// Small helpers of the image tests: RGB8 images, PNG reading (stb, whose
+// What the image tests share: RGB8 images, PNG reading (stb, whose
 // implementation lives in libstb.so), comparison with tolerance, diff output.
 #pragma once
 
