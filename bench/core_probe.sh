@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Are both cores free? Times one one-thread `ratchet bench` alone on core 0,
 # then two at once pinned to cores 0 and 1. On free cores the pair each run
-# as fast as the one alone; when the host gives this VM's second core (or its
+# as fast as the one alone; when a virtual machine's host gives its second core (or its
 # memory) to someone else, one or both slow down, and a two-thread figure
 # measured then says more about the host than about the engine. Run it
 # beside bench/threads.sh and quote it with the figure (docs/performance.md).

@@ -1,4 +1,4 @@
-// What do the two cpus of this VM share? The engine's two-thread step at
+// What do the two cpus of a machine share? The engine's two-thread step at
 // N = 4000 runs at ~1.8x one thread in some minutes and ~1.4x in others,
 // with the same binary and work (docs/performance.md, "Threads"). The guest
 // has no hardware counters, so this times kernels that each stress one

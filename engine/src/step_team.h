@@ -1,6 +1,6 @@
 // The threads of the parallel step: a team that stays up between steps, so
 // that a step costs no fork and join, with a barrier that spins briefly
-// before it sleeps. In this VM, with two threads spinning, an OpenMP
+// before it sleeps. On a 2-core virtual machine, with two threads spinning, an OpenMP
 // parallel region cost ~3.5 us to start and join and an OpenMP barrier
 // ~1.6 us, against ~1.1 us for a run of this team and ~0.4 us for its
 // barrier; sleeping, 26 and 12.5 us against 3.1 and 2.1 us
