@@ -25,3 +25,10 @@ foreach(fault kill_resume bad_output)
                    ${CMAKE_CURRENT_BINARY_DIR}/faults_${fault})
   set_tests_properties(faults_${fault} PROPERTIES TIMEOUT 300 LABELS faults)
 endforeach()
+# The docs: the pandas example of docs/outputs.md runs on a fresh run
+# (tests/docs/outputs_example.sh), and every file, anchor, scene, subcommand
+# and flag the docs name exists (tests/docs/check_docs.py).
+add_test(NAME docs_outputs_example
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/outputs_example.sh $<TARGET_FILE:ratchet>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_outputs_example)
+set_tests_properties(docs_outputs_example PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS docs)
