@@ -32,3 +32,8 @@ add_test(NAME docs_outputs_example
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/outputs_example.sh $<TARGET_FILE:ratchet>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_outputs_example)
 set_tests_properties(docs_outputs_example PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS docs)
+find_program(RATCHET_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME docs_check
+         COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:ratchet>)
+set_tests_properties(docs_check PROPERTIES TIMEOUT 120 LABELS docs)
