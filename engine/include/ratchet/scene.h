@@ -74,7 +74,7 @@ struct IntegrationParams {
   Integrator integrator = Integrator::gear5;
   double dt_fraction = 0.5;       // dt as a fraction of the integrator's stability bound (<= 1)
   double dt = 0.0;                // s; when > 0 it replaces dt_fraction (refused above the bound)
-  double skin = 0.05;             // Verlet-list skin, in units of the mean radius (docs/performance.md, "skin")
+  double skin = 0.05;             // Verlet-list skin, in units of the mean radius (docs/performance.md, "The list's skin")
   int threads = 1;
   DiskOrder disk_order = DiskOrder::spatial;  // fixed when the sample is made (not live)
 };
