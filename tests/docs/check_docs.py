@@ -8,7 +8,8 @@ subdirectories; generated reports under docs/reproduction/ too):
   - paths written out, `docs/x.md#anchor` and tree paths such as
     `engine/src/world.cpp` or bench/threads.sh: the file or directory exists;
   - "docs/model.md §8.4" and "docs/building.md §3" (also in code comments of
-    every tracked source file): that numbered section or item exists;
+    every tracked source file): that numbered section or item exists; and
+    'docs/performance.md, "Threads"': a heading starting with that name;
   - `ratchet SUB ... --flag`: SUB is a subcommand of the ratchet binary and
     every --flag on the line is one of its options (from `ratchet SUB --help`);
   - a shipped scene name after `ratchet run|bench|prepare|snapshot`: a file
@@ -134,6 +135,28 @@ for f in FILES:
         for num in nums:
             if num not in sections(doc):
                 err(f, f"names a missing section: {doc} §{num}")
+
+# 'docs/performance.md, "Threads"': a heading that starts with the quoted name.
+NAMED_RE = re.compile(r"docs/([\w/]+\.md),? \"([^\"]+)\"")
+headings = {}
+for f in FILES:
+    if not re.search(r"\.(md|h|cpp|py|sh|in)$|CMakeLists\.txt$", f) or not exists(f):
+        continue
+    try:
+        text = open(os.path.join(SRC, f), encoding="utf-8").read()
+    except UnicodeDecodeError:
+        continue
+    text = re.sub(r"\n\s*(//|#)\s*", " ", text)
+    for m in NAMED_RE.finditer(text):
+        doc = "docs/" + m.group(1)
+        if not exists(doc):
+            continue  # reported above when in a document
+        if doc not in headings:
+            body = re.sub(r"```.*?```", "", open(os.path.join(SRC, doc), encoding="utf-8").read(), flags=re.S)
+            headings[doc] = [h.strip().lower() for h in re.findall(r"^#{1,6}\s+(.*)$", body, flags=re.M)]
+        name = m.group(2).strip().lower()
+        if not any(h.startswith(name) or re.sub(r"^[\d.]+\s+", "", h).startswith(name) for h in headings[doc]):
+            err(f, f'names a missing section: {doc}, "{m.group(2)}"')
 
 # The ratchet command line.
 def run_help(*args):
