@@ -25,3 +25,15 @@ foreach(fault kill_resume bad_output)
                    ${CMAKE_CURRENT_BINARY_DIR}/faults_${fault})
   set_tests_properties(faults_${fault} PROPERTIES TIMEOUT 300 LABELS faults)
 endforeach()
+# The docs: the pandas example of docs/outputs.md runs on a fresh run
+# (tests/docs/outputs_example.sh), and every file, anchor, scene, subcommand
+# and flag the docs name exists (tests/docs/check_docs.py).
+add_test(NAME docs_outputs_example
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/outputs_example.sh $<TARGET_FILE:ratchet>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_outputs_example)
+set_tests_properties(docs_outputs_example PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS docs)
+find_program(RATCHET_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME docs_check
+         COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:ratchet>)
+set_tests_properties(docs_check PROPERTIES TIMEOUT 120 LABELS docs)
