@@ -76,9 +76,22 @@ Sweep expand_sweep(const std::string& text, const std::string& origin, const std
   }
   if (!j.is_object()) throw SceneError(origin + ": a sweep file is a JSON object (see docs/sweeps.md)");
   for (const auto& [k, v] : j.items())
-    if (k != "name" && k != "description" && k != "base" && k != "set" && k != "grid" && k != "list")
+    if (k != "name" && k != "description" && k != "base" && k != "set" && k != "grid" && k != "list" &&
+        k != "samples")
       throw SceneError(origin + ": unknown key '" + k +
-                       "': a sweep has name, description, base, set, grid and list (docs/sweeps.md)");
+                       "': a sweep has name, description, base, set, grid, list and samples (docs/sweeps.md)");
+  // "fresh": every run prepares its own sample, at its own conditions (P0,
+  // mu, k_t/k_n, prep.mu ...) and seed, instead of starting from a packing
+  // file made once at other conditions (docs/sweeps.md#fresh-samples).
+  bool fresh = false;
+  if (j.contains("samples")) {
+    const ojson& v = j["samples"];
+    if (!v.is_string() || (v.get<std::string>() != "fresh" && v.get<std::string>() != "given"))
+      throw SceneError(origin + ": 'samples' = " + v.dump() +
+                       " is not allowed: must be \"fresh\" (each run prepares its own sample) or \"given\" "
+                       "(the scenes' own particles.packing; the default)");
+    fresh = v.get<std::string>() == "fresh";
+  }
   Sweep sw;
   if (j.contains("name")) {
     if (!j["name"].is_string()) throw SceneError(origin + ": 'name' must be a string");
@@ -199,6 +212,13 @@ Sweep expand_sweep(const std::string& text, const std::string& origin, const std
           r.params[gkeys[q]] = v;
         }
       }
+      if (fresh) {
+        if (r.params.contains("particles.packing") || set.contains("particles.packing"))
+          throw SceneError(origin + ": " + where + ": 'samples' is \"fresh\" but particles.packing is set: drop "
+                           "one of them");
+        r.scene.particles.packing.clear();
+        r.scene.prep.start = PrepStart::compress;
+      }
       char nm[32];
       std::snprintf(nm, sizeof nm, "_%04d", r.index);
       r.scene.name = sw.name + nm;
@@ -221,6 +241,7 @@ Sweep expand_sweep(const std::string& text, const std::string& origin, const std
     }
   sw.expanded["list"] = list;
   sw.expanded["grid"] = grid;
+  if (fresh) sw.expanded["samples"] = "fresh";
   return sw;
 }
 
@@ -363,8 +384,9 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log, int lock_
 
 // The per-run summary fields merged into the table.
 const char* const kColumns[] = {"cycles", "regime", "rate", "rate_error", "gamma_r", "m_r", "zeta", "b_l", "b_u",
-                                "a_h", "sliding_mean", "phi", "z", "vortex_mean_cells", "vortex_mean_lifetime",
-                                "vortex_max_lifetime", "wall_clock_s"};
+                                "a_h", "sliding_mean", "phi", "z", "z_nr", "rattlers", "prep_phi", "prep_z",
+                                "prep_z_nr", "prep_rattler_fraction", "vortex_mean_cells", "vortex_mean_lifetime",
+                                "vortex_max_lifetime", "c_nonaffine_lag1", "c_vorticity_lag1", "wall_clock_s"};
 
 std::string csv_value(const ojson& v) {
   if (v.is_string()) {
@@ -411,12 +433,25 @@ int write_table(const Sweep& sw, const fs::path& out, bool quiet) {
         row["rate"] = s["regime"].value("rate", 0.0);
         row["rate_error"] = s["regime"].value("rate_error", 0.0);
         row["gamma_r"] = s["regime"].value("gamma_r", 0.0);
-        for (const char* k : {"m_r", "zeta", "b_l", "b_u", "a_h", "sliding_mean", "phi", "z"})
+        for (const char* k : {"m_r", "zeta", "b_l", "b_u", "a_h", "sliding_mean", "phi", "z", "z_nr", "rattlers"})
           row[k] = s["late_means"].value(k, 0.0);
+        if (s.contains("preparation") && s["preparation"].is_object()) {
+          const auto& p = s["preparation"];
+          row["prep_phi"] = p.value("phi", 0.0);
+          row["prep_z"] = p.value("z", 0.0);
+          row["prep_z_nr"] = p.value("z_nr", 0.0);
+          row["prep_rattler_fraction"] = p.value("rattler_fraction", 0.0);
+        }
         if (s.contains("vortex") && s["vortex"].is_object()) {
           row["vortex_mean_cells"] = s["vortex"].value("mean_cells_per_cycle", 0.0);
           row["vortex_mean_lifetime"] = s["vortex"].value("mean_lifetime", 0.0);
           row["vortex_max_lifetime"] = s["vortex"].value("max_lifetime", 0);
+          if (s["vortex"].contains("persistence"))
+            for (const auto& l : s["vortex"]["persistence"]["lags"])
+              if (l.value("lag", 0) == 1) {
+                row["c_nonaffine_lag1"] = l["c_nonaffine"];
+                row["c_vorticity_lag1"] = l["c_vorticity"];
+              }
         }
         row["wall_clock_s"] = s.value("wall_clock_s", 0.0);
       } catch (const std::exception& e) {

@@ -208,6 +208,33 @@ TEST(Sweep, BadSweepFilesAreRefusedWithTheProblemNamed) {
   check(R"({"grid": )", "not valid JSON");
   check(R"({"grid": {"s": [{"particles.seed": 1}, 2]}})", "mixes objects and plain values");
   check(R"({"grid": {"particles.seed": [1], "s": [{"particles.seed": 2}]}})", "set by two grid axes");
+  check(R"({"samples": "new"})", "must be \"fresh\"");
+  check(R"({"samples": "fresh", "grid": {"particles.packing": ["a.xyr"]}})", "'samples' is \"fresh\"");
+}
+
+TEST(Sweep, FreshSamplesArePreparedPerRunAtTheirOwnConditions) {
+  // Each run compresses its own sample of its own seed at its own P0 and
+  // prep.mu; the base's packing file is not used.
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << R"({"name": "fresh", "samples": "fresh",
+    "base": {"particles": {"count": 150, "packing": "/nonexistent.xyr"}, "loading": {"t0": 300, "cycles": 1},
+             "analysis": {"samples_per_cycle": 60}, "output": {"series_per_cycle": 20, "energy": false}},
+    "grid": {"prep.mu": [0, 1], "particles.seed": [1, 2]}})";
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string() + " --jobs 2", &out)) << out;
+  const auto t = nlohmann::json::parse(slurp(d / "o" / "table.json"));
+  ASSERT_EQ(t["runs"].size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    const auto& r = t["runs"][k];
+    EXPECT_EQ(r["status"], "finished");
+    const auto scene = nlohmann::json::parse(slurp(d / "o" / "runs" / (r["dir"].get<std::string>().substr(5) + ".json")));
+    EXPECT_EQ(scene["particles"]["packing"], "");
+    EXPECT_GT(r["prep_phi"].get<double>(), 0.7);
+  }
+  // Different seeds, different samples; frictionless compression the denser.
+  EXPECT_NE(t["runs"][0]["prep_phi"], t["runs"][1]["prep_phi"]);
+  EXPECT_GT(t["runs"][0]["prep_phi"].get<double>(), t["runs"][2]["prep_phi"].get<double>());
+  EXPECT_GT(t["runs"][1]["prep_phi"].get<double>(), t["runs"][3]["prep_phi"].get<double>());
 }
 
 TEST(Sweep, BundleAxisSetsKeysTogether) {

@@ -479,8 +479,10 @@ void check_walls(const Ranges& r, const WallParams& w) {
 }
 
 void check_prep(const Ranges& r, const PrepParams& p) {
-  if (p.mu != -1.0)
-    r.closed("prep.mu", p.mu, 0.0, 10.0, "friction during the compression; -1 = contact.mu");
+  r.closed("prep.mu", p.mu, -1.0, 10.0, "friction during the compression; -1 = contact.mu");
+  if (p.mu < 0.0 && p.mu != -1.0)
+    r.fail_here("prep.mu = " + format_number(p.mu) + " is not allowed: the friction during the compression is 0 to "
+                "10, or -1 for contact.mu");
   r.positive("prep.p0_ramp", p.p0_ramp);
   r.positive("prep.global_damping", p.global_damping);
   r.positive("prep.rest_ke", p.rest_ke);
