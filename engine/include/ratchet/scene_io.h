@@ -27,9 +27,14 @@ void validate(const Scene& scene);
 // shipped scene, assets_dir/scenes/NAME.json. Throws SceneError that lists
 // the shipped names.
 std::string find_scene(const std::string& arg, const std::string& assets_dir);
+// The same with the shipped scenes of assets_dir() (ratchet/assets.h).
+std::string find_scene(const std::string& arg);
 // True when a file's first non-blank character opens a JSON scene ('{' or a
 // comment) rather than a binary checkpoint.
 bool looks_like_scene_text(const std::string& path);
+// The JSON Schema (draft-07) of a scene file: every key with its type,
+// default and range, from the same table and range checks as parse_scene.
+std::string scene_schema();
 // Every parameter, as pretty JSON text that parse_scene reads back identically.
 std::string scene_to_json(const Scene& scene);
 

@@ -6,6 +6,8 @@
 // validate_scene(). Ranges and their reasons are documented in docs/scenes.md.
 #include "ratchet/scene_io.h"
 
+#include "ratchet/assets.h"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -20,6 +22,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <type_traits>
 #include <utility>
@@ -200,6 +203,26 @@ void read_value(const Json& value, const Where& where, Enum& out) {
   fail(where.origin, where.path + " = " + show(value) + " is not allowed: must be " + allowed);
 }
 
+// The JSON Schema of what read_value accepts for a T (before the ranges of
+// validate_scene, which scene_schema() adds).
+template <class T>
+Json schema_of_type() {
+  if constexpr (std::is_same_v<T, bool>) {
+    return {{"type", "boolean"}};
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return {{"type", "string"}};
+  } else if constexpr (std::is_enum_v<T>) {
+    Json names = Json::array();
+    for (T e : all_values(T{})) names.push_back(to_string(e));
+    return {{"type", "string"}, {"enum", names}};
+  } else if constexpr (std::is_integral_v<T>) {
+    return {{"type", "integer"}, {"minimum", std::numeric_limits<T>::min()}, {"maximum", std::numeric_limits<T>::max()}};
+  } else {
+    static_assert(std::is_floating_point_v<T>);
+    return {{"type", "number"}};
+  }
+}
+
 template <class T>
 Json write_value(const T& value) {
   if constexpr (std::is_enum_v<T>) {
@@ -215,6 +238,7 @@ struct Field {
   std::string key;
   std::function<void(Scene&, const Json&, const Where&)> read;
   std::function<Json(const Scene&)> write;
+  std::function<Json()> schema;
 };
 
 struct Section {
@@ -225,13 +249,13 @@ struct Section {
 template <class T>
 Field top_field(const char* key, T Scene::*member) {
   return {key, [member](Scene& s, const Json& v, const Where& w) { read_value(v, w, s.*member); },
-          [member](const Scene& s) { return write_value(s.*member); }};
+          [member](const Scene& s) { return write_value(s.*member); }, &schema_of_type<T>};
 }
 
 template <class S, class T>
 Field section_field(const char* key, S Scene::*section, T S::*member) {
   return {key, [=](Scene& s, const Json& v, const Where& w) { read_value(v, w, s.*section.*member); },
-          [=](const Scene& s) { return write_value(s.*section.*member); }};
+          [=](const Scene& s) { return write_value(s.*section.*member); }, &schema_of_type<T>};
 }
 
 // The key is spelled by the preprocessor from the member name, so keys are
@@ -275,7 +299,7 @@ const std::vector<Section>& sections() {
        {RATCHET_FIELD(output, OutputParams, series_per_cycle), RATCHET_FIELD(output, OutputParams, checkpoint_every),
         RATCHET_FIELD(output, OutputParams, energy), RATCHET_FIELD(output, OutputParams, fields),
         RATCHET_FIELD(output, OutputParams, contact_displacements),
-        RATCHET_FIELD(output, OutputParams, vtk_every)}},
+        RATCHET_FIELD(output, OutputParams, vtk_every), RATCHET_FIELD(output, OutputParams, vtk_ascii)}},
       {"analysis",
        {RATCHET_FIELD(analysis, AnalysisParams, samples_per_cycle),
         RATCHET_FIELD(analysis, AnalysisParams, shakedown_ratio),
@@ -384,32 +408,50 @@ Json parse_json(const std::string& text, const std::string& origin) {
 
 // Range checks that print "key = value is out of range: must be ...". Every
 // comparison is written so that NaN fails it.
+// With a `record` map the checks record each key's range as JSON Schema
+// keywords instead of checking it: scene_schema() gets its ranges from the
+// very calls that validate.
 class Ranges {
  public:
-  explicit Ranges(const std::string& origin) : origin_(origin) {}
+  explicit Ranges(const std::string& origin, std::map<std::string, Json>* record = nullptr)
+      : origin_(origin), record_(record) {}
 
   void closed(const char* key, double v, double lo, double hi, const char* why = nullptr) const {
+    if (note(key, {{"minimum", lo}, {"maximum", hi}}, why)) return;
     if (!(v >= lo && v <= hi)) reject(key, format_number(v), "in [" + range(lo, hi) + "]", why);
   }
   void open_closed(const char* key, double v, double lo, double hi, const char* why = nullptr) const {
+    if (note(key, {{"exclusiveMinimum", lo}, {"maximum", hi}}, why)) return;
     if (!(v > lo && v <= hi)) reject(key, format_number(v), "in (" + range(lo, hi) + "]", why);
   }
   void positive(const char* key, double v, const char* why = nullptr) const {
+    if (note(key, {{"exclusiveMinimum", 0}}, why)) return;
     if (!(v > 0 && std::isfinite(v))) reject(key, format_number(v), "finite and > 0", why);
   }
   void non_negative(const char* key, double v, const char* why = nullptr) const {
+    if (note(key, {{"minimum", 0}}, why)) return;
     if (!(v >= 0 && std::isfinite(v))) reject(key, format_number(v), "finite and >= 0", why);
   }
   void closed(const char* key, int v, int lo, int hi, const char* why = nullptr) const {
+    if (note(key, {{"minimum", lo}, {"maximum", hi}}, why)) return;
     if (v < lo || v > hi) reject(key, std::to_string(v), "in [" + range(lo, hi) + "]", why);
   }
   void non_negative(const char* key, int v, const char* why = nullptr) const {
+    if (note(key, {{"minimum", 0}}, why)) return;
     if (v < 0) reject(key, std::to_string(v), ">= 0", why);
   }
 
   [[noreturn]] void fail_here(const std::string& message) const { fail(origin_, message); }
 
  private:
+  bool note(const char* key, Json keywords, const char* why) const {
+    if (!record_) return false;
+    if (why) keywords["description"] = why;
+    Json& entry = (*record_)[key];
+    for (auto& [k, v] : keywords.items()) entry[k] = v;
+    return true;
+  }
+
   static std::string range(double lo, double hi) { return format_number(lo) + ", " + format_number(hi); }
 
   [[noreturn]] void reject(const char* key, const std::string& value, const std::string& allowed,
@@ -419,9 +461,13 @@ class Ranges {
   }
 
   const std::string& origin_;
+  std::map<std::string, Json>* record_;
 };
 
 // The name becomes part of output paths, hence the file-name-safe alphabet.
+// check_name's rule as a JSON Schema pattern, for scene_schema().
+constexpr const char* kNamePattern = "^[A-Za-z0-9_.-]+$";
+
 void check_name(const Ranges& ranges, const std::string& name) {
   const bool safe_chars = std::all_of(name.begin(), name.end(), [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
@@ -505,8 +551,8 @@ void check_analysis(const Ranges& r, const AnalysisParams& a) {
                 "at 1 or below a rate that has not grown counts as an acceleration");
 }
 
-void validate_scene(const Scene& scene, const std::string& origin) {
-  const Ranges ranges(origin);
+void validate_scene(const Scene& scene, const std::string& origin, std::map<std::string, Json>* record = nullptr) {
+  const Ranges ranges(origin, record);
   check_name(ranges, scene.name);
   check_particles(ranges, scene.particles);
   check_contact(ranges, scene.contact);
@@ -623,6 +669,42 @@ std::string scene_to_json(const Scene& scene) {
   return doc.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
+std::string scene_schema() {
+  std::map<std::string, Json> ranges;
+  const std::string origin = "schema";
+  validate_scene(Scene{}, origin, &ranges);
+  const Scene defaults;
+  auto property = [&](const Field& field, const std::string& path) {
+    Json p = field.schema();
+    p["default"] = field.write(defaults);
+    if (const auto r = ranges.find(path); r != ranges.end())
+      for (auto& [k, v] : r->second.items()) p[k] = v;
+    return p;
+  };
+  Json doc = {{"$schema", "http://json-schema.org/draft-07/schema#"},
+              {"$id", "https://ratchet.invalid/scene.schema.json"},
+              {"title", "Ratchet scene"},
+              {"description",
+               "Every key of a Ratchet scene (docs/scenes.md), with its type, default and range, generated by "
+               "`ratchet schema` from the table the parser reads. Not expressed here: radius_min < radius_max, "
+               "and the time step's stability bound, which the engine checks when it builds the sample."},
+              {"type", "object"},
+              {"additionalProperties", false}};
+  Json props = Json::object();
+  for (const auto& field : top_fields()) props[field.key] = property(field, field.key);
+  props["name"]["pattern"] = kNamePattern;
+  props["name"]["not"] = {{"enum", {".", ".."}}};
+  for (const auto& section : sections()) {
+    Json object = {{"type", "object"}, {"additionalProperties", false}};
+    Json fields = Json::object();
+    for (const auto& field : section.fields) fields[field.key] = property(field, section.name + "." + field.key);
+    object["properties"] = std::move(fields);
+    props[section.name] = std::move(object);
+  }
+  doc["properties"] = std::move(props);
+  return doc.dump(2) + "\n";
+}
+
 std::string find_scene(const std::string& arg, const std::string& assets_dir) {
   namespace fs = std::filesystem;
   if (fs::exists(arg)) return arg;
@@ -636,8 +718,13 @@ std::string find_scene(const std::string& arg, const std::string& assets_dir) {
   std::sort(names.begin(), names.end());
   std::string list;
   for (const auto& n : names) list += " " + n;
-  throw SceneError("no file '" + arg + "' and no shipped scene of that name (shipped:" +
+  throw SceneError("no file '" + arg + "' and no shipped scene of that name in " + dir.string() + " (shipped:" +
                    (list.empty() ? std::string(" none") : list) + ")");
+}
+
+std::string find_scene(const std::string& arg) {
+  if (std::filesystem::exists(arg)) return arg;
+  return find_scene(arg, assets_dir());
 }
 
 bool looks_like_scene_text(const std::string& path) {
