@@ -9,7 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(RATCHET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(RATCHET_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(RATCHET_TESTS "Build the tests (GoogleTest) and register them with ctest" ON)
+option(RATCHET_BUILD_BENCH "Build the benchmark programs (Google Benchmark)" ${RATCHET_TESTS})
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(RATCHET_SANITIZE)
@@ -21,15 +22,35 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)  # the parallel step's team (engine/src/step_team.h)
-find_package(GTest REQUIRED)
+if(RATCHET_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(viewer)  # before headless: ratchet snapshot links the renderer
 add_subdirectory(headless)
 
-enable_testing()
-add_subdirectory(tests)
+if(RATCHET_TESTS)
+  add_subdirectory(tests)
+endif()
 if(RATCHET_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# cmake --install BUILD [--prefix DIR]: the programs in bin/, the assets (scenes,
+# sweeps, packings) in share/ratchet/assets/ where the programs look for them
+# (engine/include/ratchet/assets.h), the docs in share/doc/ratchet/.
+include(GNUInstallDirs)
+install(TARGETS ratchet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(program ratchet-viewer ratchet-snapshot)
+  if(TARGET ${program})
+    install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+install(DIRECTORY assets/scenes assets/sweeps assets/packings
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/ratchet/assets)
+install(FILES ${CMAKE_BINARY_DIR}/scene.schema.json DESTINATION ${CMAKE_INSTALL_DATADIR}/ratchet)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} PATTERN "*.in" EXCLUDE)

@@ -11,7 +11,6 @@ endif()
 # variant runs in ctest.
 add_executable(ratchet-soak soak.cpp)
 target_link_libraries(ratchet-soak PRIVATE ratchet_engine)
-target_compile_definitions(ratchet-soak PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME soak_short COMMAND ratchet-soak --cycles 20 --t0 300)
 set_tests_properties(soak_short PROPERTIES TIMEOUT 300 LABELS "soak")
 
@@ -26,7 +25,6 @@ target_compile_definitions(ratchet-features-bench PRIVATE RATCHET_SOURCE_DIR="${
 add_executable(ratchet-accuracy accuracy.cpp)
 target_include_directories(ratchet-accuracy PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(ratchet-accuracy PRIVATE ratchet_engine CLI11::CLI11)
-target_compile_definitions(ratchet-accuracy PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # The parallel step's team against OpenMP: cost of a run and of a barrier
 # (engine/src/step_team.h, docs/performance.md "Threads").

@@ -259,7 +259,7 @@ int cmd_cycles(const std::string& scene_arg, const std::vector<std::string>& set
       s.update_scene(scene);
       return s;
     }
-    scene = load_scene(find_scene(scene_arg, RATCHET_ASSETS_DIR));
+    scene = load_scene(find_scene(scene_arg));
     for (const std::string& a : sets) apply_override(scene, a);
     scene.output.energy = false;  // not measured here: its cost would blur the integrators' costs
     return Simulation(scene);

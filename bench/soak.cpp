@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   }
   // The shipped ratcheting scene (400 disks from assets/packings/n400.xyr),
   // with short cycles so that 1000 of them take minutes.
-  Scene scene = load_scene(find_scene("ratcheting", RATCHET_ASSETS_DIR));
+  Scene scene = load_scene(find_scene("ratcheting"));
   scene.loading.t0 = t0;
   scene.loading.cycles = cycles;
   scene.output.energy = true;

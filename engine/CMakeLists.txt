@@ -12,3 +12,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # Chosen at run time (cpu_has_avx2()); the rest of the engine stays baseline x86-64.
   set_source_files_properties(src/pair_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
 endif()
+# The assets (engine/include/ratchet/assets.h): installed beside the program,
+# else the source tree it was built from.
+include(GNUInstallDirs)
+file(RELATIVE_PATH RATCHET_INSTALLED_ASSETS ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/ratchet/assets)
+set_source_files_properties(src/io/assets.cpp PROPERTIES COMPILE_DEFINITIONS
+  "RATCHET_INSTALLED_ASSETS=\"${RATCHET_INSTALLED_ASSETS}\";RATCHET_SOURCE_ASSETS=\"${PROJECT_SOURCE_DIR}/assets\"")

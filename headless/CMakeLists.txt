@@ -1,6 +1,8 @@
 add_executable(ratchet main.cpp run_output.cpp run_vortex.cpp sweep.cpp report.cpp vortex_cmd.cpp)
 target_link_libraries(ratchet PRIVATE ratchet_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(ratchet PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+# The scene's JSON Schema as a file (installed beside the assets): what `ratchet schema` prints.
+add_custom_command(TARGET ratchet POST_BUILD COMMAND ratchet schema --out ${CMAKE_BINARY_DIR}/scene.schema.json
+                   VERBATIM)
 
 # ratchet snapshot: OSMesa context (libOSMesa opened at run time), offscreen
 # composition of the views with the viewer's renderer, PNG output.
@@ -11,7 +13,6 @@ if(RATCHET_BUILD_GL)
   # Only the headers of OSMesa (GL/osmesa.h): the library itself is dlopen()ed.
   target_link_libraries(ratchet_headless_render PUBLIC ratchet_draw ratchet_imgui_gl PRIVATE ratchet_engine
                         PkgConfig::STB CLI11::CLI11 ${CMAKE_DL_LIBS})
-  target_compile_definitions(ratchet_headless_render PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
   target_link_libraries(ratchet PRIVATE ratchet_headless_render)
   target_compile_definitions(ratchet PRIVATE RATCHET_HAVE_SNAPSHOT)
   add_executable(ratchet-snapshot snapshot_tool.cpp)

@@ -6,9 +6,6 @@ if(NOT RATCHET_BUILD_GL)
   return()
 endif()
 
-# add_test() in a directory needs testing enabled there; this directory is
-# processed before the top level's enable_testing() (headless needs our targets).
-enable_testing()
 
 find_package(PkgConfig REQUIRED)
 # libimgui-dev ships pkg-config only (STACK.md). Its libimgui.a was built with
@@ -19,4 +16,6 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)
 
 add_subdirectory(draw)
 add_subdirectory(app)
-add_subdirectory(${PROJECT_SOURCE_DIR}/tests/images ${CMAKE_BINARY_DIR}/tests/images)
+if(RATCHET_TESTS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/images ${CMAKE_BINARY_DIR}/tests/images)
+endif()

@@ -8,7 +8,12 @@ find_package(Threads REQUIRED)
 add_executable(ratchet-viewer main.cpp app.cpp engine_thread.cpp status.cpp)
 target_link_libraries(ratchet-viewer PRIVATE ratchet_draw ratchet_imgui_gl ratchet_engine glfw CLI11::CLI11
                       Threads::Threads)
-target_compile_definitions(ratchet-viewer PRIVATE RATCHET_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+# headless/exit_codes.h and cli_args.h: the viewer's errors and exit codes are ratchet's.
+target_include_directories(ratchet-viewer PRIVATE ${PROJECT_SOURCE_DIR}/headless)
+
+if(NOT RATCHET_TESTS)
+  return()
+endif()
 
 # The window test: scripted frames under a virtual X display, from the image
 # tests' small checkpoint, running (so the engine thread works while frames
