@@ -11,8 +11,10 @@
 #include <iostream>
 #include <memory>
 
+#include "ratchet/durable_file.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
+#include "cli_args.h"
 #include "exit_codes.h"
 #include "run_output.h"
 #include "report.h"
@@ -28,15 +30,15 @@ using namespace ratchet;
 
 namespace {
 
-// CLI11's NonNegativeNumber prints its bound as a 300-digit double.
-const CLI::Range kCount(0, 100000000, "a count in [0, 100000000]");
-const CLI::Range kPositiveCount(1, 100000000, "a count in [1, 100000000]");
+const CLI::Validator kCount = whole_number(0, 100000000);
+const CLI::Validator kPositiveCount = whole_number(1, 100000000);
+const CLI::Validator kThreads = whole_number(1, 256);
 
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted = true; }
 
 Scene scene_from_args(const std::string& arg, const std::vector<std::string>& sets) {
-  const std::string path = find_scene(arg, RATCHET_ASSETS_DIR);
+  const std::string path = find_scene(arg);
   char magic[8] = {};
   std::FILE* f = std::fopen(path.c_str(), "rb");
   const bool checkpoint = f && std::fread(magic, 1, 8, f) == 8 && std::string(magic, 8) == "RATCHCKP";
@@ -95,6 +97,14 @@ struct RunHooks {
   std::function<void(const Simulation&)> cycle;  // after the cycle's outputs
 };
 
+// "regime ratcheting (d gamma/dN = ...)", or the reason no rate was measured.
+std::string regime_line(const Regime& r) {
+  char rate[96];
+  std::snprintf(rate, sizeof rate, "d gamma/dN = %.3e +- %.1e", r.rate, r.rate_error);
+  if (r.name == "undetermined") return "regime undetermined (" + (r.reason.empty() ? std::string(rate) : r.reason) + ")";
+  return "regime " + r.name + " (" + rate + ")";
+}
+
 // Runs cycles until `target` completed cycles, with outputs, checkpoints and
 // the interrupt handling shared by run and resume.
 int drive(Simulation& sim, RunOutput& out, int target, bool quiet, const RunHooks& hooks = {}) {
@@ -149,10 +159,8 @@ int drive(Simulation& sim, RunOutput& out, int target, bool quiet, const RunHook
   // samples, so resume continues the same cycle bit-exactly.
   out.checkpoint(sim);
   out.summary(sim, rate(), status == 130 ? "interrupted" : "finished");
-  const Regime r = sim.regime();
-  std::fprintf(stderr, "%s after %d cycles: regime %s (d gamma/dN = %.3e +- %.1e)\nresults in %s\n",
-               status == 130 ? "interrupted" : "done", sim.cycle(), r.name.c_str(), r.rate, r.rate_error,
-               out.dir().c_str());
+  if (!quiet) std::fprintf(stderr, "%s after %d cycles: %s\nresults in %s\n", status == 130 ? "interrupted" : "done",
+                           sim.cycle(), regime_line(sim.regime()).c_str(), out.dir().c_str());
   if (status == 130)
     std::fprintf(stderr, "continue with: ratchet resume %s (at step %lld of cycle %d)\n", out.dir().c_str(),
                  sim.step_in_cycle(), sim.cycle() + 1);
@@ -192,7 +200,7 @@ int main(int argc, char** argv) {
   run->add_option("--cycles", cycles, "loading cycles (overrides loading.cycles)")->check(kCount);
   run->add_option("--out", out_dir, "output directory (default out/<scene name>)");
   run->add_option("--set", sets, "override a scene key: section.key=value")->take_all();
-  run->add_option("--threads", threads, kThreadsHelp)->check(CLI::Range(1, 256));
+  run->add_option("--threads", threads, kThreadsHelp)->check(kThreads);
   run->add_option("--vtk-every", vtk_every, "write VTK files every K cycles")->check(kCount);
   run->add_flag("--quiet", quiet, "no progress display");
   run->add_flag("--force", force, "overwrite an existing run in the output directory");
@@ -202,7 +210,7 @@ int main(int argc, char** argv) {
   resume->add_option("dir", out_dir, "the run's output directory")->required();
   resume->add_option("--cycles", cycles, "more cycles to run (default: up to loading.cycles)")
       ->check(kCount);
-  resume->add_option("--threads", threads, kThreadsHelp)->check(CLI::Range(1, 256));
+  resume->add_option("--threads", threads, kThreadsHelp)->check(kThreads);
   resume->add_flag("--quiet", quiet, "no progress display");
   frame_options(resume);
 
@@ -218,11 +226,22 @@ int main(int argc, char** argv) {
   bench->add_option("--set", sets, "override a scene key")->take_all();
   bench->add_option("--steps", bench_steps, "steps per repeat")->check(kPositiveCount);
   bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(kPositiveCount);
-  bench->add_option("--threads", threads, "threads")->check(CLI::Range(1, 256));
+  bench->add_option("--threads", threads, "threads")->check(kThreads);
   bench->add_option("--warmup", bench_warmup,
                     "untimed steps before the first repeat (default: min(steps, 200)); e.g. to let a packing "
                     "from elsewhere settle before it is timed")
       ->check(kCount);
+
+  auto* check = app.add_subcommand("check", "read and validate a scene without running it, and print it with "
+                                               "every default filled in (the sample and the time step's bound are "
+                                               "checked only by run)");
+  check->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
+  check->add_option("--set", sets, "override a scene key: section.key=value")->take_all();
+
+  std::string schema_out;
+  auto* schema = app.add_subcommand("schema", "print the JSON Schema of scene files: every key with its type, "
+                                                "default and range (the table the parser reads)");
+  schema->add_option("--out", schema_out, "write it to this file instead of standard output");
 
   SweepOptions sweep_opts;
   CLI::App* sweep = add_sweep_command(app, sweep_opts);
@@ -239,8 +258,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // --help and --version exit 0; every malformed command line is bad input (2).
-    return app.exit(e) == 0 ? 0 : 2;
+    return parse_error_exit(app, e);
   }
   if (sweep->parsed()) return run_sweep(sweep_opts);
   if (report->parsed()) return run_report(report_opts);
@@ -295,6 +313,18 @@ int main(int argc, char** argv) {
 #endif
 
   return with_exit_codes([&] {
+    if (check->parsed()) {
+      std::fputs(scene_to_json(scene_from_args(scene_arg, sets)).c_str(), stdout);
+      return 0;
+    }
+    if (schema->parsed()) {
+      if (schema_out.empty()) {
+        std::fputs(scene_schema().c_str(), stdout);
+      } else {
+        write_file_durably(schema_out, scene_schema(), "schema");
+      }
+      return 0;
+    }
     if (run->parsed()) {
       Scene scene = scene_from_args(scene_arg, sets);
       if (cycles >= 0) scene.loading.cycles = cycles;
@@ -307,14 +337,28 @@ int main(int argc, char** argv) {
       RunOutput out = RunOutput::create(out_dir, sim, force);
       const RunHooks hooks = frame_hooks(out_dir, true, 0.0, quiet);
       Progress progress(quiet);
-      std::fprintf(stderr, "%s: %d disks, %s, %s tangential law, dt = %.4g s (%.3g of the bound), t_s = %.4g s, "
+      if (!quiet)
+        std::fprintf(stderr, "%s: %d disks, %s, %s tangential law, dt = %.4g s (%.3g of the bound), t_s = %.4g s, "
                    "%lld steps per cycle\n", scene.name.c_str(), scene.particles.count,
                    to_string(scene.integration.integrator), to_string(scene.contact.tangential), sim.scales().dt,
                    sim.scales().dt / sim.scales().dt_bound, sim.scales().t_s, sim.scales().steps_per_cycle);
-      sim.prepare([&](double t) {
-        progress.prep(t);
-        return !g_interrupted.load();
-      });
+      try {
+        sim.prepare([&](double t) {
+          progress.prep(t);
+          return !g_interrupted.load();
+        });
+      } catch (const RunError& e) {
+        // As for a run that fails or is interrupted later: summary.json says what happened.
+        progress.done();
+        out.summary(sim, 0.0, g_interrupted ? std::string("interrupted in preparation")
+                                            : std::string("failed in preparation: ") + e.what());
+        if (g_interrupted) {
+          if (!quiet) std::fprintf(stderr, "interrupted in preparation: nothing to resume; results in %s\n",
+                                   out_dir.c_str());
+          return 130;
+        }
+        throw;
+      }
       progress.done();
       out.prepared(sim);
       return frames_done(drive(sim, out, scene.loading.cycles, quiet, hooks));
@@ -322,20 +366,13 @@ int main(int argc, char** argv) {
     if (resume->parsed()) {
       std::map<std::string, std::int64_t> meta;
       RunOutput out = RunOutput::reopen(out_dir);
-      // A checkpoint or CSV that cannot be continued is bad input (2): nothing is run.
-      Simulation sim = [&] {
-        try {
-          return Simulation::load_checkpoint(out.checkpoint_path(), &meta);
-        } catch (const std::runtime_error& e) {
-          throw std::invalid_argument(e.what());
-        }
-      }();
+      Simulation sim = load_checkpoint_input(out.checkpoint_path(), &meta);
       make_frames(sim.scene());
       out.truncate_to(meta);
       const RunHooks hooks = frame_hooks(out_dir, false, sim.time(), quiet);
       if (threads > 0) sim.set_threads(threads);
       const int target = cycles >= 0 ? sim.cycle() + cycles : sim.scene().loading.cycles;
-      std::fprintf(stderr, "resuming %s at cycle %d, up to cycle %d\n", out_dir.c_str(), sim.cycle(), target);
+      if (!quiet) std::fprintf(stderr, "resuming %s at cycle %d, up to cycle %d\n", out_dir.c_str(), sim.cycle(), target);
       return frames_done(drive(sim, out, target, quiet, hooks));
     }
     if (prepare->parsed()) {

@@ -506,7 +506,7 @@ int run_report(const ReportOptions& o) {
     std::vector<VortexFigure> vortex_figs;
     std::string vortex_md;
     if (fs::exists(rep->dir / "checkpoint.bin")) {
-      const Simulation sim = Simulation::load_checkpoint((rep->dir / "checkpoint.bin").string());
+      const Simulation sim = load_checkpoint_input((rep->dir / "checkpoint.bin").string());
       Snapshot s = sim.snapshot(false);
       if (s.dx.size() == s.x.size() && !s.x.empty()) {
         VortexFigure v;

@@ -1,5 +1,6 @@
 #include "snapshot_cmd.h"
 
+#include "cli_args.h"
 #include "exit_codes.h"
 
 #include <CLI/CLI.hpp>
@@ -69,9 +70,11 @@ ViewData load_view_data(const SnapshotOptions& o, const ViewNeeds& need) {
   std::string path = o.input;
   if (fs::is_directory(path)) {
     path = (fs::path(path) / "checkpoint.bin").string();
-    if (!fs::exists(path)) throw std::runtime_error("'" + o.input + "' is a directory without a checkpoint.bin");
+    if (!fs::exists(path))
+      throw std::invalid_argument("'" + o.input + "' is a directory without a checkpoint.bin: give a run directory, "
+                                  "a checkpoint or a scene");
   }
-  if (!fs::exists(path)) path = find_scene(path, RATCHET_ASSETS_DIR);
+  if (!fs::exists(path)) path = find_scene(path);
   ViewData d;
   if (looks_like_scene_text(path)) {
     Scene scene = load_scene(path);
@@ -96,7 +99,7 @@ ViewData load_view_data(const SnapshotOptions& o, const ViewNeeds& need) {
     d.title = sim.scene().name;
     return d;
   }
-  Simulation sim = Simulation::load_checkpoint(path);
+  Simulation sim = load_checkpoint_input(path);
   const fs::path csv = fs::path(path).parent_path() / "series.csv";
   if (fs::exists(csv)) d.series = draw::read_series_csv(csv.string(), sim.time());
   const bool add_fields = need.fields && !sim.scene().output.fields;
@@ -122,12 +125,12 @@ CLI::App* add_snapshot_command(CLI::App& app, SnapshotOptions& o) {
   auto* s = app.add_subcommand("snapshot", "render a picture of a scene, checkpoint or run directory (no display)");
   s->add_option("input", o.input, "scene file or shipped name (prepared, then --cycles), checkpoint file, or run dir")
       ->required();
-  s->add_option("--cycles", o.cycles, "loading cycles to run first (default 0)")->check(CLI::NonNegativeNumber);
+  s->add_option("--cycles", o.cycles, "loading cycles to run first (default 0)")->check(whole_number(0, 100000000));
   s->add_option("--view", o.view, view_names(" | ") + " (default disks)");
   s->add_option("--color", o.color, "disk colour: radius | rotation | coordination | displacement | vorticity | uniform");
   s->add_option("--size", o.size, "image size WxH in pixels (default 1024x1024)");
   s->add_option("--magnification", o.magnification, "vortex arrow length / displacement (default: automatic)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(real_at_least(0));
   s->add_option("--set", o.sets, "override a scene key: section.key=value")->take_all();
   s->add_option("--out", o.out, "PNG file to write")->required();
   s->add_flag("--quiet", o.quiet, "no progress messages");
@@ -195,7 +198,7 @@ int snapshot_main(int argc, char** argv) {
   try {
     app.parse(args);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return parse_error_exit(app, e);
   }
   (void)s;
   return run_snapshot(o);

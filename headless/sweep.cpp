@@ -21,6 +21,8 @@
 #include <sstream>
 #include <thread>
 
+#include "cli_args.h"
+#include "ratchet/assets.h"
 #include "ratchet/scene_io.h"
 #include "exit_codes.h"
 #include "run_output.h"
@@ -648,14 +650,14 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
   auto* c = app.add_subcommand("sweep", "run a parameter sweep (docs/sweeps.md): parallel runs, resumable, one table");
   c->add_option("sweep", o.file, "sweep file (JSON)")->required();
   c->add_option("--out", o.out, "sweep directory (runs/, table.csv, table.json)")->required();
-  c->add_option("--jobs", o.jobs, "runs at a time (default 1)")->check(CLI::Range(1, 1024));
+  c->add_option("--jobs", o.jobs, "runs at a time (default 1)")->check(whole_number(1, 1024));
   c->add_option("--emit", o.emit, "slurm: write a job array and a collect step instead of running")
       ->check(CLI::IsMember({"slurm"}));
   c->add_option("--slurm-option", o.slurm_options, "extra #SBATCH line for --emit slurm, e.g. --partition=short")
       ->take_all();
   c->add_flag("--collect", o.collect, "only merge the runs' summaries into the table");
   c->add_option("--task", o.task, "run only the run with this index (what a Slurm array task does)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number(0, 100000000));
   c->add_flag("--dry-run", o.dry_run, "list the runs and their parameters, run nothing");
   c->add_flag("--quiet", o.quiet, "no progress display");
   return c;
@@ -664,7 +666,12 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
 int run_sweep(const SweepOptions& o) {
   return with_exit_codes([&] {
     if (!fs::exists(o.file)) throw std::invalid_argument("sweep file '" + o.file + "' does not exist");
-    Sweep sw = expand_sweep(slurp(o.file), o.file, fs::path(o.file).parent_path().string(), RATCHET_ASSETS_DIR);
+    std::string assets;  // only needed for a base given as a shipped name
+    try {
+      assets = assets_dir();
+    } catch (const std::invalid_argument&) {
+    }
+    Sweep sw = expand_sweep(slurp(o.file), o.file, fs::path(o.file).parent_path().string(), assets);
     if (sw.runs.empty()) throw std::invalid_argument(o.file + ": the sweep has no runs");
     if (o.dry_run) {
       for (const auto& r : sw.runs) std::printf("%s %s\n", r.name.c_str(), r.params.dump().c_str());

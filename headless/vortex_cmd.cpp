@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cli_args.h"
 #include "exit_codes.h"
 #include "run_vortex.h"
 
@@ -62,14 +63,15 @@ CLI::App* add_vortex_command(CLI::App& app, VortexCmdOptions& o) {
   auto* c = app.add_subcommand("vortex", "find and track the vortex cells of a run again, with other parameters");
   c->add_option("dir", o.dir, "run directory (made with output.fields on)")->required();
   c->add_option("--out", o.out, "output directory (default DIR/vortex_k<kernel>_t<threshold>)");
-  c->add_option("--spacing", o.spacing, "grid spacing in mean disk spacings (default 1)")->check(CLI::NonNegativeNumber);
+  c->add_option("--spacing", o.spacing, "grid spacing in mean disk spacings (default 1)")->check(real_at_least(0));
   c->add_option("--kernel", o.kernel, "coarse-graining width in mean disk spacings (default: the grid spacing)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(real_at_least(0));
   c->add_option("--threshold", o.threshold, "Okubo-Weiss threshold k: cells where W < -k sd(W) (default 0.2)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("--min-nodes", o.min_nodes, "smallest cell, in grid nodes (default 3)")->check(CLI::PositiveNumber);
+      ->check(real_at_least(0));
+  c->add_option("--min-nodes", o.min_nodes, "smallest cell, in grid nodes (default 3)")
+      ->check(whole_number(1, 100000000));
   c->add_option("--max-jump", o.max_jump, "tracking: largest centroid jump per cycle / the larger radius (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(real_at_least(0, true));
   c->add_flag("--quiet", o.quiet, "no summary on stdout");
   return c;
 }
@@ -80,7 +82,7 @@ int run_vortex_cmd(const VortexCmdOptions& o) {
     if (!fs::exists(dir / "checkpoint.bin") || !fs::exists(dir / "cycles.csv"))
       throw std::invalid_argument("'" + dir.string() + "' is not a run directory (no checkpoint.bin or cycles.csv)");
     // The box at each cycle's end, from the strains: L_k = L_k0 (1 - eps_k).
-    const Simulation sim = Simulation::load_checkpoint((dir / "checkpoint.bin").string());
+    const Simulation sim = load_checkpoint_input((dir / "checkpoint.bin").string());
     const double L10 = sim.loading_box(0), L20 = sim.loading_box(1);
     if (!(L10 > 0 && L20 > 0)) throw std::invalid_argument("'" + dir.string() + "' has not started cyclic loading");
     const auto cyc = read_columns(dir / "cycles.csv");

@@ -5,6 +5,7 @@
 #   scripts/reliability_table.sh build/headless/ratchet > /tmp/table.md
 set -uo pipefail
 R=$(realpath "${1:-build/headless/ratchet}")
+V=$(realpath "$(dirname "$R")/../viewer/app/ratchet-viewer" 2>/dev/null || true)
 W=/tmp/ratchet_bad
 rm -rf "$W" && mkdir -p "$W" && cd "$W"
 ok_run=(ratcheting --quiet --set loading.t0=300 --set loading.cycles=2)
@@ -38,6 +39,9 @@ scene '{"integration": {"integrator": "rk4"}}'; row scene "unknown enum value" -
 scene '{"name": "../x"}'; row scene "unsafe name" -- "$R" run scene.json --quiet --out s1
 row scene "no such file or shipped scene" -- "$R" run no_such_scene --quiet
 row scene "a checkpoint given as the scene" -- "$R" run good/checkpoint.bin --quiet --out s1
+row scene "a bad scene in the viewer (scripted)" -- "$V" scene.json --frames 1
+row scene "ratchet check of the same" -- "$R" check scene.json
+RATCHET_ASSETS=/nonexistent row scene "RATCHET_ASSETS not a directory" -- "$R" run two_disks --quiet
 row "--set" "negative cycles" -- "$R" run two_disks --quiet --set loading.cycles=-1
 row "--set" "unknown key" -- "$R" run two_disks --quiet --set loading.nosuch=1
 row "--set" "no '='" -- "$R" run two_disks --quiet --set loading.delta_sigma
@@ -48,9 +52,16 @@ printf 'box inf 1\n0.5 0.5 0.1\n' > bad2.xyr
 row packing "infinite box" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/bad2.xyr"
 printf '0.1 0.1 0.01\n0.3 0.3 0.01\n0.5 0.5 0.01\n' > three.xyr
 row packing "disk count differs from particles.count" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/three.xyr"
+head -c -3 "$("$R" check ratcheting | python3 -c 'import json, sys; print(json.load(sys.stdin)["particles"]["packing"])')" > cut.xyr
+row packing "cut off inside a number" -- "$R" run ratcheting --quiet --out p1 --set particles.packing="$W/cut.xyr"
+printf '0.1 0.2 0.01x\n' > junk.xyr
+row packing "characters after a number" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/junk.xyr"
 row packing "missing file" -- "$R" run two_disks --quiet --out p1 --set particles.packing=/nonexistent.xyr
 cp -r good trunc; head -c 5000 good/checkpoint.bin > trunc/checkpoint.bin
 row checkpoint "truncated" -- "$R" resume trunc --quiet
+row checkpoint "truncated, to snapshot" -- "$R" snapshot trunc --out t.png --quiet
+row checkpoint "truncated, to vortex" -- "$R" vortex trunc --quiet
+row checkpoint "truncated, to the viewer" -- "$V" trunc --frames 1
 cp -r good flip; python3 - flip/checkpoint.bin <<'PY'
 import sys; p = sys.argv[1]; b = bytearray(open(p, 'rb').read()); b[len(b) // 2] ^= 0x10; open(p, 'wb').write(b)
 PY
@@ -76,8 +87,10 @@ mkdir -p noprep; cp good/scene.json noprep/
 row resume "killed before the first checkpoint" -- "$R" resume noprep --quiet
 row resume "not a run directory" -- "$R" resume /tmp --quiet
 row CLI "unknown option" -- "$R" run ratcheting --bogus
+row CLI "misspelt option" -- "$R" run ratcheting --cycels 3
 row CLI "--threads 0" -- "$R" run ratcheting --threads 0
 row CLI "--cycles -3" -- "$R" run ratcheting --cycles -3
+row CLI "--cycles abc" -- "$R" run ratcheting --cycles abc
 row CLI "no subcommand" -- "$R"
 row output "existing run, no --force" -- "$R" run "${ok_run[@]}" --out good
 touch afile
@@ -91,11 +104,17 @@ if mount -t tmpfs -o size=160k tmpfs tiny 2>/dev/null; then
   umount tiny
 fi
 row run "preparation does not reach rest" -- "$R" run two_disks --quiet --set prep.max_time=1 --out f1
+printf '| run | (its summary.json) | | `` "status": %s `` |\n' \
+  "$(python3 -c 'import json; print(json.dumps(json.load(open("f1/summary.json"))["status"]))' | sed 's/|/\\|/g')"
+"$R" run two_disks --cycles 2 --out few >out.log 2>err.log; rc=$?
+printf '| run | 2 cycles: too few for a rate | %s | `` %s `` |\n' "$rc" "$(grep -m1 regime err.log)"
+"$R" run two_disks --cycles 1 --quiet --out q >out.log 2>err.log; rc=$?
+printf '| run | --quiet, all well | %s | `` %s `` |\n' "$rc" "$(cat out.log err.log | wc -l) lines"
 # SIGINT: the run stops at the next step, checkpoints mid-cycle, says how to go on.
 "$R" run ratcheting --quiet --set loading.t0=3000 --set loading.cycles=2 --out int >out.log 2>err.log & pid=$!
 while [ ! -f int/checkpoint.bin ]; do sleep 0.1; done; sleep 0.5; kill -INT $pid; wait $pid; rc=$?
 printf '| signal | SIGINT during a cycle | %s | `` %s `` |\n' "$rc" "$(grep -m1 continue err.log)"
 "$R" run ratcheting --quiet --set loading.t0=3000 --set loading.cycles=2 --out kill >/dev/null 2>&1 & pid=$!
 while [ ! -f kill/checkpoint.bin ]; do sleep 0.1; done; sleep 0.5; kill -KILL $pid; wait $pid; rc=$?
-row signal "SIGKILL, then resume (prints where it restarts)" -- "$R" resume kill --quiet --cycles 1
+row signal "SIGKILL, then resume (prints where it restarts)" -- "$R" resume kill --cycles 1
 printf '| signal | (the SIGKILLed run itself) | %s | `(nothing: killed)` |\n' "$rc"

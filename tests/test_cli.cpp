@@ -197,7 +197,7 @@ TEST(Cli, BenchWarmupIsValidatedAndReported) {
   EXPECT_NE(out.find("warmup=0\n"), std::string::npos) << out;
   EXPECT_EQ(2, run("bench ratcheting --steps 20 --repeats 1 --warmup -5", &out));
   EXPECT_NE(out.find("--warmup"), std::string::npos) << out;
-  EXPECT_NE(out.find("not in range 0 to 100000000"), std::string::npos) << out;
+  EXPECT_NE(out.find("'-5' is out of range: expected an integer in [0, 100000000]"), std::string::npos) << out;
   EXPECT_EQ(2, run("bench ratcheting --steps 20 --repeats 1 --warmup many", &out));
-  EXPECT_NE(out.find("--warmup"), std::string::npos) << out;
+  EXPECT_NE(out.find("--warmup: 'many' is not a whole number"), std::string::npos) << out;
 }

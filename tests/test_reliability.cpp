@@ -193,6 +193,13 @@ TEST(PackingText, MalformedFilesAreRefusedWithTheLine) {
       {"box 1e308 1\n0.5 0.5 1e-300\n", ""},  // huge but finite: accepted
       {"-5 -5 0.1\n", "positive finite size"},
       {"1e308 1 1e308\n", "positive finite size"},  // x + r overflows
+      {"0.1 0.2 0.01\n0.3 0.4 0.0", "f:2: the last line '0.3 0.4 0.0' has no newline"},  // cut inside a number
+      {"0.1 0.2 0.01", "f:1: the last line"},
+      {"0.1 0.2 0.01\n# a comment", ""},  // nothing cut: a comment, no disk
+      {"0.1 0.2 0.01 0.5\n", "f:1: expected 'x y r' (three numbers and nothing else)"},
+      {"0.1 0.2 0.01x\n", "f:1: expected 'x y r'"},
+      {"0.1 0.2 0.01 # radius\n", ""},
+      {"box 1 1 1\n0.5 0.5 0.1\n", "f:1: expected 'box Lx Ly'"},
   };
   for (const auto& c : cases) {
     std::string msg;
@@ -292,7 +299,8 @@ TEST(CliInput, BadCommandLinesAndDamagedRunsExitTwoWithAMessage) {
   EXPECT_NE(err.find("--bogus"), std::string::npos) << err;
   EXPECT_EQ(2, rc_of("run ratcheting --threads 0", &err));
   EXPECT_EQ(2, rc_of("run ratcheting --cycles -3", &err));
-  EXPECT_NE(err.find("not in range 0 to 100000000"), std::string::npos) << err;  // not a 300-digit bound
+  EXPECT_NE(err.find("--cycles: '-3' is out of range: expected an integer in [0, 100000000]"), std::string::npos)
+      << err;  // not a 300-digit bound
   EXPECT_EQ(2, rc_of("", &err));
   EXPECT_EQ(0, rc_of("--help", &err));
   EXPECT_EQ(0, rc_of("--version", &err));

@@ -31,10 +31,10 @@ rows() { [ -f "$dir/cycles.csv" ] && echo $(( $(wc -l < "$dir/cycles.csv") - 1 )
 RATCHET_TEST_KILL=row:2 "$R" run "${args[@]}" --out "$dir" 2>"$W/row.log" && fail "row fault point did not fire"
 [ "$(rows)" -eq 2 ] || fail "after the row fault: $(rows) rows, expected 2"
 head -c 1000 /dev/urandom > "$dir/checkpoint.bin.tmp"
-RATCHET_TEST_KILL=checkpoint:3 "$R" resume "$dir" --quiet 2>"$W/ckpt.log" && fail "checkpoint fault point did not fire"
+RATCHET_TEST_KILL=checkpoint:3 "$R" resume "$dir" 2>"$W/ckpt.log" && fail "checkpoint fault point did not fire"
 grep -q "at cycle 1," "$W/ckpt.log" || fail "resume after the row fault: $(cat "$W/ckpt.log")"
 [ "$(rows)" -eq 3 ] || fail "after the checkpoint fault: $(rows) rows, expected 3"
-RATCHET_TEST_KILL=row:99 "$R" resume "$dir" --quiet --cycles 0 2>"$W/ckpt0.log" || fail "$(cat "$W/ckpt0.log")"
+RATCHET_TEST_KILL=row:99 "$R" resume "$dir" --cycles 0 2>"$W/ckpt0.log" || fail "$(cat "$W/ckpt0.log")"
 grep -q "at cycle 3," "$W/ckpt0.log" || fail "resume after the checkpoint fault: $(cat "$W/ckpt0.log")"
 
 # Then random SIGKILLs, each followed by a resume (or, before the first
@@ -49,7 +49,7 @@ while [ $kills -lt "$KILLS" ]; do
   ms=$(( 20 + RANDOM % (max_delay_ms - 19) ))
   delay=$(printf '%d.%03d' $((ms / 1000)) $((ms % 1000)))
   if [ -f "$dir/checkpoint.bin" ]; then
-    "$R" resume "$dir" --quiet 2>"$log" & pid=$!
+    "$R" resume "$dir" 2>"$log" & pid=$!  # not --quiet: its first line says where it starts
   else
     "$R" run "${args[@]}" --force --out "$dir" 2>"$log" & pid=$!
     if [ $in_prep -eq 0 ]; then

@@ -13,6 +13,8 @@
 #include "ratchet/draw/overlay.h"
 #include "ratchet/draw/plots.h"
 #include "ratchet/draw/png.h"
+#include "ratchet/assets.h"
+#include "exit_codes.h"
 #include "ratchet/scene_io.h"
 #include "status.h"
 
@@ -52,8 +54,12 @@ App::App(EngineThread& engine, const AppOptions& options) : engine_(engine), opt
   params_.contacts = true;
   params_.color = draw::ColorField::coordination;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(fs::path(RATCHET_ASSETS_DIR) / "scenes", ec))
-    if (e.path().extension() == ".json") presets_.push_back(e.path().string());
+  try {
+    for (const auto& e : fs::directory_iterator(fs::path(assets_dir()) / "scenes", ec))
+      if (e.path().extension() == ".json") presets_.push_back(e.path().string());
+  } catch (const std::invalid_argument& e) {  // no presets; a scene can still be given
+    note(e.what());
+  }
   std::sort(presets_.begin(), presets_.end());
   if (options_.paused) engine_.send({Command::pause, {}, {}, 0.0});
   load_input(options_.input);
@@ -67,6 +73,22 @@ App::~App() {
 
 void App::note(const std::string& m) { message_ = m; }
 
+void check_input(const std::string& input) {
+  std::string path = input;
+  if (fs::is_directory(path)) {
+    path = (fs::path(path) / "checkpoint.bin").string();
+    if (!fs::exists(path))
+      throw std::invalid_argument("'" + input + "' is a directory without a checkpoint.bin: give a run directory, "
+                                  "a checkpoint or a scene");
+  }
+  if (!fs::exists(path)) path = find_scene(input);
+  if (looks_like_scene_text(path)) {
+    const Simulation sim(load_scene(path));
+  } else {
+    load_checkpoint_input(path);
+  }
+}
+
 void App::load_input(const std::string& input) {
   try {
     if (input.empty()) {
@@ -76,7 +98,7 @@ void App::load_input(const std::string& input) {
     }
     std::string path = input;
     if (fs::is_directory(path)) path = (fs::path(path) / "checkpoint.bin").string();
-    if (!fs::exists(path)) path = find_scene(input, RATCHET_ASSETS_DIR);
+    if (!fs::exists(path)) path = find_scene(input);
     if (looks_like_scene_text(path)) {
       edit_ = load_scene(path);
       // A scene that records the vortex field or the contact picture is

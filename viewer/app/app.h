@@ -84,4 +84,9 @@ class App {
   std::string hover_text_;
 };
 
+// What ratchet run checks before it runs, for the input given on the command
+// line: the scene (keys, ranges, the sample, the time step's bound) or the
+// checkpoint. Throws what ratchet run throws (headless/exit_codes.h maps it).
+void check_input(const std::string& input);
+
 }  // namespace ratchet::viewer

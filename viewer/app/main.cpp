@@ -28,6 +28,9 @@
 #include <vector>
 #include <unistd.h>
 
+#include "cli_args.h"
+#include "exit_codes.h"
+
 #include "app.h"
 #include "ratchet/draw/gl_loader.h"
 #include "ratchet/draw/png.h"
@@ -92,7 +95,7 @@ int main(int argc, char** argv) {
   // frame took 36 ms with it, 25 ms without (docs/performance.md). Keep it.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
-  CLI::App cli{"ratchet-viewer: watch and steer a Ratchet run"};
+  CLI::App cli{"ratchet-viewer: watch and steer a Ratchet run", "ratchet-viewer"};
   viewer::AppOptions o;
   double timeout = 120.0;
   bool report_fps = false;
@@ -107,8 +110,21 @@ int main(int argc, char** argv) {
   cli.add_flag("--paused", o.paused, "stay paused after preparing a new sample");
   cli.add_option("--width", o.width, "window width")->check(CLI::Range(320, 8192));
   cli.add_option("--height", o.height, "window height")->check(CLI::Range(240, 8192));
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return ratchet::parse_error_exit(cli, e);
+  }
   const bool scripted = o.frames > 0;
+  // A bad input stops here with ratchet run's message and exit code, before
+  // any window opens (and not after --timeout in scripted mode).
+  if (!o.input.empty()) {
+    const int code = ratchet::with_exit_codes([&] {
+      viewer::check_input(o.input);
+      return 0;
+    });
+    if (code != 0) return code;
+  }
   if (!o.screenshot.empty()) {
     try {
       draw::check_writable(o.screenshot);
@@ -209,6 +225,12 @@ int main(int argc, char** argv) {
           std::chrono::steady_clock::now() - start > std::chrono::duration<double>(timeout)) {
         std::fprintf(stderr, "error: no snapshot within %.0f s\n", timeout);
         status = 1;
+        break;
+      }
+      // Scripted: a run that fails before its first picture (no rest reached) ends it, as for ratchet run.
+      if (scripted && !app.has_snapshot() && engine.frame().state == viewer::EngineState::failed) {
+        std::fprintf(stderr, "error: %s\n", engine.frame().message.c_str());
+        status = 3;
         break;
       }
     }
