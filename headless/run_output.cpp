@@ -16,6 +16,7 @@
 #include "ratchet/durable_file.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/vtk.h"
+#include "output_units.h"
 
 namespace fs = std::filesystem;
 
@@ -202,12 +203,18 @@ void RunOutput::checkpoint(const Simulation& sim) {
 void RunOutput::vtk(const Simulation& sim) {
   const fs::path d = fs::path(dir_) / "vtk";
   fs::create_directories(d);
-  char name[64];
   const Snapshot s = sim.snapshot(true);
-  std::snprintf(name, sizeof name, "disks_%06d.vtp", sim.cycle());
-  write_vtk_disks(s, (d / name).string());
-  std::snprintf(name, sizeof name, "contacts_%06d.vtp", sim.cycle());
-  write_vtk_contacts(s, (d / name).string());
+  const VtkEncoding enc = sim.scene().output.vtk_ascii ? VtkEncoding::ascii : VtkEncoding::binary;
+  std::vector<std::string> names;
+  for (const char* kind : {"disks", "contacts", "walls"}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_%06d.vtp", kind, sim.cycle());
+    names.emplace_back(name);
+  }
+  write_vtk_disks(s, (d / names[0]).string(), enc);
+  write_vtk_contacts(s, (d / names[1]).string(), enc);
+  write_vtk_walls(s, (d / names[2]).string(), enc);
+  update_vtk_collection((d / "run.pvd").string(), sim.cycle(), s.time, names);
 }
 
 void RunOutput::fields(const Simulation& sim) {
@@ -297,11 +304,21 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim.state_hash()));
   j["state_hash"] = hash;
+  j["units"] = output_units();
   j["files"] = {"scene.json", "series.csv", "cycles.csv", "checkpoint.bin"};
   if (vortex_.active()) {
     j["vortex"] = vortex_.summary();
     for (const char* f : {"vortex.csv", "vortex_lives.csv"}) j["files"].push_back(f);
   }
+  if (const fs::path pvd = fs::path(dir_) / "vtk" / "run.pvd"; fs::exists(pvd)) {
+    j["files"].push_back("vtk/run.pvd");
+    for (const auto& f : vtk_collection_files(pvd.string())) j["files"].push_back("vtk/" + f);
+  }
+  // Only what is there: a run that failed in preparation has no checkpoint.
+  json present = json::array();
+  for (const auto& f : j["files"])
+    if (fs::exists(fs::path(dir_) / f.get<std::string>())) present.push_back(f);
+  j["files"] = present;
   write_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
 }
 

@@ -25,3 +25,30 @@ foreach(fault kill_resume bad_output)
                    ${CMAKE_CURRENT_BINARY_DIR}/faults_${fault})
   set_tests_properties(faults_${fault} PROPERTIES TIMEOUT 300 LABELS faults)
 endforeach()
+
+# Tests written in Python against the installed Debian python3 (its packages:
+# python3-jsonschema, python3-vtk9; scripts/setup.sh installs them).
+find_program(RATCHET_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(RATCHET_SYSTEM_PYTHON python3)
+# The scene's JSON Schema against the parser, the shipped scenes and sweeps.
+add_test(NAME scene_schema COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/scene_schema.py
+                                   $<TARGET_FILE:ratchet> ${PROJECT_SOURCE_DIR})
+set_tests_properties(scene_schema PROPERTIES TIMEOUT 120 LABELS engine)
+# cmake --install of a build without tests, the sources deleted, the prefix
+# moved, `ratchet run two_disks` from another directory (a few minutes: it builds).
+add_test(NAME install_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_tree.sh ${PROJECT_SOURCE_DIR}
+                                   ${CMAKE_CURRENT_BINARY_DIR}/install_tree)
+set_tests_properties(install_tree PROPERTIES TIMEOUT 1500 LABELS install)
+# A run's VTK files (binary and ASCII), its .pvd, and summary.json's units, read back by VTK.
+add_test(NAME vtk_readback COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/vtk_readback.py
+                                   $<TARGET_FILE:ratchet> ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
+set_tests_properties(vtk_readback PROPERTIES TIMEOUT 300 LABELS engine)
+# One bad input, one message and exit code across run, resume, check, snapshot, vortex and the viewer.
+if(TARGET ratchet-viewer)
+  set(RATCHET_VIEWER_FOR_TESTS $<TARGET_FILE:ratchet-viewer>)
+else()
+  set(RATCHET_VIEWER_FOR_TESTS -)
+endif()
+add_test(NAME errors_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/errors_agree.sh $<TARGET_FILE:ratchet>
+                                   ${RATCHET_VIEWER_FOR_TESTS} ${CMAKE_CURRENT_BINARY_DIR}/errors_agree)
+set_tests_properties(errors_agree PROPERTIES TIMEOUT 300 LABELS engine ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

@@ -45,12 +45,12 @@ def dump(tag, path):
           data.GetNumberOfVerts(), data.GetNumberOfLines())
     values = [repr(c) for i in range(data.GetNumberOfPoints()) for c in data.GetPoint(i)]
     print("array", tag, "Points", "double", 3, *values)
-    for attributes in (data.GetPointData(), data.GetCellData()):
+    for attributes in (data.GetPointData(), data.GetCellData(), data.GetFieldData()):
         for a in range(attributes.GetNumberOfArrays()):
             array = attributes.GetArray(a)
             n = array.GetNumberOfComponents()
             values = [repr(array.GetComponent(t, c)) for t in range(array.GetNumberOfTuples()) for c in range(n)]
-            print("array", tag, array.GetName(), array.GetDataTypeAsString(), n, *values)
+            print("array", tag, array.GetName(), array.GetDataTypeAsString().replace(" ", "_"), n, *values)
     for c in range(data.GetNumberOfCells()):
         ids = data.GetCell(c).GetPointIds()
         print("cell", tag, *[ids.GetId(k) for k in range(ids.GetNumberOfIds())])
@@ -164,8 +164,16 @@ Snapshot make_snapshot() {
   b.i = 2, b.j = 1, b.fn = 0.001, b.ft = 0.0001, b.nx = -1.0 / std::sqrt(2.0), b.ny = 1.0 / std::sqrt(2.0),
   b.sliding = true;
   s.contacts = {a, wall, b};
+  s.time = 12.375e-3;
+  s.cycle = 7;
+  s.box_w = 0.41;
+  s.box_h = 0.53;
+  s.sigma1 = 1200.0, s.sigma2 = 1440.5, s.sigma1_wall = 1199.25, s.sigma2_wall = 1441.0;
   return s;
 }
+
+constexpr ratchet::VtkEncoding kEncodings[] = {ratchet::VtkEncoding::binary, ratchet::VtkEncoding::ascii};
+const char* name_of(ratchet::VtkEncoding e) { return e == ratchet::VtkEncoding::binary ? "binary" : "ascii"; }
 
 void expect_close(const std::vector<double>& actual, const std::vector<double>& expected, const std::string& what) {
   ASSERT_EQ(actual.size(), expected.size()) << what;
@@ -201,25 +209,89 @@ const Array& array_of(const VtkFile& file, const std::string& name) {
 
 TEST(Vtk, DisksReadBackByVtk) {
   SKIP_WITHOUT_VTK();
+  for (const auto encoding : kEncodings) {
+    SCOPED_TRACE(name_of(encoding));
+    TempDir dir;
+    const Snapshot s = make_snapshot();
+    ratchet::write_vtk_disks(s, (dir / "disks.vtp").string(), encoding);
+    const VtkFile f = read_with_vtk(dir, {{"disks", dir / "disks.vtp"}})["disks"];
+
+    EXPECT_EQ(f.points, 3);
+    EXPECT_EQ(f.verts, 3);
+    EXPECT_EQ(f.lines, 0);
+    EXPECT_EQ(f.cell_points, (std::vector<std::vector<long>>{{0}, {1}, {2}}));
+    expect_close(array_of(f, "Points").values, xyz(s.x, s.y), "Points");
+    expect_close(array_of(f, "radius").values, s.r, "radius");
+    expect_close(array_of(f, "velocity").values, xyz(s.vx, s.vy), "velocity");
+    expect_close(array_of(f, "omega").values, s.omega, "omega");
+    expect_close(array_of(f, "phi").values, s.phi, "phi");
+    expect_close(array_of(f, "displacement").values, xyz(s.dx, s.dy), "displacement");
+    EXPECT_EQ(array_of(f, "coordination").values, as_doubles(s.z));
+    EXPECT_EQ(array_of(f, "radius").type, "double");
+    EXPECT_EQ(array_of(f, "coordination").type, "int");
+    EXPECT_EQ(array_of(f, "velocity").components, 3);
+    EXPECT_EQ(array_of(f, "id").values, (std::vector<double>{0, 1, 2}));
+    EXPECT_EQ(array_of(f, "TimeValue").values, (std::vector<double>{s.time}));
+    EXPECT_EQ(array_of(f, "cycle").values, (std::vector<double>{7}));
+  }
+}
+
+TEST(Vtk, BinaryIsAppendedRawAndAsciiIsText) {
   TempDir dir;
   const Snapshot s = make_snapshot();
-  ratchet::write_vtk_disks(s, (dir / "disks.vtp").string());
-  const VtkFile f = read_with_vtk(dir, {{"disks", dir / "disks.vtp"}})["disks"];
+  ratchet::write_vtk_disks(s, (dir / "b.vtp").string());  // the default
+  ratchet::write_vtk_disks(s, (dir / "a.vtp").string(), ratchet::VtkEncoding::ascii);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string b = slurp(dir / "b.vtp"), a = slurp(dir / "a.vtp");
+  EXPECT_THAT(b, HasSubstr("<AppendedData encoding=\"raw\">"));
+  EXPECT_EQ(b.find("format=\"ascii\""), std::string::npos);
+  EXPECT_EQ(a.find("AppendedData"), std::string::npos);
+  EXPECT_THAT(a, HasSubstr("format=\"ascii\""));
+}
 
-  EXPECT_EQ(f.points, 3);
-  EXPECT_EQ(f.verts, 3);
-  EXPECT_EQ(f.lines, 0);
-  EXPECT_EQ(f.cell_points, (std::vector<std::vector<long>>{{0}, {1}, {2}}));
-  expect_close(array_of(f, "Points").values, xyz(s.x, s.y), "Points");
-  expect_close(array_of(f, "radius").values, s.r, "radius");
-  expect_close(array_of(f, "velocity").values, xyz(s.vx, s.vy), "velocity");
-  expect_close(array_of(f, "omega").values, s.omega, "omega");
-  expect_close(array_of(f, "phi").values, s.phi, "phi");
-  expect_close(array_of(f, "displacement").values, xyz(s.dx, s.dy), "displacement");
-  EXPECT_EQ(array_of(f, "coordination").values, as_doubles(s.z));
-  EXPECT_EQ(array_of(f, "radius").type, "double");
-  EXPECT_EQ(array_of(f, "coordination").type, "int");
-  EXPECT_EQ(array_of(f, "velocity").components, 3);
+TEST(Vtk, WallsReadBackByVtk) {
+  SKIP_WITHOUT_VTK();
+  for (const auto encoding : kEncodings) {
+    SCOPED_TRACE(name_of(encoding));
+    TempDir dir;
+    const Snapshot s = make_snapshot();
+    ratchet::write_vtk_walls(s, (dir / "walls.vtp").string(), encoding);
+    const VtkFile f = read_with_vtk(dir, {{"walls", dir / "walls.vtp"}})["walls"];
+    EXPECT_EQ(f.points, 4);
+    EXPECT_EQ(f.lines, 4);
+    const double w = s.box_w, h = s.box_h;
+    expect_close(array_of(f, "Points").values, {0, 0, 0, w, 0, 0, w, h, 0, 0, h, 0}, "Points");
+    // left (x = 0), bottom (y = 0), right (x = L1), top (y = L2)
+    EXPECT_EQ(f.cell_points, (std::vector<std::vector<long>>{{3, 0}, {0, 1}, {1, 2}, {2, 3}}));
+    EXPECT_EQ(array_of(f, "wall").values, (std::vector<double>{-1, -2, -3, -4}));
+    expect_close(array_of(f, "sigma").values, {s.sigma1, s.sigma2, s.sigma1, s.sigma2}, "sigma");
+    expect_close(array_of(f, "sigma_wall").values, {s.sigma1_wall, s.sigma2_wall, s.sigma1_wall, s.sigma2_wall},
+                 "sigma_wall");
+    EXPECT_EQ(array_of(f, "TimeValue").values, (std::vector<double>{s.time}));
+  }
+}
+
+TEST(Vtk, CollectionListsEachCycleOnceAtItsTime) {
+  TempDir dir;
+  const std::string pvd = (dir / "run.pvd").string();
+  ratchet::update_vtk_collection(pvd, 1, 0.5, {"disks_000001.vtp", "walls_000001.vtp"});
+  ratchet::update_vtk_collection(pvd, 2, 1.0, {"disks_000002.vtp", "walls_000002.vtp"});
+  ratchet::update_vtk_collection(pvd, 3, 1.5, {"disks_000003.vtp", "walls_000003.vtp"});
+  // A resume from cycle 1's checkpoint writes cycle 2 again: cycle 3 goes too.
+  const auto files = ratchet::update_vtk_collection(pvd, 2, 1.0000001, {"disks_000002.vtp", "walls_000002.vtp"});
+  EXPECT_EQ(files, (std::vector<std::string>{"disks_000001.vtp", "walls_000001.vtp", "disks_000002.vtp",
+                                             "walls_000002.vtp"}));
+  EXPECT_EQ(ratchet::vtk_collection_files(pvd), files);
+  std::ifstream in(pvd);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_THAT(text, HasSubstr("<DataSet timestep=\"1.0000001\" cycle=\"2\" part=\"0\" name=\"disks\" "
+                              "file=\"disks_000002.vtp\"/>"));
+  EXPECT_THAT(text, HasSubstr("part=\"1\" name=\"walls\" file=\"walls_000001.vtp\""));
+  EXPECT_EQ(text.find("cycle=\"3\""), std::string::npos);
+  EXPECT_EQ(text.find("timestep=\"1\" "), std::string::npos);  // cycle 2's first entry was replaced
 }
 
 TEST(Vtk, DisplacementIsZeroWithoutField) {
@@ -235,27 +307,32 @@ TEST(Vtk, DisplacementIsZeroWithoutField) {
 
 TEST(Vtk, ContactsReadBackByVtk) {
   SKIP_WITHOUT_VTK();
-  TempDir dir;
-  const Snapshot s = make_snapshot();
-  ratchet::write_vtk_contacts(s, (dir / "contacts.vtp").string());
-  const VtkFile f = read_with_vtk(dir, {{"contacts", dir / "contacts.vtp"}})["contacts"];
+  for (const auto encoding : kEncodings) {
+    SCOPED_TRACE(name_of(encoding));
+    TempDir dir;
+    const Snapshot s = make_snapshot();
+    ratchet::write_vtk_contacts(s, (dir / "contacts.vtp").string(), encoding);
+    const VtkFile f = read_with_vtk(dir, {{"contacts", dir / "contacts.vtp"}})["contacts"];
 
-  const auto& a = s.contacts[0];
-  const auto& b = s.contacts[2];
-  EXPECT_EQ(f.points, 3);
-  EXPECT_EQ(f.lines, 2);  // the wall contact is left out
-  EXPECT_EQ(f.cells, 2);
-  EXPECT_EQ(f.cell_points, (std::vector<std::vector<long>>{{1, 0}, {2, 1}}));
-  expect_close(array_of(f, "Points").values, xyz(s.x, s.y), "Points");
-  expect_close(array_of(f, "fn").values, {a.fn, b.fn}, "fn");
-  expect_close(array_of(f, "ft").values, {a.ft, b.ft}, "ft");
-  EXPECT_EQ(array_of(f, "sliding").values, (std::vector<double>{0, 1}));
-  EXPECT_EQ(array_of(f, "sliding").type, "int");
-  // force = fn n + ft t, t = (-ny, nx)
-  expect_close(array_of(f, "force").values,
-               {a.fn * a.nx - a.ft * a.ny, a.fn * a.ny + a.ft * a.nx, 0.0, b.fn * b.nx - b.ft * b.ny,
-                b.fn * b.ny + b.ft * b.nx, 0.0},
-               "force");
+    const auto& a = s.contacts[0];
+    const auto& b = s.contacts[2];
+    EXPECT_EQ(f.points, 3);
+    EXPECT_EQ(f.lines, 2);  // the wall contact is left out
+    EXPECT_EQ(f.cells, 2);
+    EXPECT_EQ(f.cell_points, (std::vector<std::vector<long>>{{1, 0}, {2, 1}}));
+    expect_close(array_of(f, "Points").values, xyz(s.x, s.y), "Points");
+    expect_close(array_of(f, "fn").values, {a.fn, b.fn}, "fn");
+    expect_close(array_of(f, "ft").values, {a.ft, b.ft}, "ft");
+    EXPECT_EQ(array_of(f, "sliding").values, (std::vector<double>{0, 1}));
+    EXPECT_EQ(array_of(f, "sliding").type, "int");
+    // force = fn n + ft t, t = (-ny, nx)
+    expect_close(array_of(f, "force").values,
+                 {a.fn * a.nx - a.ft * a.ny, a.fn * a.ny + a.ft * a.nx, 0.0, b.fn * b.nx - b.ft * b.ny,
+                  b.fn * b.ny + b.ft * b.nx, 0.0},
+                 "force");
+    EXPECT_EQ(array_of(f, "id").values, (std::vector<double>{0, 1, 2}));
+    EXPECT_EQ(array_of(f, "cycle").values, (std::vector<double>{7}));
+  }
 }
 
 TEST(Vtk, EmptySnapshotReadsBack) {

@@ -86,6 +86,7 @@ struct OutputParams {
   bool fields = false;            // per-cycle displacement field at disk centres
   bool contact_displacements = false;  // per-cycle embedded-point displacements at contacts
   int vtk_every = 0;              // cycles between VTK files (0 = none)
+  bool vtk_ascii = false;         // VTK arrays as text instead of raw binary
 };
 
 struct AnalysisParams {
