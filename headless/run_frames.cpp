@@ -26,6 +26,7 @@ RunFrames::RunFrames(const RunFramesOptions& o, const Scene& scene) : o_(o) {
     if (m.rfind("--size", 0) == 0) m = "--snapshot-size" + m.substr(6);
     throw std::invalid_argument(m);
   }
+  check_view_size(view_, w_, h_, "--snapshot-size");
   const ViewNeeds need = view_needs(view_, params_);
   if (need.fields && !scene.output.fields)
     throw std::invalid_argument("--snapshot-view " + o.view +

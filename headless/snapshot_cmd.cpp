@@ -66,6 +66,14 @@ void parse_size(const std::string& s, int& w, int& h) {
   h = static_cast<int>(b);
 }
 
+void check_view_size(SnapshotView view, int w, int h, const std::string& option) {
+  constexpr int kMinW = 960, kMinH = 600;
+  if (view == SnapshotView::dashboard && (w < kMinW || h < kMinH))
+    throw std::invalid_argument(option + " " + std::to_string(w) + "x" + std::to_string(h) +
+                                " is too small for the dashboard, which needs at least " + std::to_string(kMinW) +
+                                "x" + std::to_string(kMinH) + " pixels; give a larger size, or a single view");
+}
+
 ViewData load_view_data(const SnapshotOptions& o, const ViewNeeds& need) {
   std::string path = o.input;
   if (fs::is_directory(path)) {
@@ -153,6 +161,7 @@ int run_snapshot(const SnapshotOptions& o) {
   int w = 0, h = 0;
   try {
     parse_size(o.size, w, h);
+    check_view_size(view, w, h, "--size");
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

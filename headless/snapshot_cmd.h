@@ -47,5 +47,8 @@ int snapshot_main(int argc, char** argv);
 ViewData load_view_data(const SnapshotOptions& opts, const ViewNeeds& need);
 // "800x600" or "800"; throws std::invalid_argument with a message.
 void parse_size(const std::string& s, int& w, int& h);
+// The dashboard needs 960x600 pixels to show the scene and seven plots whole
+// (legends and titles are cut below that); throws naming `option` otherwise.
+void check_view_size(SnapshotView view, int w, int h, const std::string& option);
 
 }  // namespace ratchet

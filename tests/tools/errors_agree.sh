@@ -43,6 +43,15 @@ if [ "$V" != - ]; then
   expect 2 "error: .*is a directory without a checkpoint.bin" -- "$V" "$W" --frames 1
 fi
 
+# A dashboard too small to read is refused before anything runs.
+if "$R" snapshot --help > /dev/null 2>&1; then
+  expect 2 "^error: --size 400x300 is too small for the dashboard, which needs at least 960x600" -- \
+    "$R" snapshot good --view dashboard --size 400x300 --out d.png --quiet
+  expect 2 "^error: --snapshot-size 400x300 is too small for the dashboard" -- \
+    "$R" run two_disks --quiet --out frames --snapshot-every 1 --snapshot-size 400x300
+  [ ! -e frames ] || fail "a refused --snapshot-size still created the run directory"
+fi
+
 # A packing cut off inside a number.
 packing=$("$R" check ratcheting | python3 -c 'import json, sys; print(json.load(sys.stdin)["particles"]["packing"])')
 head -c -3 "$packing" > cut.xyr
@@ -80,5 +89,7 @@ expect 2 "see \`ratchet run --help\`" -- "$R" run two_disks --cycels 3
 expect 2 "'--jbos': did you mean --jobs\?" -- "$R" sweep x.json --out s --jbos 2
 expect 2 "^error: A subcommand is required" -- "$R"
 [ "$V" = - ] || expect 2 "'--frame': did you mean --frames\?" -- "$V" --frame 3
+[ "$V" = - ] || expect 2 "^error: --height: '700' is out of range: expected an integer in \[800, 8192\]" -- \
+  "$V" --width 1280 --height 700 --frames 1
 
 [ $failures = 0 ] && echo "all agree" || { echo "$failures failure(s)"; exit 1; }

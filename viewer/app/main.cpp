@@ -108,8 +108,11 @@ int main(int argc, char** argv) {
   cli.add_flag("--report-fps", report_fps, "scripted: print the median frame time of the --frames frames");
   cli.add_flag("--run", o.run, "start running (checkpoints otherwise open paused)");
   cli.add_flag("--paused", o.paused, "stay paused after preparing a new sample");
-  cli.add_option("--width", o.width, "window width")->check(CLI::Range(320, 8192));
-  cli.add_option("--height", o.height, "window height")->check(CLI::Range(240, 8192));
+  // The panels, plots and status bar fit whole from 1280x800 up (at 1280x720
+  // the energy legend is cut): smaller windows are refused, not drawn cut.
+  constexpr int kMinWidth = 1280, kMinHeight = 800;
+  cli.add_option("--width", o.width, "window width (at least 1280)")->check(ratchet::whole_number(kMinWidth, 8192));
+  cli.add_option("--height", o.height, "window height (at least 800)")->check(ratchet::whole_number(kMinHeight, 8192));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -149,6 +152,7 @@ int main(int argc, char** argv) {
     glfwTerminate();
     return 1;
   }
+  glfwSetWindowSizeLimits(window, kMinWidth, kMinHeight, GLFW_DONT_CARE, GLFW_DONT_CARE);
   glfwMakeContextCurrent(window);
   glfwSwapInterval(scripted ? 0 : 1);
   // Every GL call of ours and of the ImGui backend goes through glad, fed by
