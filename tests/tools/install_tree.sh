@@ -47,16 +47,16 @@ grep -q "\"packing\": \"$prefix/share/ratchet/assets/packings/n400.xyr\"" check.
   || fail "ratcheting's packing is not the installed one: $(grep packing check.txt)"
 
 # RATCHET_ASSETS wins over the installed tree, and a wrong one is named.
-mkdir -p mine/scenes
-echo '{"name": "mine", "particles": {"count": 2}}' > mine/scenes/mine.json
-RATCHET_ASSETS=$PWD/mine "$prefix/bin/ratchet" check mine > /dev/null || fail "RATCHET_ASSETS=mine: no scene 'mine'"
+mkdir -p myassets/scenes
+echo '{"name": "mine", "particles": {"count": 2}}' > myassets/scenes/mine.json
+RATCHET_ASSETS=$PWD/myassets "$prefix/bin/ratchet" check mine > /dev/null || fail "RATCHET_ASSETS=myassets: no scene 'mine'"
 set +e
-RATCHET_ASSETS=$PWD/mine "$prefix/bin/ratchet" check two_disks 2> err.txt
+RATCHET_ASSETS=$PWD/myassets "$prefix/bin/ratchet" check two_disks 2> err.txt
 code=$?
 RATCHET_ASSETS=/nonexistent "$prefix/bin/ratchet" check two_disks 2> err2.txt
 code2=$?
 set -e
-[ $code = 2 ] && grep -q "shipped: mine" err.txt || fail "RATCHET_ASSETS=mine, two_disks: exit $code, $(cat err.txt)"
+[ $code = 2 ] && grep -q "shipped: mine" err.txt || fail "RATCHET_ASSETS=myassets, two_disks: exit $code, $(cat err.txt)"
 [ $code2 = 2 ] && grep -q "RATCHET_ASSETS = '/nonexistent' is not a directory" err2.txt \
   || fail "RATCHET_ASSETS=/nonexistent: exit $code2, $(cat err2.txt)"
 echo "installed, moved and ran two_disks from $prefix"
