@@ -92,6 +92,8 @@ row CLI "--threads 0" -- "$R" run ratcheting --threads 0
 row CLI "--cycles -3" -- "$R" run ratcheting --cycles -3
 row CLI "--cycles abc" -- "$R" run ratcheting --cycles abc
 row CLI "no subcommand" -- "$R"
+row CLI "dashboard smaller than 960x600" -- "$R" snapshot good --view dashboard --size 400x300 --out d.png --quiet
+row CLI "viewer window below 1280x800" -- "$V" --width 1024 --height 700 --frames 1
 row output "existing run, no --force" -- "$R" run "${ok_run[@]}" --out good
 touch afile
 row output "directory under a regular file" -- "$R" run "${ok_run[@]}" --out afile/run
@@ -111,10 +113,10 @@ printf '| run | 2 cycles: too few for a rate | %s | `` %s `` |\n' "$rc" "$(grep 
 "$R" run two_disks --cycles 1 --quiet --out q >out.log 2>err.log; rc=$?
 printf '| run | --quiet, all well | %s | `` %s `` |\n' "$rc" "$(cat out.log err.log | wc -l) lines"
 # SIGINT: the run stops at the next step, checkpoints mid-cycle, says how to go on.
-"$R" run ratcheting --quiet --set loading.t0=3000 --set loading.cycles=2 --out int >out.log 2>err.log & pid=$!
+"$R" run ratcheting --quiet --set loading.t0=30000 --set loading.cycles=2 --out int >out.log 2>err.log & pid=$!
 while [ ! -f int/checkpoint.bin ]; do sleep 0.1; done; sleep 0.5; kill -INT $pid; wait $pid; rc=$?
 printf '| signal | SIGINT during a cycle | %s | `` %s `` |\n' "$rc" "$(grep -m1 continue err.log)"
-"$R" run ratcheting --quiet --set loading.t0=3000 --set loading.cycles=2 --out kill >/dev/null 2>&1 & pid=$!
+"$R" run ratcheting --quiet --set loading.t0=30000 --set loading.cycles=2 --out kill >/dev/null 2>&1 & pid=$!
 while [ ! -f kill/checkpoint.bin ]; do sleep 0.1; done; sleep 0.5; kill -KILL $pid; wait $pid; rc=$?
 row signal "SIGKILL, then resume (prints where it restarts)" -- "$R" resume kill --cycles 1
 printf '| signal | (the SIGKILLed run itself) | %s | `(nothing: killed)` |\n' "$rc"
