@@ -22,7 +22,7 @@ inline nlohmann::ordered_json output_units() {
         {"imbalance", "J"}, {"rattlers", "1"}, {"z_nr", "1"}, {"overlap_mean", "R_mean"}}},
       {"persistence.csv",
        {{"cycle", "1"}, {"lag", "cycle"}, {"disks", "1"}, {"c_nonaffine", "1"}, {"c_nonaffine_all", "1"},
-        {"nodes", "1"}, {"c_vorticity", "1"}}},
+        {"vorticity_disks", "1"}, {"c_vorticity", "1"}}},
       {"vtk",
        {{"TimeValue", "s"}, {"cycle", "1"}, {"Points", "m"}, {"id", "1"}, {"radius", "m"}, {"velocity", "m/s"},
         {"omega", "rad/s"}, {"phi", "rad"}, {"coordination", "1"}, {"displacement", "m"}, {"fn", "N"},

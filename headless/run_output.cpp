@@ -309,8 +309,8 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
   j["state_hash"] = hash;
   const PackingState& ps = sim.prepared_state();
   j["preparation"] = {
-      {"note", "the packing when cyclic loading began (docs/model.md#preparation); z_nr and phi_nr without its "
-               "rattlers"},
+      {"note", "the packing when cyclic loading began (docs/model.md#preparation); z_nr: the coordination "
+               "without its rattlers"},
       {"mu", sim.scene().prep.mu >= 0 ? sim.scene().prep.mu : sim.scene().contact.mu},
       {"start", to_string(sim.scene().prep.start)},
       {"phi", ps.phi}, {"z", ps.z}, {"z_nr", ps.z_nr}, {"rattler_fraction", ps.rattler_fraction},

@@ -19,7 +19,8 @@ namespace {
 constexpr const char* kVortexHeader =
     "cycle,cells,cells_ccw,cells_cw,mean_radius,mean_abs_rotation,omega_rms,mean_age,max_age,ended,rattlers,box_w,"
     "box_h\n";
-constexpr const char* kPersistenceHeader = "cycle,lag,disks,c_nonaffine,c_nonaffine_all,nodes,c_vorticity\n";
+constexpr const char* kPersistenceHeader =
+    "cycle,lag,disks,c_nonaffine,c_nonaffine_all,vorticity_disks,c_vorticity\n";
 constexpr const char* kLivesHeader = "id,sense,born,last,lifetime,mean_radius\n";
 constexpr const char* kCellsHeader = "id,sense,cx,cy,nodes,area,radius,circulation,rotation,peak,born,age,radius_sum\n";
 
@@ -219,7 +220,7 @@ void RunVortex::cycle(int cycle, const std::vector<double>& x, const std::vector
   for (const FieldCorrelation& c :
        persistence_fields_.update(make_cycle_field(cycle, x, y, dx, dy, excluded, found)))
     std::fprintf(persistence_, "%d,%d,%d,%.9g,%.9g,%d,%.9g\n", c.cycle, c.lag, c.disks, c.nonaffine, c.nonaffine_all,
-                 c.nodes, c.vorticity);
+                 c.vorticity_disks, c.vorticity);
   int n_rattlers = 0;
   for (std::uint8_t v : excluded) n_rattlers += v;
   const std::size_t ended_before = tracker_.ended().size();
@@ -281,24 +282,28 @@ nlohmann::json RunVortex::summary() const {
   double mean_count = 0;
   for (double c : counts) mean_count += c;
   if (!counts.empty()) mean_count /= static_cast<double>(counts.size());
-  // Mean correlation per lag over the run's cycles (NaNs, where grids differ, left out).
-  std::map<int, std::array<double, 4>> by_lag;  // sum C_nonaffine, sum C_all, sum C_vorticity, rows with vorticity
+  // Mean correlation per lag over the run's cycles (a NaN, a field without energy, left out).
+  struct Mean {
+    double sum = 0;
+    int n = 0;
+    void add(double v) {
+      if (std::isfinite(v)) sum += v, ++n;
+    }
+    json value() const { return n > 0 ? json(sum / n) : json(nullptr); }
+  };
+  std::map<int, std::array<Mean, 3>> by_lag;  // c_nonaffine, c_nonaffine_all, c_vorticity
   std::map<int, int> rows_at;
   for (const auto& r : read_rows(dir_ + "/persistence.csv")) {
     if (r.size() < 7) continue;
     const int lag = static_cast<int>(r[1]);
     auto& acc = by_lag[lag];
-    acc[0] += r[3], acc[1] += r[4];
-    if (std::isfinite(r[6])) acc[2] += r[6], acc[3] += 1;
+    acc[0].add(r[3]), acc[1].add(r[4]), acc[2].add(r[6]);
     ++rows_at[lag];
   }
   json persistence = json::array();
-  for (const auto& [lag, acc] : by_lag) {
-    const double k = rows_at[lag];
-    persistence.push_back({{"lag", lag}, {"cycles", rows_at[lag]}, {"c_nonaffine", acc[0] / k},
-                           {"c_nonaffine_all_disks", acc[1] / k},
-                           {"c_vorticity", acc[3] > 0 ? json(acc[2] / acc[3]) : json(nullptr)}});
-  }
+  for (const auto& [lag, acc] : by_lag)
+    persistence.push_back({{"lag", lag}, {"cycles", rows_at[lag]}, {"c_nonaffine", acc[0].value()},
+                           {"c_nonaffine_all_disks", acc[1].value()}, {"c_vorticity", acc[2].value()}});
   std::sort(life.begin(), life.end());
   double mean_life = 0;
   for (int l : life) mean_life += l;

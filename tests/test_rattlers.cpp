@@ -166,7 +166,7 @@ TEST(RattlerFreeKinematics, CorrelationsIgnoreFreeDisksAndSeeTheBackbone) {
   // The vorticity: each cycle's coarse field lacks a different few disks, so
   // its nodes differ slightly; still nearly 1.
   EXPECT_GT(c.vorticity, 0.98);
-  EXPECT_GT(c.nodes, 3000);
+  EXPECT_GT(c.vorticity_disks, 3000);
   // A rattler-blind analysis sees mostly the rattlers: uncorrelated noise.
   EXPECT_LT(std::fabs(c.nonaffine_all), 0.2);
 }

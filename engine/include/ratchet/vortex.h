@@ -91,8 +91,12 @@ VortexCells find_vortex_cells(const std::vector<double>& x, const std::vector<do
 
 // Persistence without detection parameters: how much of one cycle's field
 // the cycle `lag` cycles later repeats. For two fields a, b on a common set
-// S (disks that are no rattler in either cycle; grid nodes valid in both)
+// S of disks that are no rattler in either cycle
 //   C = sum_S a.b / sqrt(sum_S |a|^2 sum_S |b|^2),
+// a, b the per-disk non-affine displacements, or the coarse-grained
+// vorticity interpolated at the disk centres (so that two cycles compare
+// at the same material points even when the box's deformation has changed
+// the number of grid nodes along a side),
 // 1 for the same field, 0 for unrelated ones, -1 for a reversed one. The
 // mean is not removed: the non-affine field has none (the affine fit takes
 // the mean shift out) and the vorticity's sign is the information.
@@ -101,9 +105,7 @@ struct CycleField {
   std::vector<double> ux, uy;            // per disk: displacement minus the (rattler-free) affine fit
   std::vector<double> ux_all, uy_all;    // per disk: the same with the fit over all disks (for comparison)
   std::vector<std::uint8_t> excluded;    // per disk: 1 for a rattler of the cycle
-  int nx = 0, ny = 0;
-  std::vector<double> omega;             // per grid node (VortexCells::omega)
-  std::vector<std::uint8_t> valid;
+  std::vector<double> omega;             // per disk: the vorticity at its centre (NaN: no valid node near)
 };
 // The field of a cycle from its displacements and its VortexCells (already
 // found with the same `excluded`).
@@ -116,7 +118,7 @@ struct FieldCorrelation {
   int disks = 0;                 // |S| for the non-affine field
   double nonaffine = 0.0;        // C of the rattler-free non-affine fields
   double nonaffine_all = 0.0;    // C over all disks with the all-disk fit (what a rattler-blind analysis sees)
-  int nodes = 0;                 // |S| for the vorticity (0: grids differ, vorticity is NaN)
+  int vorticity_disks = 0;       // |S| for the vorticity (disks with a valid node near in both cycles)
   double vorticity = 0.0;
 };
 FieldCorrelation correlate_fields(const CycleField& later, const CycleField& earlier);

@@ -258,9 +258,26 @@ CycleField make_cycle_field(int cycle, const std::vector<double>& x, const std::
     f.ux_all[i] = dx[i] - (all[0] + all[1] * x[i] + all[2] * y[i]);
     f.uy_all[i] = dy[i] - (all[3] + all[4] * x[i] + all[5] * y[i]);
   }
-  f.nx = cells.nx, f.ny = cells.ny;
-  f.omega = cells.omega;
-  f.valid = cells.valid;
+  // Bilinear in the valid nodes around the centre (weights renormalised
+  // over the valid ones); node (i, j) sits at ((i + 0.5) hx, (j + 0.5) hy).
+  f.omega.assign(n, std::numeric_limits<double>::quiet_NaN());
+  if (cells.nx > 0 && cells.ny > 0 && cells.omega.size() == static_cast<std::size_t>(cells.nx) * cells.ny) {
+    for (std::size_t d = 0; d < n; ++d) {
+      const double gx = x[d] / cells.hx - 0.5, gy = y[d] / cells.hy - 0.5;
+      const int i0 = static_cast<int>(std::floor(gx)), j0 = static_cast<int>(std::floor(gy));
+      const double fx = gx - i0, fy = gy - j0;
+      double sum = 0, wsum = 0;
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+          const int i = std::clamp(i0 + di, 0, cells.nx - 1), j = std::clamp(j0 + dj, 0, cells.ny - 1);
+          const std::size_t q = static_cast<std::size_t>(j) * cells.nx + i;
+          if (!cells.valid[q]) continue;
+          const double w = (di ? fx : 1 - fx) * (dj ? fy : 1 - fy);
+          sum += w * cells.omega[q], wsum += w;
+        }
+      if (wsum > 0) f.omega[d] = sum / wsum;
+    }
+  }
   return f;
 }
 
@@ -288,12 +305,13 @@ FieldCorrelation correlate_fields(const CycleField& b, const CycleField& a) {
     c.nonaffine = c.nonaffine_all = nan;
   }
   c.vorticity = nan;
-  if (a.nx == b.nx && a.ny == b.ny && a.omega.size() == b.omega.size()) {
+  if (a.omega.size() == b.omega.size() && a.excluded.size() == a.omega.size() &&
+      b.excluded.size() == b.omega.size()) {
     double ab = 0, aa = 0, bb = 0;
-    for (std::size_t q = 0; q < a.omega.size(); ++q) {
-      if (!a.valid[q] || !b.valid[q]) continue;
-      ++c.nodes;
-      ab += a.omega[q] * b.omega[q], aa += a.omega[q] * a.omega[q], bb += b.omega[q] * b.omega[q];
+    for (std::size_t d = 0; d < a.omega.size(); ++d) {
+      if (a.excluded[d] || b.excluded[d] || !std::isfinite(a.omega[d]) || !std::isfinite(b.omega[d])) continue;
+      ++c.vorticity_disks;
+      ab += a.omega[d] * b.omega[d], aa += a.omega[d] * a.omega[d], bb += b.omega[d] * b.omega[d];
     }
     c.vorticity = ratio(ab, aa, bb);
   }
