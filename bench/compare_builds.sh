@@ -4,7 +4,7 @@
 # each run's steps/s and the ratio of the medians (B / A).
 # usage: bench/compare_builds.sh RATCHET_A RATCHET_B [ROUNDS=5] -- BENCH_ARGS...
 #   e.g. bench/compare_builds.sh /tmp/base/ratchet build/headless/ratchet 5 -- \
-#          ratcheting --packing /tmp/lammps-anchor/dense_4000.xyr --steps 2000 --repeats 1 --threads 1
+#          n400 --packing /tmp/lammps-anchor/dense_4000.xyr --steps 2000 --repeats 1 --threads 1
 #   env: METRIC=cpu compares CPU-time rates (cpu-particle-steps/s; both builds
 #        must print it), which depend less on what else the machine runs;
 #        METRIC=user compares 1 / (user CPU seconds of the whole process), for

@@ -14,7 +14,7 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
 P=${1:-/tmp/walled_4000.xyr}; STEPS=${2:-5000}; WARMUP=${WARMUP:-2000}
 one() {
-  taskset -c "$1" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator=verlet --threads 1 \
+  taskset -c "$1" "$RATCHET" bench n400 --packing "$P" --set integration.integrator=verlet --threads 1 \
     --steps "$STEPS" --repeats 1 --warmup "$WARMUP" | sed -n 's/^MEDIAN.* steps\/s=\([0-9.e+]*\).*/\1/p'
 }
 alone=$(one 0)

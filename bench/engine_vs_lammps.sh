@@ -64,7 +64,7 @@ for n in "${sizes[@]}"; do
   fi
   for pk in "${packings[@]}"; do
     for integ in verlet gear5; do
-      out=$("$RATCHET" bench ratcheting --packing "${pk#*:}" --set integration.integrator=$integ \
+      out=$("$RATCHET" bench n400 --packing "${pk#*:}" --set integration.integrator=$integ \
         --steps "$ours_steps" --repeats "$REPEATS" --warmup "$WARMUP" --threads 1 | tee -a "$LAMMPS_WORK/ours_$n.log")
       line=$(grep '^MEDIAN' <<<"$out")
       rebuilds=$(sed -n 's/.*repeat=.*rebuilds=\([0-9]*\).*/\1/p' <<<"$out" | paste -sd, -)

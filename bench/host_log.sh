@@ -24,7 +24,7 @@ done
 resume() { if [ -n "$PAUSE" ]; then pkill -CONT -f "$PAUSE" || true; fi; }
 trap resume EXIT
 rate() {
-  "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" --steps "$STEPS" \
+  "$RATCHET" bench n400 --packing "$P" --set integration.integrator="$INTEGRATOR" --steps "$STEPS" \
     --repeats 1 --warmup "$WARMUP" --threads "$1" | sed -n 's/^MEDIAN.* steps\/s=\([0-9.e+]*\).*/\1/p'
 }
 for s in $(seq "$SAMPLES"); do

@@ -2,7 +2,7 @@
 # Cost per particle-step against N, 400 to ~10^5 disks, one thread: the
 # shipped 400-disk packing at rest (assets/packings/n400.xyr) tiled K x K
 # (bench/tile_packing.py; near rest, not prepared), timed with `ratchet bench`
-# (ratcheting scene: the paper's model). Prints ns per particle-step from
+# (n400 scene: the paper's model). Prints ns per particle-step from
 # wall time and from CPU time (the one to read on a shared machine).
 # usage: bench/scaling.sh [K ...]   (default: 1 2 3 5 8 11 16 -> N = 400 ... 102400)
 #   env: RATCHET (default ./build/headless/ratchet), INTEGRATOR (gear5), REPEATS (3),
@@ -20,7 +20,7 @@ for k in "${ks[@]}"; do
   [ -f "$f" ] || python3 "$ROOT/bench/tile_packing.py" "$ROOT/assets/packings/n400.xyr" "$k" "$f"
   n=$(( 400 * k * k ))
   steps=$(( WORK_PER_REPEAT / n )); [ "$steps" -ge 50 ] || steps=50
-  out=$("$RATCHET" bench ratcheting --packing "$f" --set integration.integrator="$INTEGRATOR" \
+  out=$("$RATCHET" bench n400 --packing "$f" --set integration.integrator="$INTEGRATOR" \
         --steps "$steps" --repeats "$REPEATS" --threads 1)
   line=$(grep '^MEDIAN' <<<"$out")
   w=$(sed -n 's/.* particle-steps\/s=\([0-9.e+]*\).*/\1/p' <<<"$line")

@@ -7,12 +7,12 @@
 # median per skin.
 # usage: bench/skin.sh [ROUNDS=3] [SKINS="0.2 0.1 0.05 0.02"]
 #   env: RATCHET (default ./build/headless/ratchet), CYCLES (loading cycles per run, default 2),
-#        SCENES (default "ratcheting collapse"), PREP_COUNT (disks prepared, default 300)
+#        SCENES (default "n400 collapse"), PREP_COUNT (disks prepared, default 300)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RATCHET=${RATCHET:-$ROOT/build/headless/ratchet}
 ROUNDS=${1:-3}; SKINS=${2:-"0.2 0.1 0.05 0.02"}
-CYCLES=${CYCLES:-2}; SCENES=${SCENES:-"ratcheting collapse"}; PREP_COUNT=${PREP_COUNT:-300}
+CYCLES=${CYCLES:-2}; SCENES=${SCENES:-"n400 collapse"}; PREP_COUNT=${PREP_COUNT:-300}
 TMP=$(mktemp -d); trap 'rm -rf "$TMP"' EXIT
 user_s() { { /usr/bin/time -f '%U' "$@" > /dev/null 2> "$TMP/err"; } 2>&1; tail -1 "$TMP/err"; }
 declare -A t

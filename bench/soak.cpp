@@ -81,9 +81,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  // The shipped ratcheting scene (400 disks from assets/packings/n400.xyr),
+  // The shipped n400 scene (400 disks from assets/packings/n400.xyr),
   // with short cycles so that 1000 of them take minutes.
-  Scene scene = load_scene(find_scene("ratcheting"));
+  Scene scene = load_scene(find_scene("n400"));
   scene.loading.t0 = t0;
   scene.loading.cycles = cycles;
   scene.output.energy = true;

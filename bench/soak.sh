@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# 1000 cycles of the shipped 400-disk ratcheting packing (t0 = 100 t_s,
+# 1000 cycles of the shipped 400-disk packing (scene n400) (t0 = 100 t_s,
 # 1.9 10^6 steps of cyclic loading) with every invariant checked after every cycle
 # (bench/soak.cpp); per-cycle RSS, contact-history size, ledger and box in
 # SOAK_CSV. Numbers in docs/reliability.md come from this command.

@@ -30,7 +30,7 @@ if [ "$SHARE" = 1 ] && [ ! -x "$SHARE_BIN" ]; then
 fi
 one() {
   local out
-  out=$(taskset -c "$CPUS" "$RATCHET" bench ratcheting --packing "$P" --set integration.integrator="$INTEGRATOR" \
+  out=$(taskset -c "$CPUS" "$RATCHET" bench n400 --packing "$P" --set integration.integrator="$INTEGRATOR" \
     --steps "$STEPS" --repeats 1 --warmup "$WARMUP" --threads "$1")
   if [ "$PHASES" = 1 ]; then grep -E '^ratchet (phases|team)' <<<"$out" | sed "s/^/$(date -u +%H:%M:%S) threads $1 /" >&2; fi
   grep '^MEDIAN' <<<"$out"

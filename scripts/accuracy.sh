@@ -157,7 +157,7 @@ if [ "$REPORT_ONLY" = 0 ]; then
     # Loading-rate front: the shipped 400-disk packing, the default integrator.
     integ=${RATE_INTEGRATOR%%:*} f=${RATE_INTEGRATOR##*:}
     C3=$WORK/packings/n400_rate.ckpt
-    prepared "$C3" "$ROOT/assets/scenes/ratcheting.json" integration.integrator=$integ integration.dt_fraction=$f \
+    prepared "$C3" "$ROOT/assets/scenes/n400.json" integration.integrator=$integ integration.dt_fraction=$f \
       output.series_per_cycle=20
     for t0 in $(printf "%s\n" $RATE_T0S | sort -rn); do  # longest first
       job "rate_t0_$t0" "$C3" $RATE_CYCLES loading.t0=$t0

@@ -18,7 +18,7 @@ echo "p0,prep_mu,seed,phi,z,z_nr,rattler_fraction,overlap_mean" > "$TMP/rows.csv
 for p0 in $P0S; do
   for mu in $MUS; do
     for seed in $SEEDS; do
-      line=$("$BUILD/headless/ratchet" prepare ratcheting --set particles.packing= --set particles.count="$N" \
+      line=$("$BUILD/headless/ratchet" prepare n400 --set particles.packing= --set particles.count="$N" \
         --set particles.seed="$seed" --set loading.p0="$p0" --set prep.mu="$mu" ${SETS:-} \
         --out "$TMP/p.xyr" --quiet 2>/dev/null)
       eval "$line"  # phi=... z=... z_nr=... rattler_fraction=... overlap_mean=... prep_mu=...

@@ -8,7 +8,7 @@ R=$(realpath "${1:-build/headless/ratchet}")
 V=$(realpath "$(dirname "$R")/../viewer/app/ratchet-viewer" 2>/dev/null || true)
 W=/tmp/ratchet_bad
 rm -rf "$W" && mkdir -p "$W" && cd "$W"
-ok_run=(ratcheting --quiet --set loading.t0=300 --set loading.cycles=2)
+ok_run=(n400 --quiet --set loading.t0=300 --set loading.cycles=2)
 "$R" run "${ok_run[@]}" --out good >/dev/null 2>&1 || { echo "the good run failed" >&2; exit 1; }
 
 row() {  # row CLASS WHAT -- command...
@@ -52,8 +52,8 @@ printf 'box inf 1\n0.5 0.5 0.1\n' > bad2.xyr
 row packing "infinite box" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/bad2.xyr"
 printf '0.1 0.1 0.01\n0.3 0.3 0.01\n0.5 0.5 0.01\n' > three.xyr
 row packing "disk count differs from particles.count" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/three.xyr"
-head -c -3 "$("$R" check ratcheting | python3 -c 'import json, sys; print(json.load(sys.stdin)["particles"]["packing"])')" > cut.xyr
-row packing "cut off inside a number" -- "$R" run ratcheting --quiet --out p1 --set particles.packing="$W/cut.xyr"
+head -c -3 "$("$R" check n400 | python3 -c 'import json, sys; print(json.load(sys.stdin)["particles"]["packing"])')" > cut.xyr
+row packing "cut off inside a number" -- "$R" run n400 --quiet --out p1 --set particles.packing="$W/cut.xyr"
 printf '0.1 0.2 0.01x\n' > junk.xyr
 row packing "characters after a number" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/junk.xyr"
 row packing "missing file" -- "$R" run two_disks --quiet --out p1 --set particles.packing=/nonexistent.xyr
@@ -86,11 +86,11 @@ row checkpoint "cycles.csv shorter than the checkpoint says" -- "$R" resume shor
 mkdir -p noprep; cp good/scene.json noprep/
 row resume "killed before the first checkpoint" -- "$R" resume noprep --quiet
 row resume "not a run directory" -- "$R" resume /tmp --quiet
-row CLI "unknown option" -- "$R" run ratcheting --bogus
-row CLI "misspelt option" -- "$R" run ratcheting --cycels 3
-row CLI "--threads 0" -- "$R" run ratcheting --threads 0
-row CLI "--cycles -3" -- "$R" run ratcheting --cycles -3
-row CLI "--cycles abc" -- "$R" run ratcheting --cycles abc
+row CLI "unknown option" -- "$R" run n400 --bogus
+row CLI "misspelt option" -- "$R" run n400 --cycels 3
+row CLI "--threads 0" -- "$R" run n400 --threads 0
+row CLI "--cycles -3" -- "$R" run n400 --cycles -3
+row CLI "--cycles abc" -- "$R" run n400 --cycles abc
 row CLI "no subcommand" -- "$R"
 row CLI "dashboard smaller than 960x600" -- "$R" snapshot good --view dashboard --size 400x300 --out d.png --quiet
 row CLI "viewer window below 1280x800" -- "$V" --width 1024 --height 700 --frames 1
@@ -113,10 +113,10 @@ printf '| run | 2 cycles: too few for a rate | %s | `` %s `` |\n' "$rc" "$(grep 
 "$R" run two_disks --cycles 1 --quiet --out q >out.log 2>err.log; rc=$?
 printf '| run | --quiet, all well | %s | `` %s `` |\n' "$rc" "$(cat out.log err.log | wc -l) lines"
 # SIGINT: the run stops at the next step, checkpoints mid-cycle, says how to go on.
-"$R" run ratcheting --quiet --set loading.t0=30000 --set loading.cycles=2 --out int >out.log 2>err.log & pid=$!
+"$R" run n400 --quiet --set loading.t0=30000 --set loading.cycles=2 --out int >out.log 2>err.log & pid=$!
 while [ ! -f int/checkpoint.bin ]; do sleep 0.1; done; sleep 0.5; kill -INT $pid; wait $pid; rc=$?
 printf '| signal | SIGINT during a cycle | %s | `` %s `` |\n' "$rc" "$(grep -m1 continue err.log)"
-"$R" run ratcheting --quiet --set loading.t0=30000 --set loading.cycles=2 --out kill >/dev/null 2>&1 & pid=$!
+"$R" run n400 --quiet --set loading.t0=30000 --set loading.cycles=2 --out kill >/dev/null 2>&1 & pid=$!
 while [ ! -f kill/checkpoint.bin ]; do sleep 0.1; done; sleep 0.5; kill -KILL $pid; wait $pid; rc=$?
 row signal "SIGKILL, then resume (prints where it restarts)" -- "$R" resume kill --cycles 1
 printf '| signal | (the SIGKILLed run itself) | %s | `(nothing: killed)` |\n' "$rc"

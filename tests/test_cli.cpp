@@ -145,7 +145,7 @@ TEST(Cli, AFailedRunExitsWithThreeAndSaysWhy) {
 TEST(Cli, BenchReportsTheStepsPhasesAndTheTeamsTimes) {
   std::string out;
   const std::string packing = std::string(RATCHET_SOURCE_DIR) + "/assets/packings/n1000.xyr";
-  ASSERT_EQ(0, run("bench ratcheting --packing " + packing + " --steps 400 --repeats 1 --threads 2 --warmup 50", &out))
+  ASSERT_EQ(0, run("bench n400 --packing " + packing + " --steps 400 --repeats 1 --threads 2 --warmup 50", &out))
       << out;
   const std::size_t at = out.find("ratchet team repeat=1 timed-steps=");
   ASSERT_NE(at, std::string::npos) << out;
@@ -168,7 +168,7 @@ TEST(Cli, BenchReportsTheStepsPhasesAndTheTeamsTimes) {
   // The phases per member: positive, and together the member's work.
   const std::size_t ph = out.find("ratchet phases repeat=1");
   ASSERT_NE(ph, std::string::npos) << out;
-  ASSERT_EQ(0, run("bench ratcheting --packing " + packing + " --steps 50 --repeats 1 --threads 1 --warmup 0", &out));
+  ASSERT_EQ(0, run("bench n400 --packing " + packing + " --steps 50 --repeats 1 --threads 1 --warmup 0", &out));
   EXPECT_EQ(out.find("ratchet team"), std::string::npos) << out;
   // One thread: one member, whose phases make the whole step.
   const std::size_t p1 = out.find("ratchet phases repeat=1 timed-steps=");
@@ -187,18 +187,18 @@ TEST(Cli, BenchReportsTheStepsPhasesAndTheTeamsTimes) {
 
 TEST(Cli, BenchWarmupIsValidatedAndReported) {
   std::string out;
-  ASSERT_EQ(0, run("bench ratcheting --steps 20 --repeats 1 --threads 1 --warmup 30", &out)) << out;
+  ASSERT_EQ(0, run("bench n400 --steps 20 --repeats 1 --threads 1 --warmup 30", &out)) << out;
   EXPECT_NE(out.find("warmup steps=30 rebuilds="), std::string::npos) << out;
   EXPECT_NE(out.find("warmup=30\n"), std::string::npos) << out;
   // Without the option: the previous fixed warm-up, min(steps, 200).
-  ASSERT_EQ(0, run("bench ratcheting --steps 20 --repeats 1 --threads 1", &out)) << out;
+  ASSERT_EQ(0, run("bench n400 --steps 20 --repeats 1 --threads 1", &out)) << out;
   EXPECT_NE(out.find("warmup=20\n"), std::string::npos) << out;
-  ASSERT_EQ(0, run("bench ratcheting --steps 20 --repeats 1 --threads 1 --warmup 0", &out)) << out;
+  ASSERT_EQ(0, run("bench n400 --steps 20 --repeats 1 --threads 1 --warmup 0", &out)) << out;
   EXPECT_NE(out.find("warmup=0\n"), std::string::npos) << out;
-  EXPECT_EQ(2, run("bench ratcheting --steps 20 --repeats 1 --warmup -5", &out));
+  EXPECT_EQ(2, run("bench n400 --steps 20 --repeats 1 --warmup -5", &out));
   EXPECT_NE(out.find("--warmup"), std::string::npos) << out;
   EXPECT_NE(out.find("'-5' is out of range: expected an integer in [0, 100000000]"), std::string::npos) << out;
-  EXPECT_EQ(2, run("bench ratcheting --steps 20 --repeats 1 --warmup many", &out));
+  EXPECT_EQ(2, run("bench n400 --steps 20 --repeats 1 --warmup many", &out));
   EXPECT_NE(out.find("--warmup: 'many' is not a whole number"), std::string::npos) << out;
 }
 

@@ -250,7 +250,7 @@ TEST(Determinism, ThreadCountsGiveIdenticalCycles) {
   // A whole cycle of the shipped 400-disk packing (at rest: no preparation),
   // serial and with the OpenMP force loops forced on: the same records and
   // state, bit for bit (forces are gathered per disk in pair order).
-  Scene s = load_scene(find_scene("ratcheting", RATCHET_SOURCE_DIR "/assets"));
+  Scene s = load_scene(find_scene("n400", RATCHET_SOURCE_DIR "/assets"));
   s.loading.t0 = 100;
   s.output.energy = true;
   Simulation serial(s), threaded(s);
@@ -297,10 +297,10 @@ TEST(Determinism, IdenticalRunsPrintIdenticalStateHash) {
 TEST(CliInput, BadCommandLinesAndDamagedRunsExitTwoWithAMessage) {
   auto rc_of = [](const std::string& args, std::string* err) { return ratchet::test::run_cli(args, err, "reliability"); };
   std::string err;
-  EXPECT_EQ(2, rc_of("run ratcheting --bogus", &err));
+  EXPECT_EQ(2, rc_of("run n400 --bogus", &err));
   EXPECT_NE(err.find("--bogus"), std::string::npos) << err;
-  EXPECT_EQ(2, rc_of("run ratcheting --threads 0", &err));
-  EXPECT_EQ(2, rc_of("run ratcheting --cycles -3", &err));
+  EXPECT_EQ(2, rc_of("run n400 --threads 0", &err));
+  EXPECT_EQ(2, rc_of("run n400 --cycles -3", &err));
   EXPECT_NE(err.find("--cycles: '-3' is out of range: expected an integer in [0, 100000000]"), std::string::npos)
       << err;  // not a 300-digit bound
   EXPECT_EQ(2, rc_of("", &err));

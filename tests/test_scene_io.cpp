@@ -471,7 +471,7 @@ TEST(SceneIo, FindSceneTakesFilesOrShippedNames) {
     ratchet::find_scene("no_such_scene", assets);
     FAIL() << "no error";
   } catch (const ratchet::SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("shipped: base_n400 collapse ratcheting shakedown two_disks vortex_cells"),
+    EXPECT_NE(std::string(e.what()).find("shipped: base_n400 collapse n400 ratcheting shakedown two_disks vortex_cells"),
               std::string::npos)
         << e.what();
   }

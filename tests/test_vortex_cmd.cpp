@@ -20,13 +20,13 @@ using ratchet::test::slurp;
 namespace {
 int run(const std::string& args, std::string* out = nullptr) { return ratchet::test::run_cli(args, out, "vortex"); }
 
-// The ratcheting scene's 400 shipped disks, fast loading: cells in every cycle.
+// The n400 scene's 400 shipped disks, fast loading: cells in every cycle.
 // One run per test: ctest runs each test in its own process, concurrently.
 const fs::path& made_run() {
   static const fs::path dir = [] {
     const fs::path d = fs::path(::testing::TempDir()) / ("ratchet_vortex_cmd_run_" + ratchet::test::test_name());
     fs::remove_all(d);
-    EXPECT_EQ(0, run("run ratcheting --quiet --cycles 4 --out " + d.string() +
+    EXPECT_EQ(0, run("run n400 --quiet --cycles 4 --out " + d.string() +
                      " --set loading.t0=2000 --set output.fields=true"));
     return d;
   }();
@@ -112,7 +112,7 @@ TEST(VortexCmd, BadInputIsNamed) {
   // A run without fields.
   const fs::path nf = fs::path(::testing::TempDir()) / "ratchet_vortex_cmd_nofields";
   fs::remove_all(nf);
-  ASSERT_EQ(0, run("run ratcheting --quiet --cycles 1 --out " + nf.string() + " --set loading.t0=500"));
+  ASSERT_EQ(0, run("run n400 --quiet --cycles 1 --out " + nf.string() + " --set loading.t0=500"));
   EXPECT_EQ(2, run("vortex " + nf.string(), &msg));
   EXPECT_NE(msg.find("output.fields=true"), std::string::npos) << msg;
 }

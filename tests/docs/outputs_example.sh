@@ -8,7 +8,7 @@ RATCHET=$1; SRC=$2; WORK=$3
 PY=${PYTHON:-/usr/bin/python3}
 "$PY" -c 'import pandas' 2> /dev/null || { echo "SKIP: python3-pandas is not installed"; exit 77; }
 rm -rf "$WORK"; mkdir -p "$WORK"
-"$RATCHET" run ratcheting --cycles 2 --set loading.t0=2000 --out "$WORK/run" --quiet
+"$RATCHET" run n400 --cycles 2 --set loading.t0=2000 --out "$WORK/run" --quiet
 # The first ```python block after the outputs-example marker.
 awk '/<!-- outputs-example/ {m = 1; next} m && /^```python/ {p = 1; next} p && /^```/ {exit} p {print}' \
   "$SRC/docs/outputs.md" > "$WORK/example.py"

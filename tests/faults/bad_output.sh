@@ -10,7 +10,7 @@ set -euo pipefail
 R=$1 W=$2
 rm -rf "$W" && mkdir -p "$W"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-args=(ratcheting --quiet --set loading.t0=300 --set loading.cycles=3 --set output.checkpoint_every=1)
+args=(n400 --quiet --set loading.t0=300 --set loading.cycles=3 --set output.checkpoint_every=1)
 expect() {  # expect CODE PATTERN LOG -- command...
   local code=$1 pattern=$2 log=$3; shift 4
   set +e; "$@" 2>"$log"; local rc=$?; set -e

@@ -10,7 +10,7 @@ rm -rf "$W" && mkdir -p "$W"
 RANDOM=$SEED
 fail() { echo "FAIL: $*" >&2; exit 1; }
 # 400 disks from the shipped packing, short cycles (~0.5-1 s each on 2 cores).
-args=(ratcheting --quiet --set loading.t0=500 --set loading.cycles=10 --set output.checkpoint_every=1)
+args=(n400 --quiet --set loading.t0=500 --set loading.cycles=10 --set output.checkpoint_every=1)
 
 t0=$(date +%s%N)
 "$R" run "${args[@]}" --out "$W/ref" 2>"$W/ref.log" || fail "reference run: $(cat "$W/ref.log")"

@@ -53,12 +53,12 @@ if "$R" snapshot --help > /dev/null 2>&1; then
 fi
 
 # A packing cut off inside a number.
-packing=$("$R" check ratcheting | python3 -c 'import json, sys; print(json.load(sys.stdin)["particles"]["packing"])')
+packing=$("$R" check n400 | python3 -c 'import json, sys; print(json.load(sys.stdin)["particles"]["packing"])')
 head -c -3 "$packing" > cut.xyr
 if [ -s cut.xyr ]; then
   lines=$(wc -l < cut.xyr)
   expect 2 "cut.xyr:$((lines + 1)): the last line .* has no newline: the file looks cut off" -- \
-    "$R" run ratcheting --quiet --out cut --set particles.packing="$W/cut.xyr"
+    "$R" run n400 --quiet --out cut --set particles.packing="$W/cut.xyr"
 fi
 
 # A preparation that fails still leaves a summary.json saying why.

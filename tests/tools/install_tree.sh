@@ -42,9 +42,9 @@ unset RATCHET_ASSETS
 "$prefix/bin/ratchet" run two_disks --quiet --out run > out.txt 2>&1 || { cat out.txt; fail "ratchet run two_disks"; }
 grep -q '"status": "finished"' run/summary.json || fail "summary.json does not say finished"
 # A shipped scene with a packing: its path is relative to the installed scene.
-"$prefix/bin/ratchet" check ratcheting > check.txt || fail "ratchet check ratcheting"
+"$prefix/bin/ratchet" check n400 > check.txt || fail "ratchet check n400"
 grep -q "\"packing\": \"$prefix/share/ratchet/assets/packings/n400.xyr\"" check.txt \
-  || fail "ratcheting's packing is not the installed one: $(grep packing check.txt)"
+  || fail "n400's packing is not the installed one: $(grep packing check.txt)"
 
 # RATCHET_ASSETS wins over the installed tree, and a wrong one is named.
 mkdir -p myassets/scenes
