@@ -176,5 +176,36 @@ TEST(Semantics, VortexArrowsSitOnDiskCentres) {
   EXPECT_GT(checked, 10);
 }
 
+TEST(Semantics, RattlersAreHollowGreyRingsWithoutArrows) {
+  // The vortex view leaves the cycle's rattlers out of its field: no arrow at
+  // their centre (the background shows through the ring), grey on the ring.
+  const ViewData& d = golden_input();
+  const Snapshot& s = d.snapshot;
+  ASSERT_EQ(s.rattler.size(), s.x.size()) << "the golden input has no rattler record: regen_goldens.sh --input";
+  const RenderedImage r = render_offscreen(d, SnapshotView::vortex, 480, 480);
+  const Image im = to_image(r);
+  const draw::VortexField f = draw::vortex_field(s, r.params);
+  int rings = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (!s.rattler[i]) continue;
+    EXPECT_EQ(f.ux[i], 0.0);
+    EXPECT_EQ(f.uy[i], 0.0);
+    const double rpx = s.r[i] * r.scene_view.scale;
+    if (rpx < 6) continue;
+    const draw::Vec2d c = r.scene_view.to_pixel(s.x[i], s.y[i]);
+    const Px centre = pixel(im, c.x, c.y), ring = pixel(im, c.x + 0.85 * rpx, c.y);
+    // Under the vorticity shading (translucent) the centre is the shaded
+    // background and the ring the shaded grey: far darker (the grey is 140
+    // of 255 a channel before shading). An arrow's dark blue at the centre
+    // would fail both checks.
+    EXPECT_GE(centre.r + centre.g + centre.b - ring.r - ring.g - ring.b, 150)
+        << "disk " << i << " centre " << str(centre) << " ring " << str(ring);
+    EXPECT_LT(centre.b - centre.r, 40) << "an arrow at rattler " << i << ": " << str(centre);
+    ++rings;
+  }
+  EXPECT_GT(rings, 2);
+  EXPECT_EQ(f.rattlers, std::count(s.rattler.begin(), s.rattler.end(), 1));
+}
+
 }  // namespace
 }  // namespace ratchet::test

@@ -295,6 +295,7 @@ VortexField vortex_field(const Snapshot& s, const DrawParams& p) {
   for (std::size_t i = 0; i < n; ++i) {
     if (skip && s.rattler[i]) {
       f.ux[i] = f.uy[i] = 0.0;
+      ++f.rattlers;
       continue;
     }
     f.ux[i] = s.dx[i] - (f.affine[0] + f.affine[1] * s.x[i] + f.affine[2] * s.y[i]);

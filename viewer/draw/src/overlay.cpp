@@ -102,6 +102,10 @@ std::vector<std::pair<ImU32, std::string>> line_legend_rows(const DrawParams& p,
       rows.emplace_back(to_imgui(p.arrow_color), "non-affine displacement");
       std::snprintf(b, sizeof b, "per cycle x%.3g, %d clipped", r.vortex.magnification, r.vortex.clipped);
       rows.emplace_back(0, b);
+      if (r.vortex.rattlers > 0) {
+        std::snprintf(b, sizeof b, "%d rattlers (rings) left out", r.vortex.rattlers);
+        rows.emplace_back(to_imgui(p.rattler_color), b);
+      }
       if (r.cells && p.vortex_cells) {
         int ccw = 0;
         for (const auto& c : r.cells->cells) ccw += c.sense > 0;

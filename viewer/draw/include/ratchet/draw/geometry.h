@@ -65,6 +65,7 @@ struct VortexField {
   double clip_length = 0.0;         // m: longer arrows are clipped to this (p.vortex_clip quantile)
   double magnification = 1.0;       // drawn length / displacement
   int clipped = 0;                  // how many arrows were clipped
+  int rattlers = 0;                 // disks left out (the cycle's rattlers: no arrow, a grey ring)
 };
 // Automatic magnification: an arrow of clip_length is drawn one mean disk diameter long.
 VortexField vortex_field(const Snapshot& s, const DrawParams& p);
