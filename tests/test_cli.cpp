@@ -134,7 +134,7 @@ TEST(Cli, AFailedRunExitsWithThreeAndSaysWhy) {
   fs::remove_all(tmp);
   std::string out;
   EXPECT_EQ(3, run("run two_disks --quiet --set prep.max_time=1 --out " + tmp.string(), &out));
-  EXPECT_NE(out.find("did not reach rest within prep.max_time"), std::string::npos) << out;
+  EXPECT_NE(out.find("did not reach rest (compression) within prep.max_time"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(tmp / "checkpoint.bin"));  // nothing pretends to be a prepared sample
 }
 

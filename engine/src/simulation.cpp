@@ -472,7 +472,7 @@ void Simulation::prepare(const std::function<bool(double)>& progress) {
       if (tn > scene_.prep.max_time) {
         char msg[480];
         std::snprintf(msg, sizeof msg,
-                      "preparation (%s) did not reach rest within prep.max_time = %g t_s (kinetic energy %.3g of "
+                      "preparation did not reach rest (%s) within prep.max_time = %g t_s (kinetic energy %.3g of "
                       "the threshold, wall stresses %.4f and %.4f P0); raise prep.max_time or prep.global_damping",
                       stage, scene_.prep.max_time, w.kinetic_energy() / (scene_.prep.rest_ke * ke_scale),
                       m.wall_stress(0) / p0, m.wall_stress(1) / p0);
