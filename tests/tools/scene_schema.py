@@ -56,7 +56,7 @@ def nested(dotted):
 
 
 # Shipped scenes: strict JSON (json.load refuses comments), valid, and read by the parser.
-scenes = sorted((source / "assets" / "scenes").glob("*.json"))
+scenes = sorted((source / "assets" / "scenes").rglob("*.json"))
 if len(scenes) < 5:
     fail(f"expected the shipped scenes in {source}/assets/scenes, found {len(scenes)}")
 for path in scenes:
