@@ -313,7 +313,7 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
                "without its rattlers"},
       {"mu", sim.scene().prep.mu >= 0 ? sim.scene().prep.mu : sim.scene().contact.mu},
       {"start", to_string(sim.scene().prep.start)},
-      {"phi", ps.phi}, {"z", ps.z}, {"z_nr", ps.z_nr}, {"rattler_fraction", ps.rattler_fraction},
+      {"phi", ps.phi}, {"phi_net", ps.phi_net}, {"z", ps.z}, {"z_nr", ps.z_nr}, {"rattler_fraction", ps.rattler_fraction},
       {"rattlers", ps.rattlers}, {"overlap_mean", ps.overlap_mean}};
   j["late_means"]["rattlers"] = late_mean(c, [](const CycleRecord& x) { return x.rattlers; });
   j["late_means"]["z_nr"] = late_mean(c, [](const CycleRecord& x) { return x.z_nr; });

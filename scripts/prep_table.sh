@@ -14,15 +14,15 @@ MUS=${MUS:-"0 0.02 0.05 0.1 0.2 0.5 1"}
 P0S=${P0S:-"6e-4"}
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-echo "p0,prep_mu,seed,phi,z,z_nr,rattler_fraction,overlap_mean" > "$TMP/rows.csv"
+echo "p0,prep_mu,seed,phi,phi_net,z,z_nr,rattler_fraction,overlap_mean" > "$TMP/rows.csv"
 for p0 in $P0S; do
   for mu in $MUS; do
     for seed in $SEEDS; do
       line=$("$BUILD/headless/ratchet" prepare n400 --set particles.packing= --set particles.count="$N" \
         --set particles.seed="$seed" --set loading.p0="$p0" --set prep.mu="$mu" ${SETS:-} \
         --out "$TMP/p.xyr" --quiet 2>/dev/null)
-      eval "$line"  # phi=... z=... z_nr=... rattler_fraction=... overlap_mean=... prep_mu=...
-      echo "$p0,$mu,$seed,$phi,$z,$z_nr,$rattler_fraction,$overlap_mean" >> "$TMP/rows.csv"
+      eval "$line"  # phi=... phi_net=... z=... z_nr=... rattler_fraction=... overlap_mean=... prep_mu=...
+      echo "$p0,$mu,$seed,$phi,$phi_net,$z,$z_nr,$rattler_fraction,$overlap_mean" >> "$TMP/rows.csv"
     done
   done
 done
@@ -32,14 +32,14 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 g = collections.OrderedDict()
 for r in rows:
     g.setdefault((r["p0"], r["prep_mu"]), []).append(r)
-print(f"| P0 / k_n | prep.mu | samples | Φ | z | z without rattlers | rattlers | mean overlap / R̄ |")
-print("|---|---|---|---|---|---|---|---|")
+print(f"| P0 / k_n | prep.mu | samples | Φ | Φ, overlaps once | z | z without rattlers | rattlers | mean overlap / R̄ |")
+print("|---|---|---|---|---|---|---|---|---|")
 for (p0, mu), rs in g.items():
     def col(k, f="{:.4f}"):
         v = [float(r[k]) for r in rs]
         m = sum(v) / len(v)
         return f.format(m) + (f" ({f.format(min(v))}–{f.format(max(v))})" if len(v) > 1 else "")
-    print(f"| {p0} | {mu} | {len(rs)} | {col('phi')} | {col('z', '{:.3f}')} | {col('z_nr', '{:.3f}')} | "
+    print(f"| {p0} | {mu} | {len(rs)} | {col('phi')} | {col('phi_net')} | {col('z', '{:.3f}')} | {col('z_nr', '{:.3f}')} | "
           f"{col('rattler_fraction', '{:.3f}')} | {col('overlap_mean', '{:.4f}')} |")
 print(f"\n{len(rows)} samples of {sys.argv[2]} disks.")
 PY

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
@@ -151,4 +152,33 @@ TEST(Preparation, PrepMuIsValidated) {
   EXPECT_NO_THROW(validate(s));
   s.prep.mu = 0.0;
   EXPECT_NO_THROW(validate(s));
+}
+
+TEST(Preparation, SolidFractionWithTheOverlapsCountedOnce) {
+  // Two overlapping disks: phi counts the lens twice, phi_net once; the lens
+  // of two circles of radius R at distance d is 2 R^2 acos(d / 2R) - (d/2) sqrt(4R^2 - d^2).
+  const std::string path = temp("two.xyr");
+  {
+    std::ofstream f(path);
+    f << "box 1 1\n0.5 0.5 0.1\n0.68 0.5 0.1\n";
+  }
+  Scene s;
+  s.particles.count = 2;
+  s.particles.packing = path;
+  s.loading.t0 = 50;
+  s.analysis.samples_per_cycle = 20;
+  s.output.series_per_cycle = 10;
+  Simulation sim(s);
+  sim.skip_preparation();
+  sim.step();  // the first force evaluation marks the contact touching
+  const Snapshot snap = sim.snapshot(false);
+  const double R = 0.1, d = std::hypot(snap.x[1] - snap.x[0], snap.y[1] - snap.y[0]);
+  ASSERT_LT(d, 2 * R);
+  const double lens = 2 * R * R * std::acos(d / (2 * R)) - 0.5 * d * std::sqrt(4 * R * R - d * d);
+  const PackingState st = sim.packing_state();
+  const double box = snap.box_w * snap.box_h;
+  EXPECT_NEAR(st.phi, 2 * M_PI * R * R / box, 1e-14);
+  EXPECT_NEAR(st.phi - st.phi_net, lens / box, 1e-12 * st.phi);
+  EXPECT_NEAR(st.overlap_mean, (2 * R - d) / R, 1e-12);
+  EXPECT_EQ(st.z, 1.0);
 }

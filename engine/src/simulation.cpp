@@ -267,13 +267,17 @@ struct Simulation::Impl {
     for (double r : d.r) area += M_PI * r * r;
     st.phi = area / (world.walls.L[0] * world.walls.L[1]);
     long long touching = 0, backbone = 0;
-    double overlap = 0.0;
+    double overlap = 0.0, lens_area = 0.0;
     for (const Pair& p : world.contacts.pairs) {
       if (!p.touching) continue;
       ++touching;
       if (!rat[static_cast<std::size_t>(p.i)] && !rat[static_cast<std::size_t>(p.j)]) ++backbone;
-      overlap += d.r[p.i] + d.r[p.j] - std::hypot(d.x[p.i] - d.x[p.j], d.y[p.i] - d.y[p.j]);
+      const double dist = std::hypot(d.x[p.i] - d.x[p.j], d.y[p.i] - d.y[p.j]);
+      overlap += d.r[p.i] + d.r[p.j] - dist;
+      lens_area += lens(d.r[p.i], d.r[p.j], dist).area;
     }
+    // Disk-wall overlaps stay in: the walls' segments are outside the box.
+    st.phi_net = (area - lens_area) / (world.walls.L[0] * world.walls.L[1]);
     for (std::uint8_t v : rat) st.rattlers += v;
     const auto n = static_cast<double>(d.size());
     st.z = 2.0 * static_cast<double>(touching) / n;

@@ -47,7 +47,8 @@ struct CycleRecord {
 // The packing at one instant (prepare's report, the viewer's status): solid
 // fraction, coordination with and without the rattlers of that instant.
 struct PackingState {
-  double phi = 0.0;               // disk area / box area
+  double phi = 0.0;               // disk area / box area (the overlaps counted twice)
+  double phi_net = 0.0;           // the same with every disk-disk lens counted once: the area the disks cover
   double z = 0.0;                 // 2 x touching disk-disk contacts / disks
   double z_nr = 0.0;              // the same among the non-rattlers (isostatic: 3 with friction, 4 without)
   double rattler_fraction = 0.0;  // rattlers / disks
