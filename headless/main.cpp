@@ -398,14 +398,14 @@ int main(int argc, char** argv) {
                    "  solid fraction %.4f (%.4f with the overlaps counted once), z %.3f, without rattlers z %.3f; "
                    "rattlers %d (%.1f %%); mean overlap %.3g mean radii\n",
                    packing_out.c_str(), as_text ? "positions and radii" : "checkpoint, as prepared",
-                   scene.particles.count, scene.loading.p0, scene.prep.mu >= 0 ? scene.prep.mu : scene.contact.mu,
+                   scene.particles.count, scene.loading.p0, sim.scene().prep.mu >= 0 ? sim.scene().prep.mu : sim.scene().contact.mu,
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), st.phi, st.phi_net, st.z,
                    st.z_nr, st.rattlers, 100.0 * st.rattler_fraction, st.overlap_mean);
       // The same on stdout, one line of key=value, for scripts (docs/model.md#preparation).
       std::printf("phi=%.6f phi_net=%.6f z=%.6f z_nr=%.6f rattler_fraction=%.6f overlap_mean=%.6g prep_mu=%g\n",
                   st.phi, st.phi_net, st.z,
                   st.z_nr, st.rattler_fraction, st.overlap_mean,
-                  scene.prep.mu >= 0 ? scene.prep.mu : scene.contact.mu);
+                  sim.scene().prep.mu >= 0 ? sim.scene().prep.mu : sim.scene().contact.mu);
       return 0;
     }
     if (bench->parsed()) {

@@ -182,3 +182,40 @@ TEST(Preparation, SolidFractionWithTheOverlapsCountedOnce) {
   EXPECT_NEAR(st.overlap_mean, (2 * R - d) / R, 1e-12);
   EXPECT_EQ(st.z, 1.0);
 }
+
+TEST(Preparation, ASolidFractionAskedForIsReachedByChoosingTheFriction) {
+  Scene base = small();
+  base.prep.mu = 0.0;
+  Simulation dense(base);
+  dense.prepare();
+  base.prep.mu = 0.5;
+  Simulation loose(base);
+  loose.prepare();
+  const double hi = dense.prepared_state().phi, lo = loose.prepared_state().phi;
+  ASSERT_GT(hi - lo, 0.01);
+  Scene s = small();
+  s.prep.phi_target = 0.5 * (hi + lo);
+  s.prep.phi_tolerance = 0.002;
+  Simulation sim(s);
+  sim.prepare();
+  EXPECT_NEAR(sim.prepared_state().phi, s.prep.phi_target, s.prep.phi_tolerance);
+  const double chosen = sim.scene().prep.mu;
+  EXPECT_GT(chosen, 0.0);
+  EXPECT_LT(chosen, 1.0);
+  EXPECT_EQ(sim.scene().prep.phi_target, s.prep.phi_target);
+  // The friction it chose prepares the same sample without a target.
+  Scene again = small();
+  again.prep.mu = chosen;
+  Simulation same(again);
+  same.prepare();
+  EXPECT_EQ(same.state_hash(), sim.state_hash());
+  // Beyond the densest: refused, naming the range.
+  s.prep.phi_target = hi + 0.05;
+  Simulation too_dense(s);
+  try {
+    too_dense.prepare();
+    FAIL() << "an unreachable solid fraction was accepted";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("above the densest"), std::string::npos) << e.what();
+  }
+}

@@ -440,6 +440,10 @@ void Simulation::prepare(const std::function<bool(double)>& progress) {
     begin_loading();
     return;
   }
+  if (scene_.prep.phi_target > 0.0) {
+    prepare_to_solid_fraction(progress);
+    return;
+  }
   World& w = m.world;
   const double ts = scales_.t_s;
   const double p0 = scene_.loading.p0 * scene_.contact.k_n;
@@ -496,6 +500,74 @@ void Simulation::prepare(const std::function<bool(double)>& progress) {
     relax("rest at contact.mu", false);
   }
   begin_loading();
+}
+
+// prep.phi_target: the same disks compressed again with another friction
+// until the solid fraction is the one asked for. Phi falls monotonically with
+// prep.mu up to the scatter of one compression (docs/model.md#preparation),
+// so a bisection in [0, 1] finds it; the closest trial is kept whole.
+void Simulation::prepare_to_solid_fraction(const std::function<bool(double)>& progress) {
+  const double target = scene_.prep.phi_target, tol = scene_.prep.phi_tolerance;
+  auto trial = [&](double mu) {
+    Scene t = scene_;
+    t.prep.phi_target = 0.0;
+    t.prep.mu = mu;
+    Simulation s(t);
+    s.set_threads(impl_->world.threads, impl_->world.parallel_min_pairs);
+    s.prepare(progress);
+    return s;
+  };
+  Simulation dense = trial(0.0);
+  Simulation best = std::move(dense);
+  double best_err = std::fabs(best.prepared_state().phi - target);
+  const double phi_max = best.prepared_state().phi;
+  if (phi_max < target - tol) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "prep.phi_target = %g is above the densest these disks reach at this P0 (%.4f, frictionless "
+                  "compression); lower it, or widen the radii (particles.radius_sd) or raise loading.p0",
+                  target, phi_max);
+    throw RunError(msg);
+  }
+  double lo = 0.0, hi = 1.0;  // Phi(lo) >= target >= Phi(hi) while bisecting
+  if (best_err > tol) {
+    Simulation loose = trial(1.0);
+    const double phi_min = loose.prepared_state().phi;
+    if (phi_min > target + tol) {
+      char msg[400];
+      std::snprintf(msg, sizeof msg,
+                    "prep.phi_target = %g is below the loosest these disks reach at this P0 (%.4f, prep.mu = 1); "
+                    "raise it, or narrow the radii or lower loading.p0",
+                    target, phi_min);
+      throw RunError(msg);
+    }
+    if (std::fabs(phi_min - target) < best_err) best_err = std::fabs(phi_min - target), best = std::move(loose);
+    for (int k = 0; k < 8 && best_err > tol; ++k) {
+      const double mu = 0.5 * (lo + hi);
+      Simulation s = trial(mu);
+      const double phi = s.prepared_state().phi;
+      (phi > target ? lo : hi) = mu;
+      if (std::fabs(phi - target) < best_err) best_err = std::fabs(phi - target), best = std::move(s);
+    }
+  }
+  if (best_err > tol) {
+    char msg[400];
+    std::snprintf(msg, sizeof msg,
+                  "prep.phi_target = %g: the closest of 10 compressions reached %.4f (prep.mu = %g), not within "
+                  "prep.phi_tolerance = %g; raise the tolerance (one compression's scatter is about 0.001)",
+                  target, best.prepared_state().phi, best.scene_.prep.mu, tol);
+    throw RunError(msg);
+  }
+  // The chosen compression, under this scene (its target kept, the friction
+  // that reached it recorded): a run of prep.mu = that, without a target,
+  // prepares the same sample.
+  const double chosen = best.scene_.prep.mu;
+  auto sink = std::move(impl_->sink);
+  scene_.prep.mu = chosen;
+  const Scene keep = scene_;
+  *this = std::move(best);
+  scene_ = keep;
+  impl_->sink = std::move(sink);
 }
 
 void Simulation::skip_preparation() {

@@ -68,6 +68,13 @@ struct PrepParams {
   // random packing, larger values looser ones (docs/model.md#preparation).
   double mu = -1.0;
   PrepStart start = PrepStart::compress;
+  // A solid fraction to reach (0: off): the compression is repeated on the
+  // same disks with prep.mu chosen by bisection in [0, 1] until Phi is within
+  // phi_tolerance of it (at most 10 trials; the closest is kept, and
+  // prep.mu in the run's summary is the one chosen). Outside the range the
+  // two ends reach, an error names that range.
+  double phi_target = 0.0;
+  double phi_tolerance = 0.002;
   double p0_ramp = 200.0;         // t_s over which the confining stress is ramped up
   double global_damping = 0.05;   // extra drag on disks during preparation, in 1/t_s
   double rest_ke = 1.0e-8;        // at rest: kinetic energy / (N * P0 * R_mean^2) below this ...

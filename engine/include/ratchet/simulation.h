@@ -132,6 +132,7 @@ class Simulation {
   Simulation();
   void begin_loading();
   void adopt_prepared();
+  void prepare_to_solid_fraction(const std::function<bool(double)>& progress);
   Scene scene_;
   TimeScales scales_;
   std::unique_ptr<Impl> impl_;

@@ -296,6 +296,7 @@ const std::vector<Section>& sections() {
       {"walls", {RATCHET_FIELD(walls, WallParams, mass_rows), RATCHET_FIELD(walls, WallParams, damping_ratio)}},
       {"prep",
        {RATCHET_FIELD(prep, PrepParams, mu), RATCHET_FIELD(prep, PrepParams, start),
+        RATCHET_FIELD(prep, PrepParams, phi_target), RATCHET_FIELD(prep, PrepParams, phi_tolerance),
         RATCHET_FIELD(prep, PrepParams, p0_ramp), RATCHET_FIELD(prep, PrepParams, global_damping),
         RATCHET_FIELD(prep, PrepParams, rest_ke), RATCHET_FIELD(prep, PrepParams, rest_stress),
         RATCHET_FIELD(prep, PrepParams, rest_hold), RATCHET_FIELD(prep, PrepParams, max_time)}},
@@ -526,6 +527,8 @@ void check_walls(const Ranges& r, const WallParams& w) {
 
 void check_prep(const Ranges& r, const PrepParams& p) {
   r.closed("prep.mu", p.mu, -1.0, 10.0, "friction during the compression; -1 = contact.mu");
+  r.closed("prep.phi_target", p.phi_target, 0.0, 0.99, "0 = off; a solid fraction reached by choosing prep.mu");
+  r.open_closed("prep.phi_tolerance", p.phi_tolerance, 0.0, 0.05);
   if (p.mu < 0.0 && p.mu != -1.0)
     r.fail_here("prep.mu = " + format_number(p.mu) + " is not allowed: the friction during the compression is 0 to "
                 "10, or -1 for contact.mu");
@@ -579,6 +582,9 @@ void validate_scene(const Scene& scene, const std::string& origin, std::map<std:
   check_contact(ranges, scene.contact);
   check_walls(ranges, scene.walls);
   check_prep(ranges, scene.prep);
+  if (scene.prep.phi_target > 0.0 && scene.prep.start == PrepStart::as_prepared)
+    ranges.fail_here("prep.phi_target needs a compression, and prep.start = \"as_prepared\" has none: set one of "
+                     "them only");
   if (scene.prep.start == PrepStart::as_prepared && scene.particles.packing.empty())
     ranges.fail_here("prep.start = \"as_prepared\" needs particles.packing: a checkpoint written by "
                      "`ratchet prepare SCENE --out FILE.ckpt`");
