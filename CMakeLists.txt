@@ -31,6 +31,36 @@ add_subdirectory(engine)
 add_subdirectory(viewer)  # before headless: ratchet snapshot links the renderer
 add_subdirectory(headless)
 
+# The Python package `ratchet` (python/, docs/python.md): on by default when
+# pybind11 (pybind11-dev) and the Debian python3 with its headers are found;
+# off by default under the sanitizers (a sanitized module would need the
+# sanitizer runtime loaded before python3 itself).
+set(RATCHET_PYTHON_DEFAULT OFF)
+if(NOT RATCHET_SANITIZE OR RATCHET_PYTHON)
+  if(EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+        "The python3 the module is built for (Debian's: its numpy, pandas and pytest)")
+  endif()
+  find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 QUIET CONFIG)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND AND NOT RATCHET_SANITIZE)
+    set(RATCHET_PYTHON_DEFAULT ON)
+  endif()
+endif()
+option(RATCHET_PYTHON "Build and install the Python package ratchet (pybind11)" ${RATCHET_PYTHON_DEFAULT})
+if(RATCHET_PYTHON)
+  if(NOT Python3_FOUND)
+    find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)  # says what is missing
+  endif()
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "RATCHET_PYTHON=ON needs pybind11 (Debian: apt-get install pybind11-dev python3-dev), "
+                        "or configure with -DRATCHET_PYTHON=OFF")
+  endif()
+  add_subdirectory(python)
+endif()
+
 if(RATCHET_TESTS)
   add_subdirectory(tests)
 endif()

@@ -7,6 +7,7 @@ BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy python3-pandas python3-vtk9 python3-matplotlib python3-jsonschema
   libimgui-dev libglfw3-dev libosmesa6-dev libstb-dev python3-glad xvfb xauth
+  pybind11-dev python3-dev python3-pytest       # python/ (the Python package) and its tests
   slurm-wlm munge                               # tests/slurm/ (a single-node Slurm)
   clang-14 libclang-rt-14-dev)  # fuzz/ (libFuzzer) and tests/tsan/ (TSan)
 
