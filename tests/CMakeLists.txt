@@ -63,3 +63,21 @@ endif()
 add_test(NAME errors_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/errors_agree.sh $<TARGET_FILE:ratchet>
                                    ${RATCHET_VIEWER_FOR_TESTS} ${CMAKE_CURRENT_BINARY_DIR}/errors_agree)
 set_tests_properties(errors_agree PROPERTIES TIMEOUT 300 LABELS engine ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+# The Python package (python/, docs/python.md) under pytest, against the
+# ratchet program: the same files bit for bit, the CLI's messages, the arrays
+# against checkpoints, the GIL released, pictures pixel for pixel; and the
+# example of examples/ (a small sweep over delta_sigma, its figure without a display).
+if(TARGET ratchet_python)
+  set(RATCHET_PYTHON_TEST_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "RATCHET_CLI=$<TARGET_FILE:ratchet>"
+      "MPLBACKEND=Agg" "OMP_WAIT_POLICY=passive")
+  add_test(NAME python_module
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_module
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 300 LABELS python ENVIRONMENT "${RATCHET_PYTHON_TEST_ENV}"
+                       ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+  add_test(NAME python_example
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/rate_vs_delta_sigma.py --quick
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/python_example)
+  set_tests_properties(python_example PROPERTIES TIMEOUT 300 LABELS python ENVIRONMENT "${RATCHET_PYTHON_TEST_ENV}"
+                       ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+endif()

@@ -211,7 +211,8 @@ _OUTPUT_UNITS = None
 def _read_csv(path, as_pandas):
     if as_pandas:
         import pandas as pd
-        return {c: v.to_numpy() for c, v in pd.read_csv(path).items()}
+        # round_trip: pandas' default parser can miss the last bit of a %.17g number
+        return {c: v.to_numpy() for c, v in pd.read_csv(path, float_precision="round_trip").items()}
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
