@@ -93,3 +93,27 @@ def test_step_before_prepare_and_bad_cycles():
     assert sim.run(0) == [] and sim.cycle == 0
     rec = sim.run_cycle()
     assert rec["cycle"] == 1 and sim.cycle == 1 and sim.step_in_cycle == 0
+
+
+def test_ctrl_c_stops_a_run_as_sigint_stops_ratchet_run(tmp_path, cli_run):
+    import os
+    import signal
+    import threading
+    d = tmp_path / "run"
+    sim = ratchet.Simulation(tiny_scene(loading__cycles=3, loading__t0=4000.0), out=d)
+    sim.prepare()
+    threading.Timer(0.05, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.run()
+    assert sim.cycle < 3
+    assert json.loads((d / "summary.json").read_text())["status"] == "interrupted"
+    del sim
+    # the checkpoint written on the way out continues to the same files as an
+    # uninterrupted run (t0 differs from cli_run's, so compare with a fresh one)
+    resumed = ratchet.Simulation.resume(d)
+    resumed.run()
+    ref = ratchet.Simulation(tiny_scene(loading__cycles=3, loading__t0=4000.0), out=tmp_path / "ref")
+    ref.prepare()
+    ref.run()
+    for f in ("cycles.csv", "series.csv"):
+        assert same_bytes(d / f, tmp_path / "ref" / f), f

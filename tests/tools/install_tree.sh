@@ -59,4 +59,24 @@ set -e
 [ $code = 2 ] && grep -q "shipped: mine" err.txt || fail "RATCHET_ASSETS=myassets, two_disks: exit $code, $(cat err.txt)"
 [ $code2 = 2 ] && grep -q "RATCHET_ASSETS = '/nonexistent' is not a directory" err2.txt \
   || fail "RATCHET_ASSETS=/nonexistent: exit $code2, $(cat err2.txt)"
+# The Python package (built when pybind11 is there, as scripts/setup.sh installs
+# it): importable from the moved prefix, finding the installed scenes, and a
+# run from it writes the files the installed ratchet writes.
+if [ -d /usr/lib/cmake/pybind11 ]; then
+  pkg=$prefix/lib/python3/dist-packages
+  [ -f "$pkg/ratchet/__init__.py" ] && ls "$pkg"/ratchet/_ratchet*.so > /dev/null 2>&1 \
+    || fail "the Python package was not installed in $pkg"
+  PYTHONPATH=$pkg /usr/bin/python3 - "$prefix" > py.txt 2>&1 <<'PY' || { cat py.txt; fail "the installed Python package"; }
+import filecmp, os, sys
+import ratchet
+prefix = sys.argv[1]
+assert os.path.realpath(ratchet.__file__).startswith(os.path.realpath(prefix)), ratchet.__file__
+s = ratchet.Scene("ratcheting")
+assert s["particles.packing"] == os.path.join(prefix, "share/ratchet/assets/packings/n400.xyr"), s["particles.packing"]
+sim = ratchet.Simulation(ratchet.Scene("two_disks"), out="pyrun")
+sim.prepare()
+sim.run()
+assert filecmp.cmp("pyrun/cycles.csv", "run/cycles.csv", shallow=False), "cycles.csv differs from the CLI's"
+PY
+fi
 echo "installed, moved and ran two_disks from $prefix"
