@@ -54,12 +54,12 @@ with open(os.path.join(args.out, "rates.csv"), "w") as f:
     for r in rows:
         f.write(f"{r[0]!r},{r[1]!r},{r[2]!r},{r[3]!r},{r[4]}\n")
 
+# The sign is the sample's: a falling gamma_P is "relaxing" (docs/model.md §12), so the rate is plotted signed.
 fig, ax = plt.subplots(figsize=(5.5, 4))
-ax.errorbar(ds, np.abs(rate), yerr=err, fmt="o-", capsize=3)
-ax.set_xscale("log")
-ax.set_yscale("log")
+ax.axhline(0.0, color="0.6", lw=0.8)
+ax.errorbar(ds, rate, yerr=err, fmt="o-", capsize=3)
 ax.set_xlabel(r"$\Delta\sigma$ / $P_0$")
-ax.set_ylabel(r"$|d\gamma_P/dN|$ per cycle")
+ax.set_ylabel(r"$d\gamma_P/dN$ per cycle (fit over the second half)")
 ax.set_title(f"{base.name}: {base['particles.count']} disks, $t_0$ = {base['loading.t0']:g} $t_s$, "
              f"{base['loading.cycles']} cycles", fontsize=9)
 fig.tight_layout()

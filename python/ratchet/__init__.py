@@ -471,7 +471,8 @@ class Simulation:
         return img
 
     def __repr__(self):
-        return f"ratchet.Simulation({self._core.scene_json().count(chr(10))} scene lines, cycle {self.cycle})"
+        name = json.loads(self._core.scene_json())["name"]
+        return f"ratchet.Simulation({name!r}, cycle {self.cycle}, out={self.out!r})"
 
 
 def _need_renderer():
