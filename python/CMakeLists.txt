@@ -10,6 +10,7 @@
 # -fno-semantic-interposition the code the programs get from them is that of
 # Debian's default -fPIE: the same operations (and -ffp-contract=off in the
 # engine), so the same results bit for bit.
+include(GNUInstallDirs)
 set(RATCHET_PYTHON_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR})  # build/python: PYTHONPATH for the tests
 pybind11_add_module(ratchet_python MODULE NO_EXTRAS module.cpp ${PROJECT_SOURCE_DIR}/headless/run_output.cpp
                     ${PROJECT_SOURCE_DIR}/headless/run_vortex.cpp)
