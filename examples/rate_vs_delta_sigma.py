@@ -7,7 +7,7 @@ without a display) with the rate table beside it.
     PYTHONPATH=build/python /usr/bin/python3 examples/rate_vs_delta_sigma.py --out out/rate_vs_ds
     ... --quick   # 100 disks from scratch, t0 = 1000 t_s, 4 cycles: seconds (what ctest python_example runs)
 
-The default runs the shipped scene `ratcheting` (400 disks, the packing
+The default runs the shipped scene `n400` (400 disks, the packing
 assets/packings/n400.xyr, t0 = 4e4 t_s) for 10 cycles per amplitude. Writes
 OUT/rate_vs_delta_sigma.png and OUT/rates.csv."""
 import argparse
@@ -32,7 +32,7 @@ if args.quick:
     base = ratchet.Scene("base_n400", {"particles.count": 100, "loading.t0": 1000.0, "loading.cycles": 4,
                                        "integration.integrator": "verlet"})
 else:
-    base = ratchet.Scene("ratcheting", {"loading.cycles": 10})
+    base = ratchet.Scene("n400", {"loading.cycles": 10})
 
 rows = []
 for ds in args.delta_sigma:

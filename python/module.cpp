@@ -71,6 +71,7 @@ py::dict scales_dict(const TimeScales& s) {
 py::dict packing_dict(const PackingState& p) {
   py::dict d;
   d["phi"] = p.phi;
+  d["phi_net"] = p.phi_net;
   d["z"] = p.z;
   d["z_nr"] = p.z_nr;
   d["rattler_fraction"] = p.rattler_fraction;

@@ -71,7 +71,7 @@ import filecmp, os, sys
 import ratchet
 prefix = sys.argv[1]
 assert os.path.realpath(ratchet.__file__).startswith(os.path.realpath(prefix)), ratchet.__file__
-s = ratchet.Scene("ratcheting")
+s = ratchet.Scene("n400")
 assert s["particles.packing"] == os.path.join(prefix, "share/ratchet/assets/packings/n400.xyr"), s["particles.packing"]
 sim = ratchet.Simulation(ratchet.Scene("two_disks"), out="pyrun")
 sim.prepare()
