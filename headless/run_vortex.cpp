@@ -78,9 +78,9 @@ std::vector<VortexCell> read_vortex_cells(const std::string& path) {
   return cells;
 }
 
-DisplacementField read_displacement_field(const std::string& path) {
+std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read '" + path + "': " + std::strerror(errno));
+  if (!in) throw std::invalid_argument("cannot read '" + path + "': " + std::strerror(errno));
   std::string line;
   std::getline(in, line);
   std::vector<std::string> names;
@@ -89,37 +89,38 @@ DisplacementField read_displacement_field(const std::string& path) {
     std::string n;
     while (std::getline(ss, n, ',')) names.push_back(n);
   }
-  auto column = [&](const char* name) -> int {
-    const auto it = std::find(names.begin(), names.end(), name);
-    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-  };
-  const int cx = column("x"), cy = column("y"), cdx = column("dx"), cdy = column("dy"), cr = column("rattler");
-  if (cx < 0 || cy < 0 || cdx < 0 || cdy < 0)
-    throw std::invalid_argument("'" + path + "' lacks one of the columns x, y, dx, dy");
-  DisplacementField f;
-  f.has_rattlers = cr >= 0;
+  std::map<std::string, std::vector<double>> c;
+  for (const auto& n : names) c[n];
   int row = 1;
   while (std::getline(in, line)) {
     ++row;
     if (line.empty()) continue;
-    std::vector<double> r;
     std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
+    std::string v;
+    std::size_t k = 0;
+    for (; k < names.size() && std::getline(ss, v, ','); ++k) {
       char* end = nullptr;
-      r.push_back(std::strtod(cell.c_str(), &end));
-      if (end == cell.c_str())
-        throw std::invalid_argument("'" + path + "' line " + std::to_string(row) + ": '" + cell + "' is not a number");
+      const double d = std::strtod(v.c_str(), &end);
+      if (end == v.c_str())
+        throw std::invalid_argument("'" + path + "' line " + std::to_string(row) + ": '" + v + "' is not a number");
+      c[names[k]].push_back(d);
     }
-    if (r.size() != names.size())
-      throw std::invalid_argument("'" + path + "' line " + std::to_string(row) + ": " + std::to_string(r.size()) +
-                                  " columns, the header has " + std::to_string(names.size()));
-    f.x.push_back(r[static_cast<std::size_t>(cx)]);
-    f.y.push_back(r[static_cast<std::size_t>(cy)]);
-    f.dx.push_back(r[static_cast<std::size_t>(cdx)]);
-    f.dy.push_back(r[static_cast<std::size_t>(cdy)]);
-    f.rattler.push_back(cr >= 0 && r[static_cast<std::size_t>(cr)] != 0.0);
+    if (k != names.size())
+      throw std::invalid_argument("'" + path + "' line " + std::to_string(row) + ": fewer columns than the header");
   }
+  return c;
+}
+
+DisplacementField read_displacement_field(const std::string& path) {
+  auto c = read_csv_columns(path);
+  for (const char* col : {"x", "y", "dx", "dy"})
+    if (!c.count(col)) throw std::invalid_argument("'" + path + "' has no column " + col);
+  DisplacementField f;
+  f.x = std::move(c["x"]), f.y = std::move(c["y"]), f.dx = std::move(c["dx"]), f.dy = std::move(c["dy"]);
+  f.has_rattlers = c.count("rattler") > 0;
+  f.rattler.assign(f.x.size(), 0);
+  if (f.has_rattlers)
+    for (std::size_t i = 0; i < f.x.size(); ++i) f.rattler[i] = c["rattler"][i] != 0.0;
   return f;
 }
 

@@ -20,36 +20,7 @@ namespace ratchet {
 namespace {
 
 // Columns of a CSV file by name; throws with the file's name on a bad row.
-std::map<std::string, std::vector<double>> read_columns(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw std::invalid_argument("cannot read '" + p.string() + "'");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    std::string n;
-    while (std::getline(ss, n, ',')) names.push_back(n);
-  }
-  std::map<std::string, std::vector<double>> c;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string v;
-    std::size_t k = 0;
-    for (; k < names.size() && std::getline(ss, v, ','); ++k) {
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      if (end == v.c_str()) throw std::invalid_argument("'" + p.string() + "' line " + std::to_string(row) + ": '" + v + "' is not a number");
-      c[names[k]].push_back(d);
-    }
-    if (k != names.size())
-      throw std::invalid_argument("'" + p.string() + "' line " + std::to_string(row) + ": fewer columns than the header");
-  }
-  return c;
-}
+std::map<std::string, std::vector<double>> read_columns(const fs::path& p) { return read_csv_columns(p.string()); }
 
 std::string tag(double v) {
   char b[32];
