@@ -5,6 +5,8 @@
 #   scripts/reliability_table.sh build/headless/ratchet > /tmp/table.md
 set -uo pipefail
 R=$(realpath "${1:-build/headless/ratchet}")
+# The shipped scenes' folder, as this checkout names it: printed as "assets".
+ASSETS=$(cd "$(dirname "$0")/.." && pwd)/assets
 V=$(realpath "$(dirname "$R")/../viewer/app/ratchet-viewer" 2>/dev/null || true)
 W=/tmp/ratchet_bad
 rm -rf "$W" && mkdir -p "$W" && cd "$W"
@@ -17,6 +19,7 @@ row() {  # row CLASS WHAT -- command...
   local msg
   msg=$(grep -m1 -E "error|Error|ERROR|interrupted|^[A-Z].*: " err.log || head -1 err.log)
   [ -n "$msg" ] || msg=$(head -1 out.log)
+  msg=${msg//"$ASSETS"/assets}
   msg=${msg//|/\\|}
   printf '| %s | %s | %s | `` %s `` |\n' "$cls" "$what" "$rc" "$msg"
 }
@@ -57,6 +60,12 @@ row packing "cut off inside a number" -- "$R" run n400 --quiet --out p1 --set pa
 printf '0.1 0.2 0.01x\n' > junk.xyr
 row packing "characters after a number" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/junk.xyr"
 row packing "missing file" -- "$R" run two_disks --quiet --out p1 --set particles.packing=/nonexistent.xyr
+"$R" prepare two_disks --out two.xyr --quiet >/dev/null 2>&1
+row prep "as_prepared from a text packing" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/two.xyr" --set prep.start=as_prepared
+"$R" prepare two_disks --out two.ckpt --quiet >/dev/null 2>&1
+row prep "as_prepared at another P0" -- "$R" run two_disks --quiet --out p1 --set particles.packing="$W/two.ckpt" --set prep.start=as_prepared --set loading.p0=1e-3
+row prep "prep.mu out of range" -- "$R" run two_disks --quiet --out p1 --set prep.mu=-0.5
+row prep "a solid fraction no friction reaches" -- "$R" run n400 --quiet --out p1 --set prep.phi_target=0.95
 cp -r good trunc; head -c 5000 good/checkpoint.bin > trunc/checkpoint.bin
 row checkpoint "truncated" -- "$R" resume trunc --quiet
 row checkpoint "truncated, to snapshot" -- "$R" snapshot trunc --out t.png --quiet
