@@ -19,12 +19,18 @@ expect() {
 
 "$R" run two_disks --quiet --cycles 1 --out good > /dev/null 2>&1 || { echo "the good run failed"; exit 1; }
 
+# A build without the renderer (RATCHET_BUILD_GL=OFF, the sanitizer build) has
+# no snapshot subcommand; `ratchet snapshot --help` then prints the main help
+# and exits 0, so ask the list of subcommands instead.
+HAS_SNAPSHOT=0
+"$R" --help 2>&1 | grep -qE '^ +snapshot ' && HAS_SNAPSHOT=1
+
 # A truncated checkpoint: bad input (2) for resume, snapshot, vortex and the viewer alike.
 cp -r good trunc && head -c 3000 good/checkpoint.bin > trunc/checkpoint.bin
 msg="checkpoint 'trunc/checkpoint.bin' is (truncated|not a Ratchet checkpoint)"
 expect 2 "$msg" -- "$R" resume trunc --quiet
 expect 2 "$msg" -- "$R" vortex trunc --quiet
-if "$R" snapshot --help > /dev/null 2>&1; then
+if [ "$HAS_SNAPSHOT" = 1 ]; then
   expect 2 "$msg" -- "$R" snapshot trunc --out t.png --quiet
 fi
 [ "$V" = - ] || expect 2 "$msg" -- "$V" trunc --frames 1 --timeout 5
@@ -35,7 +41,7 @@ msg="error: bad.json: unknown key 'loading.delta_sgma' \(did you mean 'delta_sig
 expect 2 "$msg" -- "$R" run bad.json --quiet --out never
 [ ! -e never ] || fail "run of a bad scene created its output directory"
 expect 2 "$msg" -- "$R" check bad.json
-if "$R" snapshot --help > /dev/null 2>&1; then expect 2 "$msg" -- "$R" snapshot bad.json --out b.png --quiet; fi
+if [ "$HAS_SNAPSHOT" = 1 ]; then expect 2 "$msg" -- "$R" snapshot bad.json --out b.png --quiet; fi
 if [ "$V" != - ]; then
   start=$(date +%s)
   expect 2 "$msg" -- "$V" bad.json --frames 1 --timeout 60
@@ -44,7 +50,7 @@ if [ "$V" != - ]; then
 fi
 
 # A dashboard too small to read is refused before anything runs.
-if "$R" snapshot --help > /dev/null 2>&1; then
+if [ "$HAS_SNAPSHOT" = 1 ]; then
   expect 2 "^error: --size 400x300 is too small for the dashboard, which needs at least 960x600" -- \
     "$R" snapshot good --view dashboard --size 400x300 --out d.png --quiet
   expect 2 "^error: --snapshot-size 400x300 is too small for the dashboard" -- \
