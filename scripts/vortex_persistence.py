@@ -21,12 +21,16 @@ counts at lag k when it is no rattler in either cycle); --keep-rattlers keeps
 them, for comparison with a rattler-blind analysis.
 
 --from N drops the cycles before N (the post-compaction transient).
+--motion prints instead, per run, the median per-cycle non-affine
+displacement of the rattlers and of the other disks, and their ratio (the
+range over the cycles).
 --control RUN_B adds, per run, the same correlation between the run and
 RUN_B at the same cycle (lag 0): for another run of the same packing (the
 other tangential law, a different step) that is the level two fields share
 through the packing's geometry alone, the baseline to read the lags against.
 
 usage: scripts/vortex_persistence.py [--kernel 3] [--lags 1 2 3 5 10] [--from N] [--control RUN_B] [--keep-rattlers]
+                                     [--motion]
                                      RUN_DIR [RUN_DIR ...]
 """
 import argparse
@@ -83,9 +87,9 @@ def main():
     ap.add_argument("--from", dest="first", type=int, default=1)
     ap.add_argument("--control")
     ap.add_argument("--keep-rattlers", action="store_true")
+    ap.add_argument("--motion", action="store_true")
     ap.add_argument("runs", nargs="+")
     a = ap.parse_args()
-    print("run,lag,pairs,disk_displacement_corr,vorticity_corr")
     def read_run(run):
         files = sorted(glob.glob(os.path.join(run, "fields", "displacement_*.csv")))
         files = [f for f in files if int(f[-10:-4]) >= a.first]
@@ -107,6 +111,19 @@ def main():
         keep = ~f[5]
         return vorticity(f[0][keep], f[1][keep], f[3][keep], f[4][keep], gx, gy, s)
 
+    if a.motion:
+        print("run,cycles,rattler_median_m,backbone_median_m,ratio_min,ratio_max")
+        for run in a.runs:
+            rat, back = [], []
+            for x, y, r, ux, uy, rt in read_run(run):
+                if rt.any():
+                    u = np.hypot(ux, uy)
+                    rat.append(np.median(u[rt]))
+                    back.append(np.median(u[~rt]))
+            q = np.array(rat) / np.array(back)
+            print(f"{run},{len(rat)},{np.median(rat):.3g},{np.median(back):.3g},{q.min():.0f},{q.max():.0f}")
+        return
+    print("run,lag,pairs,disk_displacement_corr,vorticity_corr")
     control = read_run(a.control) if a.control else None
     for run in a.runs:
         fields = read_run(run)
