@@ -27,6 +27,9 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 # The engine without OpenMP: the readers are serial, and libomp is not instrumented.
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${RATCHET_ROOT}/engine/src/*.cpp)
+# As in engine/CMakeLists.txt: where io/assets.cpp looks for the shipped scenes.
+set_source_files_properties(${RATCHET_ROOT}/engine/src/io/assets.cpp PROPERTIES COMPILE_DEFINITIONS
+  "RATCHET_INSTALLED_ASSETS=\"../share/ratchet/assets\";RATCHET_SOURCE_ASSETS=\"${RATCHET_ROOT}/assets\"")
 add_library(ratchet_engine_fuzz STATIC ${ENGINE_SOURCES})
 target_include_directories(ratchet_engine_fuzz PUBLIC ${RATCHET_ROOT}/engine/include ${RATCHET_ROOT}/engine/src)
 target_link_libraries(ratchet_engine_fuzz PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
