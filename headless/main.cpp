@@ -39,11 +39,7 @@ void on_signal(int) { g_interrupted = true; }
 
 Scene scene_from_args(const std::string& arg, const std::vector<std::string>& sets) {
   const std::string path = find_scene(arg);
-  char magic[8] = {};
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  const bool checkpoint = f && std::fread(magic, 1, 8, f) == 8 && std::string(magic, 8) == "RATCHCKP";
-  if (f) std::fclose(f);
-  if (checkpoint)
+  if (is_checkpoint(path))
     throw SceneError("'" + path + "' is a checkpoint, not a scene: continue its run with `ratchet resume DIR`, or "
                      "start from its packing with a scene that sets particles.packing = \"" + path + "\"");
   Scene s = load_scene(path);

@@ -47,11 +47,7 @@ py::object g_scene_error, g_run_error;
 // with the CLI's message.
 Scene load_scene_arg(const std::string& arg, const std::optional<std::string>& assets) {
   const std::string path = assets ? find_scene(arg, *assets) : find_scene(arg);
-  char magic[8] = {};
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  const bool checkpoint = f && std::fread(magic, 1, 8, f) == 8 && std::string(magic, 8) == "RATCHCKP";
-  if (f) std::fclose(f);
-  if (checkpoint)
+  if (is_checkpoint(path))
     throw SceneError("'" + path + "' is a checkpoint, not a scene: continue its run with `ratchet resume DIR`, or "
                      "start from its packing with a scene that sets particles.packing = \"" + path + "\"");
   return load_scene(path);

@@ -91,12 +91,6 @@ Packing loose_packing(const ParticleParams& p) {
   return k;
 }
 
-bool is_checkpoint(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  char m[8] = {};
-  f.read(m, 8);
-  return f && std::equal(m, m + 8, kMagic);
-}
 
 Packing initial_packing(const ParticleParams& p) {
   if (p.packing.empty()) return loose_packing(p);
@@ -219,6 +213,13 @@ TimeScales scales_for(const Scene& sc, const std::vector<double>& radii) {
 }
 
 }  // namespace
+
+bool is_checkpoint(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char m[8] = {};
+  f.read(m, 8);
+  return f && std::equal(m, m + 8, kMagic);
+}
 
 struct Simulation::Impl {
   World world;

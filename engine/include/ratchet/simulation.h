@@ -145,6 +145,9 @@ struct PackingFile {
   std::vector<double> x, y, r;
 };
 PackingFile read_packing(const std::string& path);
+// Whether the file starts with a checkpoint's magic (a scene, packing or
+// run argument is told from a checkpoint by it).
+bool is_checkpoint(const std::string& path);
 // The same from the file's text; `origin` names it in messages.
 PackingFile read_packing_text(const std::string& text, const std::string& origin);
 void write_packing(const std::string& path, const Snapshot& snapshot);
