@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "exit_codes.h"
+#include "ratchet/run_dir.h"
 #include "ratchet/simulation.h"
 
 namespace fs = std::filesystem;
@@ -27,37 +28,13 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-// A CSV file with a header as columns by name.
-using Columns = std::map<std::string, std::vector<double>>;
-Columns read_csv(const fs::path& p) {
-  Columns c;
-  std::ifstream in(p);
-  if (!in) return c;
-  std::string line;
-  if (!std::getline(in, line)) return c;
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    std::string n;
-    while (std::getline(ss, n, ',')) names.push_back(n);
-  }
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string v;
-    for (std::size_t k = 0; k < names.size() && std::getline(ss, v, ','); ++k) {
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      c[names[k]].push_back(end != v.c_str() ? d : NAN);
-    }
-  }
-  return c;
-}
+using run_dir::Columns;
 
 struct Run {
   ojson row;
   fs::path dir;
   Columns cycles;
+  Scene scene;            // its scene.json
   double p0 = 0, delta_sigma = 0, mu = 0, kt = 0;
   std::string curve;      // the non-x, non-seed parameters (set per figure)
 };
@@ -163,12 +140,12 @@ int run_report(const ReportOptions& o) {
       Run r;
       r.row = row;
       r.dir = dir / row["dir"].get<std::string>();
-      r.cycles = read_csv(r.dir / "cycles.csv");
-      const auto sc = nlohmann::json::parse(slurp(r.dir / "scene.json"));
-      r.p0 = sc["loading"]["p0"].get<double>();
-      r.delta_sigma = sc["loading"]["delta_sigma"].get<double>();
-      r.mu = sc["contact"]["mu"].get<double>();
-      r.kt = sc["contact"]["kt_over_kn"].get<double>();
+      r.cycles = run_dir::read_columns_lenient((r.dir / run_dir::kCycles).string());
+      r.scene = run_dir::read_scene(r.dir.string());
+      r.p0 = r.scene.loading.p0;
+      r.delta_sigma = r.scene.loading.delta_sigma;
+      r.mu = r.scene.contact.mu;
+      r.kt = r.scene.contact.kt_over_kn;
       runs.push_back(std::move(r));
     }
     if (runs.empty()) throw std::invalid_argument("no finished runs in '" + dir.string() + "' yet");
@@ -443,13 +420,13 @@ int run_report(const ReportOptions& o) {
     }
     std::string loop_md;
     {  // limit loop of the representative run with the joint fit
-      const Columns series = read_csv(rep->dir / "series.csv");
+      const Columns series = run_dir::read_columns_lenient((rep->dir / run_dir::kSeries).string());
       const auto& cyc = rep->cycles;
       const std::size_t nc = cyc.count("cycle") ? cyc.at("cycle").size() : 0;
       if (nc >= 1 && series.count("t")) {
         const double t_end = cyc.at("t")[nc - 1], t_begin = nc >= 2 ? cyc.at("t")[nc - 2] : 0.0;
         const double gamma0 = nc >= 2 ? cyc.at("gamma_p")[nc - 2] : 0.0, gamma_r = cyc.at("gamma_r")[nc - 1];
-        const double P0 = rep->p0 * nlohmann::json::parse(slurp(rep->dir / "scene.json"))["contact"]["k_n"].get<double>();
+        const double P0 = rep->p0 * rep->scene.contact.k_n;
         std::vector<double> q, g, tt, sl;
         const auto& t = series.at("t");
         for (std::size_t k = 0; k < t.size(); ++k)
@@ -507,8 +484,8 @@ int run_report(const ReportOptions& o) {
     }
     std::vector<VortexFigure> vortex_figs;
     std::string vortex_md;
-    if (fs::exists(rep->dir / "checkpoint.bin")) {
-      const Simulation sim = load_checkpoint_input((rep->dir / "checkpoint.bin").string());
+    if (fs::exists(rep->dir / run_dir::kCheckpoint)) {
+      const Simulation sim = load_checkpoint_input((rep->dir / run_dir::kCheckpoint).string());
       Snapshot s = sim.snapshot(false);
       if (s.dx.size() == s.x.size() && !s.x.empty()) {
         VortexFigure v;

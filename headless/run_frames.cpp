@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "osmesa_context.h"
-#include "ratchet/draw/series_csv.h"
+#include "ratchet/run_dir.h"
 #include "snapshot_cmd.h"
 
 namespace fs = std::filesystem;
@@ -58,7 +58,7 @@ void RunFrames::begin(const std::string& dir, bool fresh, double t) {
       if (std::regex_match(e.path().filename().string(), ours)) fs::remove(e.path(), ec);
     data_.series.clear();
   } else {
-    data_.series = draw::read_series_csv((fs::path(dir) / "series.csv").string(), t);
+    data_.series = run_dir::read_series((fs::path(dir) / run_dir::kSeries).string(), t);
   }
 }
 

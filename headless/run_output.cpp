@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "ratchet/durable_file.h"
+#include "ratchet/run_dir.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/vtk.h"
 #include "output_units.h"
@@ -45,11 +46,6 @@ void fault_point(const char* where, int cycle) {
       std::atoi(s.c_str() + w.size() + 1) == cycle)
     std::raise(SIGKILL);
 }
-
-constexpr const char* kSeriesHeader = "t,sigma1,sigma2,sigma1_wall,sigma2_wall,eps1,eps2,gamma,q,sliding,kinetic\n";
-constexpr const char* kCyclesHeader =
-    "cycle,t,gamma_p,rate,eps1,eps2,eps1_r,eps2_r,gamma_r,m_r,zeta,a_h,b_l,b_u,sliding_mean,sliding_peak,phi,z,"
-    "work,d_kinetic,d_elastic,friction,viscous,imbalance,rattlers,z_nr,overlap_mean\n";
 
 std::int64_t file_size(std::FILE* f) {
   const long p = std::ftell(f);
@@ -109,8 +105,8 @@ RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool 
   if (!o.series_) io_fail("write", dir + "/series.csv");
   o.cycles_ = std::fopen((dir + "/cycles.csv").c_str(), "w");
   if (!o.cycles_) io_fail("write", dir + "/cycles.csv");
-  std::fputs(kSeriesHeader, o.series_);
-  std::fputs(kCyclesHeader, o.cycles_);
+  std::fputs(run_dir::kSeriesHeader, o.series_);
+  std::fputs(run_dir::kCyclesHeader, o.cycles_);
   o.flush();
   if (sim.scene().output.fields) o.vortex_.create(dir, sim.scene().analysis.persistence_lags);
   return o;
@@ -170,17 +166,11 @@ void RunOutput::flush() {
 void RunOutput::prepared(const Simulation& sim) { checkpoint(sim); }
 
 void RunOutput::series(const SeriesSample& s) {
-  std::fprintf(series_, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.t, s.sigma1,
-               s.sigma2, s.sigma1_wall, s.sigma2_wall, s.eps1, s.eps2, s.gamma, s.q, s.sliding, s.kinetic);
+  std::fputs(run_dir::series_row(s).c_str(), series_);
 }
 
 void RunOutput::cycle(const CycleRecord& c) {
-  std::fprintf(cycles_,
-               "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g\n",
-               c.cycle, c.t, c.gamma_p, c.rate, c.eps1, c.eps2, c.eps1_r, c.eps2_r, c.gamma_r, c.m_r, c.zeta, c.a_h,
-               c.b_l, c.b_u, c.sliding_mean, c.sliding_peak, c.phi, c.z, c.work, c.d_kinetic, c.d_elastic,
-               c.friction, c.viscous, c.imbalance, static_cast<int>(c.rattlers), c.z_nr, c.overlap_mean);
+  std::fputs(run_dir::cycles_row(c).c_str(), cycles_);
   flush();
   fault_point("row", c.cycle);
 }

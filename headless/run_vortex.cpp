@@ -1,5 +1,7 @@
 #include "run_vortex.h"
 
+#include "ratchet/run_dir.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -78,41 +80,8 @@ std::vector<VortexCell> read_vortex_cells(const std::string& path) {
   return cells;
 }
 
-std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read '" + path + "': " + std::strerror(errno));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    std::string n;
-    while (std::getline(ss, n, ',')) names.push_back(n);
-  }
-  std::map<std::string, std::vector<double>> c;
-  for (const auto& n : names) c[n];
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string v;
-    std::size_t k = 0;
-    for (; k < names.size() && std::getline(ss, v, ','); ++k) {
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      if (end == v.c_str())
-        throw std::invalid_argument("'" + path + "' line " + std::to_string(row) + ": '" + v + "' is not a number");
-      c[names[k]].push_back(d);
-    }
-    if (k != names.size())
-      throw std::invalid_argument("'" + path + "' line " + std::to_string(row) + ": fewer columns than the header");
-  }
-  return c;
-}
-
 DisplacementField read_displacement_field(const std::string& path) {
-  auto c = read_csv_columns(path);
+  auto c = run_dir::read_columns(path);
   for (const char* col : {"x", "y", "dx", "dy"})
     if (!c.count(col)) throw std::invalid_argument("'" + path + "' has no column " + col);
   DisplacementField f;

@@ -73,8 +73,5 @@ struct DisplacementField {
   bool has_rattlers = false;
 };
 DisplacementField read_displacement_field(const std::string& path);
-// A CSV file of numbers with a header line, by column; std::invalid_argument
-// names the file and line of anything else.
-std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path);
 
 }  // namespace ratchet

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "osmesa_context.h"
-#include "ratchet/draw/series_csv.h"
+#include "ratchet/run_dir.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 
@@ -75,16 +75,10 @@ void check_view_size(SnapshotView view, int w, int h, const std::string& option)
 }
 
 ViewData load_view_data(const SnapshotOptions& o, const ViewNeeds& need) {
-  std::string path = o.input;
-  if (fs::is_directory(path)) {
-    path = (fs::path(path) / "checkpoint.bin").string();
-    if (!fs::exists(path))
-      throw std::invalid_argument("'" + o.input + "' is a directory without a checkpoint.bin: give a run directory, "
-                                  "a checkpoint or a scene");
-  }
-  if (!fs::exists(path)) path = find_scene(path);
+  const run_dir::Input input = run_dir::resolve_input(o.input);
+  const std::string& path = input.path;
   ViewData d;
-  if (looks_like_scene_text(path)) {
+  if (input.kind == run_dir::Input::Kind::scene) {
     Scene scene = load_scene(path);
     for (const auto& a : o.sets) apply_override(scene, a);
     // The vortex view needs the per-cycle displacements, the embedded view the contact picture.
@@ -108,8 +102,8 @@ ViewData load_view_data(const SnapshotOptions& o, const ViewNeeds& need) {
     return d;
   }
   Simulation sim = load_checkpoint_input(path);
-  const fs::path csv = fs::path(path).parent_path() / "series.csv";
-  if (fs::exists(csv)) d.series = draw::read_series_csv(csv.string(), sim.time());
+  const fs::path csv = fs::path(path).parent_path() / run_dir::kSeries;
+  if (fs::exists(csv)) d.series = run_dir::read_series(csv.string(), sim.time());
   const bool add_fields = need.fields && !sim.scene().output.fields;
   const bool add_contacts = need.contact_displacements && !sim.scene().output.contact_displacements;
   if (!o.sets.empty() || (o.cycles > 0 && (add_fields || add_contacts))) {

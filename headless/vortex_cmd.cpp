@@ -12,6 +12,7 @@
 
 #include "cli_args.h"
 #include "exit_codes.h"
+#include "ratchet/run_dir.h"
 #include "run_vortex.h"
 
 namespace fs = std::filesystem;
@@ -20,7 +21,7 @@ namespace ratchet {
 namespace {
 
 // Columns of a CSV file by name; throws with the file's name on a bad row.
-std::map<std::string, std::vector<double>> read_columns(const fs::path& p) { return read_csv_columns(p.string()); }
+run_dir::Columns read_columns(const fs::path& p) { return run_dir::read_columns(p.string()); }
 
 std::string tag(double v) {
   char b[32];
@@ -50,13 +51,13 @@ CLI::App* add_vortex_command(CLI::App& app, VortexCmdOptions& o) {
 int run_vortex_cmd(const VortexCmdOptions& o) {
   return with_exit_codes([&]() -> int {
     const fs::path dir = o.dir;
-    if (!fs::exists(dir / "checkpoint.bin") || !fs::exists(dir / "cycles.csv"))
+    if (!fs::exists(dir / run_dir::kCheckpoint) || !fs::exists(dir / run_dir::kCycles))
       throw std::invalid_argument("'" + dir.string() + "' is not a run directory (no checkpoint.bin or cycles.csv)");
     // The box at each cycle's end, from the strains: L_k = L_k0 (1 - eps_k).
-    const Simulation sim = load_checkpoint_input((dir / "checkpoint.bin").string());
+    const Simulation sim = load_checkpoint_input((dir / run_dir::kCheckpoint).string());
     const double L10 = sim.loading_box(0), L20 = sim.loading_box(1);
     if (!(L10 > 0 && L20 > 0)) throw std::invalid_argument("'" + dir.string() + "' has not started cyclic loading");
-    const auto cyc = read_columns(dir / "cycles.csv");
+    const auto cyc = read_columns(dir / run_dir::kCycles);
     // The boxes exactly as the run saw them (its vortex.csv), when it has them;
     // else from L_k0 and the strains (the same to the last bits or so).
     std::map<int, std::pair<double, double>> boxes;

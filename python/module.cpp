@@ -27,7 +27,7 @@
 #ifdef RATCHET_PYTHON_RENDER
 #include "osmesa_context.h"
 #include "ratchet/draw/colormap.h"
-#include "ratchet/draw/series_csv.h"
+#include "ratchet/run_dir.h"
 #include "snapshot_cmd.h"
 #include "snapshot_render.h"
 #endif
@@ -199,7 +199,7 @@ class PySimulation {
     p->sim_ = std::make_unique<Simulation>(load_checkpoint_input(path));
 #ifdef RATCHET_PYTHON_RENDER
     const fs::path csv = fs::path(path).parent_path() / "series.csv";
-    if (fs::exists(csv)) p->series_ = draw::read_series_csv(csv.string(), p->sim_->time());
+    if (fs::exists(csv)) p->series_ = run_dir::read_series(csv.string(), p->sim_->time());
 #endif
     p->attach_sink();
     return p;
@@ -214,7 +214,7 @@ class PySimulation {
     p->out_ = std::make_unique<RunOutput>(std::move(out));
 #ifdef RATCHET_PYTHON_RENDER
     const fs::path csv = fs::path(dir) / "series.csv";
-    if (fs::exists(csv)) p->series_ = draw::read_series_csv(csv.string(), p->sim_->time());
+    if (fs::exists(csv)) p->series_ = run_dir::read_series(csv.string(), p->sim_->time());
 #endif
     p->attach_sink();
     return p;

@@ -14,6 +14,7 @@
 #include "ratchet/draw/plots.h"
 #include "ratchet/draw/png.h"
 #include "ratchet/assets.h"
+#include "ratchet/run_dir.h"
 #include "exit_codes.h"
 #include "ratchet/scene_io.h"
 #include "status.h"
@@ -74,18 +75,11 @@ App::~App() {
 void App::note(const std::string& m) { message_ = m; }
 
 void check_input(const std::string& input) {
-  std::string path = input;
-  if (fs::is_directory(path)) {
-    path = (fs::path(path) / "checkpoint.bin").string();
-    if (!fs::exists(path))
-      throw std::invalid_argument("'" + input + "' is a directory without a checkpoint.bin: give a run directory, "
-                                  "a checkpoint or a scene");
-  }
-  if (!fs::exists(path)) path = find_scene(input);
-  if (looks_like_scene_text(path)) {
-    const Simulation sim(load_scene(path));
+  const run_dir::Input in = run_dir::resolve_input(input);
+  if (in.kind == run_dir::Input::Kind::scene) {
+    const Simulation sim(load_scene(in.path));
   } else {
-    load_checkpoint_input(path);
+    load_checkpoint_input(in.path);
   }
 }
 
@@ -96,10 +90,9 @@ void App::load_input(const std::string& input) {
       engine_.send({Command::new_sample, edit_, {}, 0.0});
       return;
     }
-    std::string path = input;
-    if (fs::is_directory(path)) path = (fs::path(path) / "checkpoint.bin").string();
-    if (!fs::exists(path)) path = find_scene(input);
-    if (looks_like_scene_text(path)) {
+    const run_dir::Input in = run_dir::resolve_input(input);
+    const std::string& path = in.path;
+    if (in.kind == run_dir::Input::Kind::scene) {
       edit_ = load_scene(path);
       // A scene that records the vortex field or the contact picture is
       // there to show it (the vortex_cells preset).

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "ratchet/draw/series_csv.h"
+#include "ratchet/run_dir.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 #include "ratchet/vortex.h"
@@ -250,8 +250,8 @@ struct EngineThread::Worker {
       return;
     }
     reset_history();
-    const std::filesystem::path csv = std::filesystem::path(path).parent_path() / "series.csv";
-    for (const SeriesSample& s : draw::read_series_csv(csv.string(), sim->time())) append(s);
+    const std::filesystem::path csv = std::filesystem::path(path).parent_path() / run_dir::kSeries;
+    for (const SeriesSample& s : run_dir::read_series(csv.string(), sim->time())) append(s);
     on_cycle_end();
     attach_sink();
     state = sim->prepared() ? EngineState::paused : EngineState::empty;

@@ -40,7 +40,6 @@ add_library(ratchet_draw STATIC
   src/renderer.cpp
   src/plots.cpp
   src/png.cpp
-  src/series_csv.cpp
   src/overlay.cpp
   src/view.cpp)
 target_include_directories(ratchet_draw PUBLIC include)

@@ -1,0 +1,62 @@
+// A run directory (`ratchet run SCENE --out DIR`): the names of its files,
+// the formats of the two it appends to row by row (series.csv, cycles.csv:
+// docs/outputs.md), the readers of those files and of its scene.json, and
+// what a SCENE|CHECKPOINT|RUN_DIR argument names. The CLI's run, resume,
+// snapshot, report and vortex commands and the viewer go through it; the
+// writing itself (durably, cut back on resume) is headless/run_output.cpp's.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ratchet/records.h"
+#include "ratchet/scene.h"
+
+namespace ratchet::run_dir {
+
+inline constexpr const char* kScene = "scene.json";
+inline constexpr const char* kSeries = "series.csv";
+inline constexpr const char* kCycles = "cycles.csv";
+inline constexpr const char* kSummary = "summary.json";
+inline constexpr const char* kCheckpoint = "checkpoint.bin";
+
+// The header lines (with their newline) and one row of each, every value
+// at 17 significant digits (doubles read back exactly).
+extern const char* const kSeriesHeader;
+extern const char* const kCyclesHeader;
+std::string series_row(const SeriesSample& s);
+std::string cycles_row(const CycleRecord& c);
+
+// A CSV file with a header line as columns by name.
+using Columns = std::map<std::string, std::vector<double>>;
+// Every column of the header present; throws std::invalid_argument naming
+// the file (and the line) when it cannot be read, a cell is not a number or
+// a row is short.
+Columns read_columns(const std::string& path);
+// For files that may be cut short or hold other runs' columns (a sweep's
+// runs): a missing file gives no columns, a cell that is not a number NaN,
+// a short row only its first cells.
+Columns read_columns_lenient(const std::string& path);
+
+// The rows of a series.csv up to time t_max (rows after it belong to a later
+// state than a checkpoint's), columns found by their header names. Empty
+// when the file is missing or unreadable.
+std::vector<SeriesSample> read_series(const std::string& path, double t_max);
+
+// The run's scene.json, parsed as a scene (ratchet/scene_io.h: its errors).
+Scene read_scene(const std::string& dir);
+
+// What a SCENE|CHECKPOINT|RUN_DIR argument names: a run directory stands
+// for its checkpoint.bin; an existing file is a scene when it reads as scene
+// text, else a checkpoint; anything else is the name of a shipped scene.
+// Throws std::invalid_argument for a directory without a checkpoint.bin and
+// find_scene's SceneError for a name that is neither.
+struct Input {
+  enum class Kind { scene, checkpoint };
+  Kind kind = Kind::scene;
+  std::string path;  // the scene file or the checkpoint
+};
+Input resolve_input(const std::string& arg);
+
+}  // namespace ratchet::run_dir
