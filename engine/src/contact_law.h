@@ -1,7 +1,8 @@
-// The contact law of docs/model.md §3-4 in one place: lens-area normal force,
-// Cundall-Strack tangential spring with Coulomb truncation (classic and
-// objective variants), viscous damping with the effective mass, and the
-// disk-wall law. Inline: these run in the innermost loop.
+// What the contact laws of docs/model.md §3-4 share: the lens geometry and
+// area of two overlapping disks (§3.1-3.2), the Cundall-Strack spring update
+// with its Coulomb truncation (§3.5), and the scene's parameters in SI. The
+// laws themselves (normal, classic and objective tangential, wall) are the
+// policy types of laws/laws.h. Inline: these run in the innermost loop.
 #pragma once
 
 #include <cmath>

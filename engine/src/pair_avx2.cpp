@@ -35,7 +35,7 @@ inline int movemask(M m) { return _mm256_movemask_pd((__m256d)m); }
 
 bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
 
-template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
+template <bool Friction, bool Ledger, class Law, class Sink>
 void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
   const Disks& ds = *a.disks;
   const double *X = ds.x.data(), *Y = ds.y.data(), *R = ds.r.data(), *VX = ds.vx.data(), *VY = ds.vy.data(),
@@ -105,34 +105,26 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
     const V area = ri * ri * ui * yi * si + rj * rj * uj * yj * sj;
     const V meff = {a.meff[kk[0]], a.meff[kk[1]], a.meff[kk[2]], a.meff[kk[3]]};
     const V inv_rs = {a.inv_rs[kk[0]], a.inv_rs[kk[1]], a.inv_rs[kk[2]], a.inv_rs[kk[3]]};
-    const V fn_e = kn * area * inv_rs;
+    const V fn_e = LensNormal::elastic(kn, area, inv_rs);
     const V vrx = gi(VX) - gj(VX), vry = gi(VY) - gj(VY);
     const V vn = vrx * nx + vry * ny;
-    const V fn = fn_e - meff * gn * vn;
+    const V fn = LensNormal::with_damping(fn_e, meff, gn, vn);
     V fx = fn * nx, fy = fn * ny;
     V ti = zero, tj = zero, ft = zero, visc = zero, fric = zero, xi_new = zero;
     M sliding = {0, 0, 0, 0};
     if constexpr (Friction) {
       const V tx = -ny, ty = nx;
-      V bi, bj, s;
-      if constexpr (Law == TangentialLaw::classic) {
-        bi = a_i;
-        bj = a_j;
-        s = V{1.0, 1.0, 1.0, 1.0};
-      } else {
-        bi = ri;
-        bj = rj;
-        const V t = rs * inv_d;
-        s = sel(2.0 < t, V{2.0, 2.0, 2.0, 2.0}, t);  // std::min(t, 2.0)
-      }
+      V bi, bj;
+      Law::branches(a_i, a_j, ri, rj, bi, bj);
+      const V s = Law::centre_arm(rs * inv_d);  // the lanes have no disk inside the other
       const V vt = s * (vrx * tx + vry * ty) - bi * gi(W) - bj * gj(W);
       const V xi_old = {p[0]->xi, p[1]->xi, p[2]->xi, p[3]->xi};
       const M was = {p[0]->touching ? -1 : 0, p[1]->touching ? -1 : 0, p[2]->touching ? -1 : 0,
                      p[3]->touching ? -1 : 0};
       V xi;
-      if constexpr (Law == TangentialLaw::classic) {
+      if constexpr (Law::kProjectsHistory) {
         const V pnx = {p[0]->nx, p[1]->nx, p[2]->nx, p[3]->nx}, pny = {p[0]->ny, p[1]->ny, p[2]->ny, p[3]->ny};
-        xi = sel(was, xi_old * (nx * pnx + ny * pny), zero);
+        xi = sel(was, Law::carried(xi_old, nx, ny, pnx, pny), zero);
       } else {
         xi = sel(was, xi_old, zero);
       }
@@ -185,7 +177,7 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
 // file -mavx2): the scalar loop serves, and World::default_simd() is false.
 namespace ratchet {
 bool cpu_has_avx2() { return false; }
-template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
+template <bool Friction, bool Ledger, class Law, class Sink>
 void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
   pair_range<Friction, Ledger, Law>(a, begin, end, sink);
 }
@@ -193,19 +185,17 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
 #endif
 
 namespace ratchet {
-#define RATCHET_PAIR_AVX2(SINK)                                                                              \
-  template void pair_range_avx2<false, false, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&); \
-  template void pair_range_avx2<true, false, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&);  \
-  template void pair_range_avx2<true, false, TangentialLaw::objective, SINK>(const PairArgs&, int, int, SINK&);
-RATCHET_PAIR_AVX2(SerialSink<false>)
-RATCHET_PAIR_AVX2(ChunkSink<false>)
-#undef RATCHET_PAIR_AVX2
-#define RATCHET_PAIR_AVX2(SINK)                                                                             \
-  template void pair_range_avx2<false, true, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&); \
-  template void pair_range_avx2<true, true, TangentialLaw::classic, SINK>(const PairArgs&, int, int, SINK&);  \
-  template void pair_range_avx2<true, true, TangentialLaw::objective, SINK>(const PairArgs&, int, int, SINK&);
-RATCHET_PAIR_AVX2(SerialSink<true>)
-RATCHET_PAIR_AVX2(ChunkSink<true>)
+// Every tangential law of laws/laws.h for every sink; without friction the
+// law does not enter (compiled once, as the classic one).
+#define RATCHET_PAIR_AVX2(FRICTION, LEDGER, LAW)                                                                  \
+  template void pair_range_avx2<FRICTION, LEDGER, LAW, SerialSink<LEDGER>>(const PairArgs&, int, int,           \
+                                                                           SerialSink<LEDGER>&);                \
+  template void pair_range_avx2<FRICTION, LEDGER, LAW, ChunkSink<LEDGER>>(const PairArgs&, int, int, ChunkSink<LEDGER>&);
+#define RATCHET_PAIR_AVX2_LAW(LAW) RATCHET_PAIR_AVX2(true, false, LAW) RATCHET_PAIR_AVX2(true, true, LAW)
+RATCHET_TANGENTIAL_LAWS(RATCHET_PAIR_AVX2_LAW)
+RATCHET_PAIR_AVX2(false, false, ClassicTangential)
+RATCHET_PAIR_AVX2(false, true, ClassicTangential)
+#undef RATCHET_PAIR_AVX2_LAW
 #undef RATCHET_PAIR_AVX2
 
 }  // namespace ratchet

@@ -1,7 +1,8 @@
-// One pair's forces (lens-area normal force, tangential law, damping,
-// ledger terms) and the loop over a range of pairs, shared by the scalar
-// force loop (world.cpp) and its AVX2 version (pair_avx2.cpp), which falls
-// back to pair_force() for the lanes it does not handle.
+// One pair's forces (the laws of laws/laws.h: the lens-area normal force, a
+// tangential law, damping; the ledger terms) and the loop over a range of
+// pairs, shared by the scalar force loop (world.cpp) and its AVX2 version
+// (pair_avx2.cpp), which falls back to pair_force() for the lanes it does
+// not handle. Law: a tangential law's policy type (laws/laws.h).
 #pragma once
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "contact_law.h"
 #include "contacts.h"
 #include "disks.h"
+#include "laws/laws.h"
 
 namespace ratchet {
 
@@ -27,7 +29,7 @@ struct PairArgs {
 
 // One pair's forces at the current state; updates the pair's history and
 // records. Returns false when the pair does not touch (nothing to add).
-template <bool Friction, bool Ledger, TangentialLaw Law>
+template <bool Friction, bool Ledger, class Law>
 inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double meff, double inv_rs,
                        const ContactLaw& law, double& fx, double& fy, double& ti, double& tj, double& viscous,
                        double& friction) {
@@ -57,10 +59,10 @@ inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double 
     ny = dy * inv_d;
   }
   const Lens g = lens(r[i], r[j], d, inv_r[i], inv_r[j], 0.5 * inv_d);
-  const double fn_e = kn * g.area * inv_rs;
+  const double fn_e = LensNormal::elastic(kn, g.area, inv_rs);
   const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j];
   const double vn = vrx * nx + vry * ny;
-  const double fn = fn_e - meff * gn * vn;
+  const double fn = LensNormal::with_damping(fn_e, meff, gn, vn);
   fx = fn * nx;
   fy = fn * ny;
   ti = tj = 0.0;
@@ -68,20 +70,13 @@ inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double 
   if constexpr (Ledger) viscous = friction = 0.0;
   if constexpr (Friction) {
     const double tx = -ny, ty = nx;
-    // Branch lengths and the centre-line arm: docs/model.md §3.3 (classic), §3.4 (objective).
-    double bi, bj, s;
-    if constexpr (Law == TangentialLaw::classic) {
-      bi = g.a_i;
-      bj = g.a_j;
-      s = 1.0;
-    } else {
-      bi = r[i];
-      bj = r[j];
-      s = g.inside ? 1.0 : std::min(rs * inv_d, 2.0);
-    }
+    // Branch lengths and the centre-line arm (a disk inside the other has no chord).
+    double bi, bj;
+    Law::branches(g.a_i, g.a_j, r[i], r[j], bi, bj);
+    const double s = g.inside ? 1.0 : Law::centre_arm(rs * inv_d);
     const double vt = s * (vrx * tx + vry * ty) - bi * w[i] - bj * w[j];
     if (p.touching) {
-      if constexpr (Law == TangentialLaw::classic) p.xi *= nx * p.nx + ny * p.ny;
+      if constexpr (Law::kProjectsHistory) p.xi = Law::carried(p.xi, nx, ny, p.nx, p.ny);
     } else {
       p.xi = 0.0;
     }
@@ -112,7 +107,7 @@ inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double 
 // sink(k, i, j, fx, fy, ti, tj, viscous, friction) receives each touching
 // pair's contribution in that order (the order every sum must keep for
 // bit-identical results).
-template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
+template <bool Friction, bool Ledger, class Law, class Sink>
 inline void pair_range(const PairArgs& a, int begin, int end, Sink& sink) {
   for (int k = begin; k < end; ++k) {
     Pair& p = a.pairs[k];
@@ -126,7 +121,7 @@ inline void pair_range(const PairArgs& a, int begin, int end, Sink& sink) {
 // The same, four pairs at a time in AVX2 registers (pair_avx2.cpp), lane by
 // lane the operations of pair_force() in its order, so bit-identical to
 // pair_range(). Only call it where cpu_has_avx2().
-template <bool Friction, bool Ledger, TangentialLaw Law, class Sink>
+template <bool Friction, bool Ledger, class Law, class Sink>
 void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink);
 bool cpu_has_avx2();
 

@@ -197,7 +197,7 @@ void World::compute_forces() {
   // loaded checkpoint): never saved, so a resumed run computes the same
   // values as the run that saved it.
   if (derived_stale()) derive();
-  dispatch([this]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces<Friction, Ledger, Law>(); });
+  dispatch([this]<bool Friction, bool Ledger, class Law>() { pair_forces<Friction, Ledger, Law>(); });
   if (drag > 0.0) drag_forces();
   if (ledger) wall_forces<true, false>();
   else wall_forces<false, false>();
@@ -211,7 +211,7 @@ void World::compute_forces() {
 // pairs' contributions to the shared disks are recorded and summed per disk
 // afterwards, over its pairs in ascending order, and the ledger terms summed
 // by blocks in pair order. So the results are bit-identical for any thread count.
-template <bool Friction, bool Ledger, TangentialLaw Law>
+template <bool Friction, bool Ledger, class Law>
 void World::pair_forces() {
   const int np = static_cast<int>(contacts.pairs.size());
   const std::size_t n = disks.size();
@@ -235,7 +235,7 @@ void World::pair_forces() {
 // The parallel pair loop's part for team member t (after parallel_setup(),
 // with the forces zeroed): its share of the pairs; with owners_sum false it
 // then returns after a barrier with every disk's pair forces summed.
-template <bool Friction, bool Ledger, TangentialLaw Law>
+template <bool Friction, bool Ledger, class Law>
 void World::pair_forces_team(int t, bool owners_sum) {
   Pair* pairs = contacts.pairs.data();
   double* fx = disks.fx.data();
@@ -293,19 +293,17 @@ void World::add_ledger_blocks() {
   }
 }
 
-// The force loop's template for the current law and options.
+// The force loop's template for the current law and options (without
+// friction the tangential law does not enter: compiled once, as the classic one).
 template <class F>
 void World::dispatch(F&& f) {
   const bool fr = law.friction();
-  const bool cl = law.law == TangentialLaw::classic;
   if (ledger) {
-    if (!fr) f.template operator()<false, true, TangentialLaw::classic>();
-    else if (cl) f.template operator()<true, true, TangentialLaw::classic>();
-    else f.template operator()<true, true, TangentialLaw::objective>();
+    if (!fr) f.template operator()<false, true, ClassicTangential>();
+    else with_tangential_law(law.law, [&]<class Law>() { f.template operator()<true, true, Law>(); });
   } else {
-    if (!fr) f.template operator()<false, false, TangentialLaw::classic>();
-    else if (cl) f.template operator()<true, false, TangentialLaw::classic>();
-    else f.template operator()<true, false, TangentialLaw::objective>();
+    if (!fr) f.template operator()<false, false, ClassicTangential>();
+    else with_tangential_law(law.law, [&]<class Law>() { f.template operator()<true, false, Law>(); });
   }
 }
 
@@ -375,7 +373,7 @@ void World::step_parallel() {
     if (drag > 0.0) {
       // Preparation's drag (its ledger sum runs over every disk in order):
       // the pair sums complete, then drag and walls on one thread.
-      dispatch([&]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(t, false); });
+      dispatch([&]<bool Friction, bool Ledger, class Law>() { pair_forces_team<Friction, Ledger, Law>(t, false); });
       if (t == 0) {
         if (ledger) add_ledger_blocks();
         drag_forces();
@@ -393,7 +391,7 @@ void World::step_parallel() {
       // ones' pair sums, then the wall records, in the serial order, then
       // the corrector.
       start = ticks();
-      dispatch([&]<bool Friction, bool Ledger, TangentialLaw Law>() { pair_forces_team<Friction, Ledger, Law>(t, true); });
+      dispatch([&]<bool Friction, bool Ledger, class Law>() { pair_forces_team<Friction, Ledger, Law>(t, true); });
       if (team.claim()) {
         if (ledger) wall_forces<true, true>();
         else wall_forces<false, true>();
@@ -501,6 +499,11 @@ void World::drag_forces() {
 // add_wall_records() and add_wall_ledger() to add later in the same order.
 template <bool Ledger, bool Record>
 void World::wall_forces() {
+  with_tangential_law(law.law, [this]<class Law>() { wall_forces_with<Ledger, Record, Law>(); });
+}
+
+template <bool Ledger, bool Record, class Law>
+void World::wall_forces_with() {
   walls.f_disks[0] = walls.f_disks[1] = 0.0;
   const bool fr = law.wall_friction();
   if (Record) wall_out_.resize(contacts.walls.size());
@@ -523,13 +526,13 @@ void World::wall_forces() {
     const double m = 1.0 / disks.inv_m[i];
     const double vrx = disks.vx[i] - wvx, vry = disks.vy[i] - wvy;
     const double vn = vrx * nx + vry * ny;
-    const double fn_e = law.k_n * delta;
-    const double fn = fn_e - law.gamma_b * m * vn;
+    const double fn_e = WallLaw::elastic(law.k_n, delta);
+    const double fn = WallLaw::with_damping(fn_e, law.gamma_b, m, vn);
     double fx = fn * nx, fy = fn * ny, ft = 0.0;
     if (Ledger) (Record ? o.viscous_n : energy.viscous) += law.gamma_b * m * vn * vn * law.dt;
     if (fr) {
       const double tx = -ny, ty = nx;
-      const double b = law.law == TangentialLaw::classic ? disks.r[i] - delta : disks.r[i];
+      const double b = Law::wall_branch(disks.r[i], delta);
       const double vt = vrx * tx + vry * ty - b * disks.w[i];
       if (!c.touching) c.xi = 0.0;
       bool sliding;

@@ -134,9 +134,10 @@ class World {
   std::int64_t disk_scan_step = -1;
 
  private:
-  template <bool Friction, bool Ledger, TangentialLaw Law>
+  // Law: the tangential law's policy type (laws/laws.h).
+  template <bool Friction, bool Ledger, class Law>
   void pair_forces();
-  template <bool Friction, bool Ledger, TangentialLaw Law>
+  template <bool Friction, bool Ledger, class Law>
   void pair_forces_team(int t, bool owners_sum);
   void sum_shared(int s);
   template <class F>
@@ -147,7 +148,9 @@ class World {
   bool derived_stale() const;  // the derived arrays are not those of the current disks and pairs
   void add_ledger_blocks();
   template <bool Ledger, bool Record>
-  void wall_forces();
+  void wall_forces();  // for the scene's tangential law:
+  template <bool Ledger, bool Record, class Law>
+  void wall_forces_with();
   void add_wall_records(int begin, int end);
   void add_wall_ledger();
   void derive();         // the derived arrays below, for the current disks and pairs
