@@ -12,7 +12,7 @@ unset DISPLAY
 echo "== ASan + UBSan (RelWithDebInfo: -O2 -g, so the physics tests run in minutes) =="
 BUILD_DIR="$ROOT/build-asan" BUILD_TYPE=RelWithDebInfo CMAKE_ARGS="-DRATCHET_SANITIZE=ON -DRATCHET_BUILD_BENCH=OFF -DRATCHET_BUILD_GL=OFF" \
   "$ROOT/scripts/setup.sh"
-(cd "$ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j 2 --timeout 1800 -L engine)
+(cd "$ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j 2 --timeout 1800 -L "engine|cli|determinism")
 echo "== ThreadSanitizer: the threaded step (clang) =="
 "$ROOT/scripts/tsan.sh"
 echo "== libFuzzer: scene, override, packing and checkpoint readers, ${FUZZ_SECONDS:-40} s each =="

@@ -1,17 +1,32 @@
 include(GoogleTest)
-file(GLOB RATCHET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(ratchet_tests ${RATCHET_TEST_SOURCES})
-target_include_directories(ratchet_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(ratchet_tests PRIVATE ratchet_engine GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(ratchet_tests PRIVATE
-  RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  RATCHET_CLI="$<TARGET_FILE:ratchet>")
-add_dependencies(ratchet_tests ratchet)
+# The gtests by layer, a binary each: the engine (every tests/*.cpp not
+# listed below), the ratchet command driven as a user does (cli), and the
+# bits a scene gives (determinism: thread counts alike, the shipped scenes'
+# golden state hashes). Render and viewer tests: tests/images/, viewer/app/.
+set(RATCHET_CLI_TEST_SOURCES test_cli.cpp test_cli_input.cpp test_sweep.cpp test_vortex_cmd.cpp)
+set(RATCHET_DETERMINISM_TEST_SOURCES test_determinism.cpp test_state_hash.cpp)
+file(GLOB RATCHET_ENGINE_TEST_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM RATCHET_ENGINE_TEST_SOURCES ${RATCHET_CLI_TEST_SOURCES} ${RATCHET_DETERMINISM_TEST_SOURCES})
 # Passive OpenMP waits: a thread spinning at a barrier for one the shared CI
 # cores have descheduled made the threaded tests 10x slower (results do not
 # depend on it).
-gtest_discover_tests(ratchet_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS engine
-                     ENVIRONMENT OMP_WAIT_POLICY=passive)
+foreach(layer engine cli determinism)
+  string(TOUPPER ${layer} LAYER)
+  if(layer STREQUAL "engine")
+    set(target ratchet_tests)
+  else()
+    set(target ratchet_${layer}_tests)
+  endif()
+  add_executable(${target} ${RATCHET_${LAYER}_TEST_SOURCES})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+  target_link_libraries(${target} PRIVATE ratchet_engine GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(${target} PRIVATE
+    RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RATCHET_CLI="$<TARGET_FILE:ratchet>")
+  add_dependencies(${target} ratchet)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${layer}
+                       ENVIRONMENT OMP_WAIT_POLICY=passive)
+endforeach()
 
 # A single-node Slurm on localhost runs a tiny sweep through sbatch (tests/slurm/slurm_sweep.sh).
 add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ratchet>)

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "io/binary.h"
+#include "sample_checkpoint.h"
 #include "test_util.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
@@ -21,32 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 using ratchet::test::slurp;
+using ratchet::test::checkpoint_bytes;
 
-// A small sample a few steps into its first cycle (no preparation: fast).
-std::string checkpoint_bytes() {
-  static const std::string bytes = [] {
-    Scene s;
-    s.name = "reliability";
-    s.particles.count = 30;
-    s.loading.t0 = 50;
-    s.analysis.samples_per_cycle = 20;
-    s.output.series_per_cycle = 10;
-    s.output.fields = true;
-    s.output.contact_displacements = true;
-    Simulation sim(s);
-    sim.skip_preparation();
-    for (int k = 0; k < 37; ++k) sim.step();
-    // One file per process: ctest runs each test of this suite in its own
-    // process, concurrently, and they must not write over each other.
-    const std::string path =
-        ::testing::TempDir() + "/ratchet_reliability_" + std::to_string(::getpid()) + ".ckpt";
-    sim.save_checkpoint(path, {{"cycles.csv.bytes", 12}});
-    std::string out = slurp(path);
-    fs::remove(path);
-    return out;
-  }();
-  return bytes;
-}
 
 void reseal(std::string& bytes) {  // a correct checksum over modified content
   const std::uint64_t h = fnv1a(bytes.data(), bytes.size() - 8);
@@ -244,84 +221,6 @@ TEST(Checkpoint, SampleSavedBeforeItsPreparationLoads) {
     sim.step();
   }
   EXPECT_EQ(back.state_hash(), sim.state_hash());
-}
-
-TEST(Determinism, ThreadCountsGiveIdenticalCycles) {
-  // A whole cycle of the shipped 400-disk packing (at rest: no preparation),
-  // serial and with the OpenMP force loops forced on: the same records and
-  // state, bit for bit (forces are gathered per disk in pair order).
-  Scene s = load_scene(find_scene("n400", RATCHET_SOURCE_DIR "/assets"));
-  s.loading.t0 = 100;
-  s.output.energy = true;
-  Simulation serial(s), threaded(s);
-  threaded.set_threads(2, /*min_pairs=*/0);
-  serial.skip_preparation();
-  threaded.skip_preparation();
-  serial.run_cycle();
-  threaded.run_cycle();
-  ASSERT_EQ(serial.cycles().size(), 1u);
-  EXPECT_EQ(0, std::memcmp(&serial.cycles()[0], &threaded.cycles()[0], sizeof(CycleRecord)));
-  EXPECT_EQ(serial.state_hash(), threaded.state_hash());
-  EXPECT_NE(serial.cycles()[0].friction, 0.0);  // contacts were sliding: the loops did work
-}
-
-namespace {
-std::string cli(const std::string& args) {
-  std::string out;
-  EXPECT_EQ(ratchet::test::run_cli(args, &out, "reliability"), 0) << args << "\n" << out;
-  return out;
-}
-std::string hash_of(const fs::path& run) {
-  const std::string s = slurp(run / "summary.json");
-  const auto at = s.find("\"state_hash\": \"");
-  return at == std::string::npos ? "" : s.substr(at + 15, 16);
-}
-}  // namespace
-
-TEST(Determinism, IdenticalRunsPrintIdenticalStateHash) {
-  // The user's check: summary.json's state_hash is the same for the same
-  // scene, seed and build, whatever --threads says, and differs for another seed.
-  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_reliability_hash";
-  fs::remove_all(tmp);
-  const std::string scene = "two_disks --quiet --set particles.count=40 --set particles.radius_sd=0.2 "
-                            "--set loading.t0=200 --set loading.cycles=2";
-  cli("run " + scene + " --threads 1 --out " + (tmp / "a").string());
-  cli("run " + scene + " --threads 2 --out " + (tmp / "b").string());
-  cli("run " + scene + " --set particles.seed=4 --out " + (tmp / "c").string());
-  ASSERT_EQ(hash_of(tmp / "a").size(), 16u);
-  EXPECT_EQ(hash_of(tmp / "a"), hash_of(tmp / "b"));
-  EXPECT_EQ(slurp(tmp / "a" / "cycles.csv"), slurp(tmp / "b" / "cycles.csv"));
-  EXPECT_NE(hash_of(tmp / "a"), hash_of(tmp / "c"));
-}
-
-TEST(CliInput, BadCommandLinesAndDamagedRunsExitTwoWithAMessage) {
-  auto rc_of = [](const std::string& args, std::string* err) { return ratchet::test::run_cli(args, err, "reliability"); };
-  std::string err;
-  EXPECT_EQ(2, rc_of("run n400 --bogus", &err));
-  EXPECT_NE(err.find("--bogus"), std::string::npos) << err;
-  EXPECT_EQ(2, rc_of("run n400 --threads 0", &err));
-  EXPECT_EQ(2, rc_of("run n400 --cycles -3", &err));
-  EXPECT_NE(err.find("--cycles: '-3' is out of range: expected an integer in [0, 100000000]"), std::string::npos)
-      << err;  // not a 300-digit bound
-  EXPECT_EQ(2, rc_of("", &err));
-  EXPECT_EQ(0, rc_of("--help", &err));
-  EXPECT_EQ(0, rc_of("--version", &err));
-  // A checkpoint where a scene is expected is named as such.
-  const std::string ckpt = ::testing::TempDir() + "/ratchet_reliability_as_scene.ckpt";
-  {
-    std::ofstream(ckpt, std::ios::binary) << checkpoint_bytes();
-  }
-  EXPECT_EQ(2, rc_of("run " + ckpt + " --quiet", &err));
-  EXPECT_NE(err.find("is a checkpoint, not a scene"), std::string::npos) << err;
-  // A run directory whose checkpoint is damaged: refused, nothing run (2).
-  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_reliability_damaged";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::string bytes = checkpoint_bytes();
-  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 4);
-  std::ofstream(dir / "checkpoint.bin", std::ios::binary) << bytes;
-  EXPECT_EQ(2, rc_of("resume " + dir.string() + " --quiet", &err));
-  EXPECT_NE(err.find("nothing was loaded"), std::string::npos) << err;
 }
 
 TEST(FuzzRegression, StepsPerCycleOverflowIsRefused) {
