@@ -143,6 +143,17 @@ class World {
   template <class F>
   void dispatch(F&& f);
   void step_parallel();
+  // step_parallel's parts, as each team member t runs them (world_parallel.cpp).
+  struct ParallelStep {
+    bool built = false;  // the list has a reference state (a first build happened)
+    bool setup = false;  // the shares are not those of this list and team
+    bool scan = false;   // scan_with_step
+    bool timed = false;  // the members' work times go to the share balance
+  };
+  void member_predict(int t, bool built);
+  void member_rebuild(int t, bool stale);
+  void member_forces_with_drag(int t, bool scan);
+  void member_forces(int t, bool scan, std::array<std::uint64_t, 3>& phase);
   void parallel_setup();
   bool parallel_ready() const;
   bool derived_stale() const;  // the derived arrays are not those of the current disks and pairs
@@ -197,5 +208,19 @@ class World {
   std::vector<int> shared_list_;
   int derived_threads_ = 0;
 };
+
+// The force loop's template for the current law and options (without
+// friction the tangential law does not enter: compiled once, as the classic one).
+template <class F>
+inline void World::dispatch(F&& f) {
+  const bool fr = law.friction();
+  if (ledger) {
+    if (!fr) f.template operator()<false, true, ClassicTangential>();
+    else with_tangential_law(law.law, [&]<class Law>() { f.template operator()<true, true, Law>(); });
+  } else {
+    if (!fr) f.template operator()<false, false, ClassicTangential>();
+    else with_tangential_law(law.law, [&]<class Law>() { f.template operator()<true, false, Law>(); });
+  }
+}
 
 }  // namespace ratchet
