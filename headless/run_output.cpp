@@ -56,11 +56,11 @@ std::int64_t file_size(std::FILE* f) {
   return p;
 }
 
-// The mean of a field over the second half of the cycles (the steady state).
+// The mean of a field over the regime's window (analysis.window: the second
+// half of the cycles, or the steady window found from the data).
 template <class F>
-double late_mean(const std::vector<CycleRecord>& c, F f) {
-  if (c.empty()) return 0.0;
-  const std::size_t first = c.size() / 2;
+double late_mean(const std::vector<CycleRecord>& c, std::size_t first, F f) {
+  if (c.empty() || first >= c.size()) return 0.0;
   double s = 0.0;
   for (std::size_t k = first; k < c.size(); ++k) s += f(c[k]);
   return s / static_cast<double>(c.size() - first);
@@ -274,19 +274,31 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
   j["cycles"] = sim.cycle();
   j["regime"] = {{"name", r.name}, {"rate", r.rate}, {"rate_error", r.rate_error}, {"gamma_r", r.gamma_r},
                  {"reason", r.reason}, {"rule", "docs/model.md#regime"}};
+  j["window"] = {{"rule", to_string(sim.scene().analysis.window)}, {"first_cycle", r.window_first},
+                 {"last_cycle", r.window_last}, {"steady", r.window_steady}, {"note", r.window_note},
+                 {"definition", "docs/model.md#steady-window"}};
+  // Index of the window's first record (cycles are numbered from 1, contiguous).
+  const std::size_t first = c.empty() || r.window_first < c.front().cycle
+                                ? 0
+                                : static_cast<std::size_t>(r.window_first - c.front().cycle);
   j["fitted_strain_rate"] = r.rate;
+  // A branch (resume --branch): where it came from, at which cycle, and what it changed.
+  if (fs::exists(fs::path(dir_) / "branch.json")) {
+    std::ifstream b(fs::path(dir_) / "branch.json");
+    j["branch"] = json::parse(b, nullptr, /*allow_exceptions=*/false);
+  }
   j["late_means"] = {
-      {"note", "means over the second half of the cycles"},
-      {"m_r", late_mean(c, [](const CycleRecord& x) { return x.m_r; })},
-      {"zeta", late_mean(c, [](const CycleRecord& x) { return x.zeta; })},
-      {"b_l", late_mean(c, [](const CycleRecord& x) { return x.b_l; })},
-      {"b_u", late_mean(c, [](const CycleRecord& x) { return x.b_u; })},
-      {"a_h", late_mean(c, [](const CycleRecord& x) { return x.a_h; })},
-      {"sliding_mean", late_mean(c, [](const CycleRecord& x) { return x.sliding_mean; })},
-      {"phi", late_mean(c, [](const CycleRecord& x) { return x.phi; })},
-      {"z", late_mean(c, [](const CycleRecord& x) { return x.z; })},
+      {"note", "means over the cycles of \"window\""},
+      {"m_r", late_mean(c, first, [](const CycleRecord& x) { return x.m_r; })},
+      {"zeta", late_mean(c, first, [](const CycleRecord& x) { return x.zeta; })},
+      {"b_l", late_mean(c, first, [](const CycleRecord& x) { return x.b_l; })},
+      {"b_u", late_mean(c, first, [](const CycleRecord& x) { return x.b_u; })},
+      {"a_h", late_mean(c, first, [](const CycleRecord& x) { return x.a_h; })},
+      {"sliding_mean", late_mean(c, first, [](const CycleRecord& x) { return x.sliding_mean; })},
+      {"phi", late_mean(c, first, [](const CycleRecord& x) { return x.phi; })},
+      {"z", late_mean(c, first, [](const CycleRecord& x) { return x.z; })},
       {"energy_imbalance_over_dissipation",
-       late_mean(c, [](const CycleRecord& x) {
+       late_mean(c, first, [](const CycleRecord& x) {
          const double dis = x.friction + x.viscous;
          return dis > 0 ? x.imbalance / dis : 0.0;
        })}};
@@ -315,8 +327,8 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
       {"start", to_string(sim.scene().prep.start)},
       {"phi", ps.phi}, {"phi_net", ps.phi_net}, {"z", ps.z}, {"z_nr", ps.z_nr}, {"rattler_fraction", ps.rattler_fraction},
       {"rattlers", ps.rattlers}, {"overlap_mean", ps.overlap_mean}};
-  j["late_means"]["rattlers"] = late_mean(c, [](const CycleRecord& x) { return x.rattlers; });
-  j["late_means"]["z_nr"] = late_mean(c, [](const CycleRecord& x) { return x.z_nr; });
+  j["late_means"]["rattlers"] = late_mean(c, first, [](const CycleRecord& x) { return x.rattlers; });
+  j["late_means"]["z_nr"] = late_mean(c, first, [](const CycleRecord& x) { return x.z_nr; });
   j["units"] = output_units();
   j["files"] = {"scene.json", "series.csv", "cycles.csv", "checkpoint.bin"};
   if (vortex_.active()) {

@@ -318,6 +318,14 @@ void keep_input_order_of_old_sweep(Sweep& sw, const fs::path& out) {
   }
 }
 
+bool same_scene(const fs::path& rj, const Scene& scene) {
+  try {
+    return scene_to_json(parse_scene(slurp(rj), rj.string())) == scene_to_json(scene);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 // The sweep directory's fixed files: DIR/sweep.json (the expanded sweep) and
 // DIR/runs/NNNN.json (each run's complete scene). An existing directory must
 // hold the same sweep.
@@ -328,7 +336,9 @@ void lay_out(const Sweep& sw, const fs::path& out) {
   if (fs::exists(sj)) {
     for (const auto& r : sw.runs) {
       const fs::path rj = out / (r.name + ".json");
-      if (fs::exists(rj) && slurp(rj) != scene_to_json(r.scene))
+      // Compared as scenes: a run file written before a key with a default
+      // existed reads as that default and is the same run.
+      if (fs::exists(rj) && !same_scene(rj, r.scene))
         throw std::invalid_argument("'" + out.string() + "' holds a different sweep (the scene of " + r.name +
                                     " differs from this sweep file's): choose another --out, or remove it");
     }
@@ -388,7 +398,8 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log, int lock_
 const char* const kColumns[] = {"cycles", "regime", "rate", "rate_error", "gamma_r", "m_r", "zeta", "b_l", "b_u",
                                 "a_h", "sliding_mean", "phi", "z", "z_nr", "rattlers", "prep_phi", "prep_z",
                                 "prep_z_nr", "prep_rattler_fraction", "vortex_mean_cells", "vortex_mean_lifetime",
-                                "vortex_max_lifetime", "c_nonaffine_lag1", "c_vorticity_lag1", "wall_clock_s"};
+                                "vortex_max_lifetime", "c_nonaffine_lag1", "c_vorticity_lag1", "window_first",
+                                "window_steady", "wall_clock_s"};
 
 std::string csv_value(const ojson& v) {
   if (v.is_string()) {
@@ -455,6 +466,10 @@ int write_table(const Sweep& sw, const fs::path& out, bool quiet) {
                 row["c_vorticity_lag1"] = l["c_vorticity"];
               }
         }
+        if (s.contains("window") && s["window"].is_object()) {
+          row["window_first"] = s["window"].value("first_cycle", 0);
+          row["window_steady"] = s["window"].value("steady", false);
+        }
         row["wall_clock_s"] = s.value("wall_clock_s", 0.0);
       } catch (const std::exception& e) {
         row["status"] = std::string("unreadable summary: ") + e.what();
@@ -466,8 +481,8 @@ int write_table(const Sweep& sw, const fs::path& out, bool quiet) {
   ojson table;
   table["sweep"] = sw.name;
   table["keys"] = sw.keys;
-  table["note"] = "one row per run; rate = fitted d gamma_P/dN over the second half of the cycles (summary.json "
-                  "regime.rate), m_r .. z = late means; compression-positive strains (docs/model.md)";
+  table["note"] = "one row per run; rate = fitted d gamma_P/dN over the run's window, cycles window_first.. "
+                  "(summary.json regime.rate and window), m_r .. z = means over it; compression-positive strains (docs/model.md)";
   table["runs"] = rows;
   write_file(out / "table.json", table.dump(2) + "\n");
   std::string csv;

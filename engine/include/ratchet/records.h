@@ -58,11 +58,15 @@ struct PackingState {
 
 // The regime of the run so far, with the rule in docs/model.md.
 struct Regime {
-  std::string name = "undetermined";  // shakedown | ratcheting | collapse | undetermined
-  double rate = 0.0;              // fitted d gamma_P / dN over the second half of the cycles
+  std::string name = "undetermined";  // shakedown | ratcheting | relaxing | collapse | undetermined
+  double rate = 0.0;              // fitted d gamma_P / dN over the window (analysis.window)
   double rate_error = 0.0;        // its standard error
   double gamma_r = 0.0;           // mean resilient strain over the same cycles
   std::string reason;
+  // The cycles of the fit (analysis.window, ratchet/steady_window.h), inclusive.
+  int window_first = 0, window_last = 0;
+  bool window_steady = false;     // found from the data and levelled off (false for second_half)
+  std::string window_note;
 };
 
 }  // namespace ratchet

@@ -109,6 +109,13 @@ struct OutputParams {
   bool vtk_ascii = false;         // VTK arrays as text instead of raw binary
 };
 
+// How a run's rate, M_R and zeta window is chosen (analysis.window,
+// ratchet/steady_window.h).
+enum class WindowRule {
+  second_half,  // the cycles n/2 .. n, whatever the data
+  steady,       // from the data: after the post-compaction transient (MSER)
+};
+
 struct AnalysisParams {
   int samples_per_cycle = 400;    // internal samples for A_H and the B_L/B_U fits
   double shakedown_ratio = 2.0e-3;  // shakedown: |d gamma/dN| < ratio * gamma_R
@@ -126,6 +133,8 @@ struct AnalysisParams {
   // The cycle-to-cycle correlations of the non-affine field and of the
   // vorticity (output.fields) are reported at lags 1..persistence_lags.
   int persistence_lags = 10;
+  // The cycles the rate, M_R and zeta are taken over (docs/model.md §8.10).
+  WindowRule window = WindowRule::second_half;
 };
 
 struct Scene {
@@ -147,5 +156,6 @@ const char* to_string(Integrator);
 const char* to_string(TangentialLaw);
 const char* to_string(DiskOrder);
 const char* to_string(PrepStart);
+const char* to_string(WindowRule);
 
 }  // namespace ratchet

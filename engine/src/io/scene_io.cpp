@@ -64,6 +64,14 @@ const char* to_string(PrepStart start) {
   return "unknown";
 }
 
+const char* to_string(WindowRule rule) {
+  switch (rule) {
+    case WindowRule::second_half: return "second_half";
+    case WindowRule::steady: return "steady";
+  }
+  return "unknown";
+}
+
 namespace {
 
 // Ordered, so that scene_to_json lists keys in the order of scene.h.
@@ -197,6 +205,9 @@ constexpr std::array<DiskOrder, 2> all_values(DiskOrder) {
 constexpr std::array<PrepStart, 2> all_values(PrepStart) {
   return {PrepStart::compress, PrepStart::as_prepared};
 }
+constexpr std::array<WindowRule, 2> all_values(WindowRule) {
+  return {WindowRule::second_half, WindowRule::steady};
+}
 
 template <class Enum>
   requires std::is_enum_v<Enum>
@@ -320,7 +331,8 @@ const std::vector<Section>& sections() {
         RATCHET_FIELD(analysis, AnalysisParams, accel_sigmas),
         RATCHET_FIELD(analysis, AnalysisParams, accel_ratio),
         RATCHET_FIELD(analysis, AnalysisParams, rattler_contacts),
-        RATCHET_FIELD(analysis, AnalysisParams, persistence_lags)}},
+        RATCHET_FIELD(analysis, AnalysisParams, persistence_lags),
+        RATCHET_FIELD(analysis, AnalysisParams, window)}},
   };
   return table;
 }

@@ -1,5 +1,7 @@
 #include "observe/cycle_analysis.h"
 
+#include "ratchet/steady_window.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -93,12 +95,23 @@ Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& pa
     r.name = "collapse";
     r.reason = "permanent strain exceeded analysis.collapse_strain";
   }
+  // The window past the post-compaction transient (ratchet/steady_window.h):
+  // the second half, or found from the data.
+  const SteadyWindow win = find_window(cycles, params.window);
+  const std::size_t first = win.first;
+  r.window_first = win.first_cycle;
+  r.window_last = win.last_cycle;
+  r.window_steady = win.steady;
+  r.window_note = win.note;
+  const std::string over = params.window == WindowRule::second_half
+                               ? "over the second half"
+                               : "over the window of cycles " + std::to_string(win.first_cycle) + "-" +
+                                     std::to_string(win.last_cycle);
   if (n < 4) {
     if (r.name != "collapse") r.reason = "fewer than 4 cycles";
     return r;
   }
-  // The second half of the run: past the post-compaction transient.
-  const std::size_t first = n / 2;
+
   std::vector<double> N, g;
   double gr = 0.0;
   for (std::size_t k = first; k < n; ++k) {
@@ -164,10 +177,10 @@ Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& pa
         late > params.shakedown_ratio * std::fabs(r.gamma_r) * 10.0) {
       char why[400];
       std::snprintf(why, sizeof why,
-                    "the strain rate is accelerating: over the second half the per-cycle increments of gamma_P "
+                    "the strain rate is accelerating: %s the per-cycle increments of gamma_P "
                     "rise by %.3g standard errors (> analysis.accel_sigmas) and the median of the last third is "
                     "%.3g, the first third's %.3g (ratio > analysis.accel_ratio)",
-                    sigmas, late * sign, early * sign);
+                    over.c_str(), sigmas, late * sign, early * sign);
       r.name = "collapse";
       r.reason = why;
       return r;
@@ -175,19 +188,19 @@ Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& pa
   }
   if (std::fabs(r.rate) < params.shakedown_ratio * std::fabs(r.gamma_r)) {
     r.name = "shakedown";
-    r.reason = "|d gamma_P/dN| < analysis.shakedown_ratio * gamma_R over the second half";
+    r.reason = "|d gamma_P/dN| < analysis.shakedown_ratio * gamma_R " + over;
   } else if (r.rate < 0.0) {
     // Ratcheting is strain accumulating in the direction of the load: gamma
     // grows under the vertical load. A permanent strain that falls cycle
     // after cycle is the sample giving back strain (relaxing from its
     // preparation, or an anisotropy left by it), not ratcheting.
     r.name = "relaxing";
-    r.reason = "gamma_P falls over the second half (d gamma_P/dN < 0, beyond the shakedown bound): the sample "
+    r.reason = "gamma_P falls " + over + " (d gamma_P/dN < 0, beyond the shakedown bound): the sample "
                "gives strain back against the load, it does not ratchet";
   } else {
     r.name = "ratcheting";
-    r.reason = testable ? "steady permanent strain per cycle over the second half"
-                        : "steady permanent strain per cycle over the second half (fewer than 15 cycles: "
+    r.reason = testable ? "steady permanent strain per cycle " + over
+                        : "steady permanent strain per cycle " + over + " (fewer than 8 cycles in it: "
                           "not tested for an accelerating rate)";
   }
   return r;

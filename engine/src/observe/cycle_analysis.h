@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ratchet/records.h"
+#include "ratchet/regime.h"
 #include "ratchet/scene.h"
 
 namespace ratchet {
@@ -26,7 +27,5 @@ struct CycleInput {
 // Fills the strain, resilient, loop and sliding fields of `rec`.
 void analyse_cycle(const CycleInput& in, CycleRecord& rec);
 
-// Shakedown, ratcheting or collapse from the records so far (docs/model.md §8.8).
-Regime classify(const std::vector<CycleRecord>& cycles, const AnalysisParams& params);
 
 }  // namespace ratchet
