@@ -10,6 +10,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "ratchet/durable_file.h"
 #include "ratchet/scene_io.h"
@@ -172,12 +173,23 @@ constexpr const char* kThreadsHelp =
     "disks or more on two free cores, about as fast as 1 with 1000, and slower on a loaded machine; waiting "
     "threads spin, then sleep, as OMP_WAIT_POLICY says: docs/performance.md#threads)";
 
+// resume --branch: the run directory copied whole to `to` through a
+// temporary name, so that a failed copy leaves no half branch. Returns `to`.
+static std::string start_branch(const std::string& from, const std::string& to) {
+  const fs::path tmp = fs::path(to).string() + ".branching";
+  fs::remove_all(tmp);
+  fs::copy(from, tmp, fs::copy_options::recursive);
+  fs::remove(tmp / "summary.json");
+  fs::rename(tmp, to);
+  return to;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"Ratchet: granular ratcheting of a polydisperse disk packing under cyclic biaxial loading"};
   app.require_subcommand(1);
   app.set_version_flag("--version", RATCHET_VERSION);
 
-  std::string scene_arg, out_dir, packing_out, bench_packing;
+  std::string scene_arg, out_dir, packing_out, bench_packing, branch_dir;
   std::vector<std::string> sets;
   int cycles = -1, threads = 0, vtk_every = -1, bench_steps = 2000, bench_repeats = 3, bench_warmup = -1;
   bool quiet = false, force = false;
@@ -207,6 +219,10 @@ int main(int argc, char** argv) {
   resume->add_option("--cycles", cycles, "more cycles to run (default: up to loading.cycles)")
       ->check(kCount);
   resume->add_option("--threads", threads, kThreadsHelp)->check(kThreads);
+  resume->add_option("--branch", branch_dir,
+                     "continue a copy of the run in this new directory under the --set changes (the tangential "
+                     "law, mu, delta sigma, ...: docs/model.md#branch); the run itself is left as it is");
+  resume->add_option("--set", sets, "with --branch: a key the branch changes, section.key=value")->take_all();
   resume->add_flag("--quiet", quiet, "no progress display");
   frame_options(resume);
 
@@ -364,11 +380,43 @@ int main(int argc, char** argv) {
       return frames_done(drive(sim, out, scene.loading.cycles, quiet, hooks));
     }
     if (resume->parsed()) {
+      if (branch_dir.empty() && !sets.empty())
+        throw std::invalid_argument("resume --set changes the run: continue a copy under the change with "
+                                    "`ratchet resume " + out_dir + " --branch NEWDIR --set KEY=VALUE`");
+      const std::string branch_from = out_dir;
+      if (!branch_dir.empty()) {
+        if (sets.empty())
+          throw std::invalid_argument("--branch " + branch_dir + " needs the change it makes: --set KEY=VALUE (e.g. "
+                                      "contact.tangential=objective)");
+        if (fs::exists(branch_dir))
+          throw std::invalid_argument("--branch '" + branch_dir + "' exists: a branch starts in a new directory");
+        // The change checked on the source's state before anything is copied.
+        Simulation probe = load_checkpoint_input(RunOutput::reopen(out_dir).checkpoint_path());
+        Scene changed = probe.scene();
+        for (const auto& a : sets) apply_override(changed, a);
+        probe.branch(changed);
+        out_dir = start_branch(out_dir, branch_dir);
+      }
       std::map<std::string, std::int64_t> meta;
       RunOutput out = RunOutput::reopen(out_dir);
       Simulation sim = load_checkpoint_input(out.checkpoint_path(), &meta);
+      if (!branch_dir.empty()) {
+        Scene changed = sim.scene();
+        for (const auto& a : sets) apply_override(changed, a);
+        out.truncate_to(meta, changed.analysis.persistence_lags);
+        sim.branch(changed);
+        nlohmann::ordered_json b;
+        b["from"] = fs::absolute(branch_from).lexically_normal().string();
+        b["cycle"] = sim.cycle();
+        b["set"] = sets;
+        write_file_durably(out_dir + "/branch.json", b.dump(2) + "\n", "branch.json");
+        write_file_durably(out_dir + "/scene.json", scene_to_json(sim.scene()), "the branch's scene");
+        // At once, so that a resume of the branch continues under its own scene.
+        out.checkpoint(sim);
+      } else {
+        out.truncate_to(meta, sim.scene().analysis.persistence_lags);
+      }
       make_frames(sim.scene());
-      out.truncate_to(meta, sim.scene().analysis.persistence_lags);
       const RunHooks hooks = frame_hooks(out_dir, false, sim.time(), quiet);
       if (threads > 0) sim.set_threads(threads);
       const int target = cycles >= 0 ? sim.cycle() + cycles : sim.scene().loading.cycles;

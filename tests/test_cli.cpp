@@ -285,3 +285,51 @@ TEST(Cli, APreparedCheckpointRunsAsTheDirectRunDoes) {
                    &out));
   EXPECT_NE(out.find("ratchet prepare SCENE --out FILE.ckpt"), std::string::npos) << out;
 }
+
+TEST(Cli, ABranchContinuesTheStateUnderItsChange) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_branch";
+  fs::remove_all(tmp);
+  const fs::path scene = scene_file(kTiny);
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --out " + (tmp / "full").string()));
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --cycles 2 --out " + (tmp / "base").string()));
+  const std::string base_cycles = slurp(tmp / "base" / "cycles.csv");
+  // A branch that changes nothing continues bit-exactly, as resume does.
+  ASSERT_EQ(0, run("resume " + (tmp / "base").string() + " --quiet --cycles 2 --branch " + (tmp / "same").string() +
+                   " --set contact.tangential=classic"));
+  EXPECT_EQ(slurp(tmp / "full" / "cycles.csv"), slurp(tmp / "same" / "cycles.csv"));
+  EXPECT_EQ(slurp(tmp / "full" / "series.csv"), slurp(tmp / "same" / "series.csv"));
+  // The objective law from cycle 2 on: the first two cycles are the run's,
+  // the next two differ; the source run is untouched.
+  ASSERT_EQ(0, run("resume " + (tmp / "base").string() + " --quiet --cycles 2 --branch " + (tmp / "obj").string() +
+                   " --set contact.tangential=objective"));
+  EXPECT_EQ(slurp(tmp / "base" / "cycles.csv"), base_cycles);
+  const std::string full = slurp(tmp / "full" / "cycles.csv"), obj = slurp(tmp / "obj" / "cycles.csv");
+  ASSERT_EQ(obj.compare(0, base_cycles.size(), base_cycles), 0);
+  EXPECT_EQ(std::count(obj.begin(), obj.end(), '\n'), 5);
+  EXPECT_NE(full, obj);
+  EXPECT_NE(slurp(tmp / "obj" / "scene.json").find("\"objective\""), std::string::npos);
+  const std::string branch = slurp(tmp / "obj" / "branch.json");
+  EXPECT_NE(branch.find("\"cycle\": 2"), std::string::npos) << branch;
+  EXPECT_NE(slurp(tmp / "obj" / "summary.json").find("\"branch\""), std::string::npos);
+  // The branch resumes under its own law, bit-exactly.
+  ASSERT_EQ(0, run("resume " + (tmp / "base").string() + " --quiet --cycles 1 --branch " + (tmp / "obj2").string() +
+                   " --set contact.tangential=objective"));
+  ASSERT_EQ(0, run("resume " + (tmp / "obj2").string() + " --quiet --cycles 1"));
+  EXPECT_EQ(obj, slurp(tmp / "obj2" / "cycles.csv"));
+  // Keys that change the state's meaning or the time step are refused, with
+  // nothing written; --set without --branch too; an existing directory too.
+  std::string out;
+  EXPECT_EQ(2, run("resume " + (tmp / "base").string() + " --quiet --branch " + (tmp / "kn").string() +
+                       " --set contact.k_n=1e6",
+                   &out));
+  EXPECT_NE(out.find("contact.k_n cannot change in a branch"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(tmp / "kn"));
+  EXPECT_FALSE(fs::exists(tmp / "kn.branching"));
+  EXPECT_EQ(2, run("resume " + (tmp / "base").string() + " --quiet --set contact.mu=0.3", &out));
+  EXPECT_NE(out.find("--branch NEWDIR"), std::string::npos) << out;
+  EXPECT_EQ(2, run("resume " + (tmp / "base").string() + " --quiet --branch " + (tmp / "obj").string() +
+                       " --set contact.mu=0.3",
+                   &out));
+  EXPECT_NE(out.find("exists"), std::string::npos) << out;
+  EXPECT_EQ(slurp(tmp / "base" / "cycles.csv"), base_cycles);
+}

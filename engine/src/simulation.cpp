@@ -1,6 +1,7 @@
 // The protocol of docs/model.md §7 around a World, and the measurements of §8.
 #include "ratchet/simulation.h"
 
+#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -810,6 +811,48 @@ void Simulation::set_threads(int t, int min_pairs) {
   scene_.integration.threads = t;
   impl_->world.threads = t;
   impl_->world.parallel_min_pairs = min_pairs;
+}
+
+const std::vector<std::string>& Simulation::branch_keys() {
+  static const std::vector<std::string> k = {"name", "description", "contact.tangential", "contact.mu",
+                                             "loading.delta_sigma", "loading.cycles", "output.checkpoint_every",
+                                             "analysis (but samples_per_cycle)"};
+  return k;
+}
+
+void Simulation::branch(const Scene& changed) {
+  Impl& m = *impl_;
+  if (!m.prepared || m.cycle_step != 0)
+    throw std::invalid_argument("a run branches at a cycle's end of its loading (a checkpoint of a prepared run): "
+                                "this state is " + std::string(m.prepared ? "inside a cycle" : "not prepared"));
+  validate(changed);
+  // Every key outside kBranchKeys must be the run's: compare the scenes' JSON
+  // with those keys taken from the run.
+  Scene same = changed;
+  same.name = scene_.name, same.description = scene_.description;
+  same.contact.tangential = scene_.contact.tangential, same.contact.mu = scene_.contact.mu;
+  same.loading.delta_sigma = scene_.loading.delta_sigma, same.loading.cycles = scene_.loading.cycles;
+  same.output.checkpoint_every = scene_.output.checkpoint_every;
+  // The regime rule and the windows (not the samples per cycle: the cycle's
+  // sample arrays are sized by it).
+  const int samples = same.analysis.samples_per_cycle;
+  same.analysis = scene_.analysis;
+  same.analysis.samples_per_cycle = samples;
+  same.integration.threads = scene_.integration.threads;
+  const auto a = nlohmann::json::parse(scene_to_json(scene_)), b = nlohmann::json::parse(scene_to_json(same));
+  for (const auto& [group, values] : a.items()) {
+    if (!values.is_object()) continue;
+    for (const auto& [key, v] : values.items())
+      if (!b.contains(group) || !b[group].contains(key) || b[group][key] != v)
+        throw std::invalid_argument(group + "." + key + " cannot change in a branch (only " +
+                                    "contact.tangential, contact.mu, loading.delta_sigma, loading.cycles, "
+                                    "output.checkpoint_every and analysis.* but samples_per_cycle can): start a new run with it instead");
+  }
+  const int threads = scene_.integration.threads;
+  scene_ = changed;
+  scene_.integration.threads = threads;
+  configure_world(m.world, scene_, scales_);
+  m.world.ledger = scene_.output.energy;
 }
 
 SeriesSample Simulation::sample() const {

@@ -126,6 +126,16 @@ class Simulation {
   // exercise the threaded path on small packings).
   void set_threads(int threads, int min_pairs = 2048);
 
+  // A branch: this state continues under `changed`, a scene that differs from
+  // the run's only in keys that leave the state and the time step meaning the
+  // same (branch_keys(): the tangential law, mu, delta sigma, the cycle
+  // count, the checkpoint interval, the analysis), at a cycle's end. Both tangential laws keep the same
+  // spring, the elastic displacement along t (docs/model.md §3.3-3.4), so a
+  // late state of one law continues under the other. Throws
+  // std::invalid_argument naming the key that may not change.
+  void branch(const Scene& changed);
+  static const std::vector<std::string>& branch_keys();
+
   struct Impl;
 
  private:
