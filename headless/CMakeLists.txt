@@ -1,4 +1,4 @@
-add_executable(ratchet main.cpp run_output.cpp run_vortex.cpp sweep.cpp report.cpp vortex_cmd.cpp)
+add_executable(ratchet main.cpp run_output.cpp run_vortex.cpp sweep.cpp report.cpp report_svg.cpp vortex_cmd.cpp)
 target_link_libraries(ratchet PRIVATE ratchet_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The scene's JSON Schema as a file (installed beside the assets): what `ratchet schema` prints.
 add_custom_command(TARGET ratchet POST_BUILD COMMAND ratchet schema --out ${CMAKE_BINARY_DIR}/scene.schema.json

@@ -11,7 +11,10 @@
 #include <sstream>
 
 #include "exit_codes.h"
+#include "ratchet/regime.h"
+#include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
+#include "ratchet/steady_window.h"
 
 namespace fs = std::filesystem;
 using ojson = nlohmann::ordered_json;
@@ -61,6 +64,7 @@ struct Run {
   double p0 = 0, delta_sigma = 0, mu = 0, kt = 0;
   std::string curve;      // the non-x, non-seed parameters (set per figure)
 };
+
 
 const std::set<std::string> kSampleKeys = {"particles.seed", "particles.packing"};
 
@@ -120,6 +124,79 @@ std::string paper_value(const std::string& q, const std::string& x) {
   return "";
 }
 
+// The paper's law drawn beside ours (docs/model.md §10): the whole law where
+// the paper gives one, else its exponent as a line through the geometric mean
+// of our points (the paper gives no prefactor).
+struct PaperLaw {
+  enum Kind { none, polynomial, slope } kind = none;
+  std::vector<double> coef;   // polynomial: c0, c1, c2
+  double exponent = 0.0;
+  std::string label;
+};
+PaperLaw paper_law(const std::string& q, const std::string& x) {
+  auto slope = [](double b, std::string l) { return PaperLaw{PaperLaw::slope, {}, b, std::move(l)}; };
+  if (q == "rate" && x == "loading.delta_sigma") return slope(3.0, "paper: slope 3 (through our mean)");
+  if (q == "rate" && x == "loading.p0") return slope(1.0, "paper: slope 1 (through our mean)");
+  if (q == "rate" && x == "contact.mu") return slope(-2.0, "paper: slope -2 (through our mean)");
+  if (q == "rate" && x == "contact.kt_over_kn") return slope(-0.3, "paper: slope -0.3 (through our mean)");
+  if (q == "a_h" && x == "loading.delta_sigma") return slope(3.0, "paper: slope 3 (through our mean)");
+  // k-theta, M_R / k_n = k (theta / k_n)^n with theta ~ P0: M_R / P0 ~ (P0 / k_n)^(n - 1).
+  if (q == "m_r" && x == "loading.p0") return slope(0.34 - 1.0, "paper: k-theta n = 0.34, slope -0.66 (through our mean)");
+  if (q == "m_r" && x == "contact.kt_over_kn") return slope(-0.28, "paper: slope -0.28 (through our mean)");
+  if (q == "m_r" && x == "loading.delta_sigma")
+    return {PaperLaw::polynomial, {335.7, -316.8, 229.1}, 0.0, "paper: 335.7 - 316.8 x + 229.1 x^2"};
+  if (q == "zeta" && x == "loading.delta_sigma")
+    return {PaperLaw::polynomial, {0.336, -0.208, 3.061}, 0.0, "paper: 0.336 - 0.208 x + 3.061 x^2"};
+  return {};
+}
+
+// A run's cycle records read back from its cycles.csv: what the window, the
+// regime rule and the means need.
+std::vector<CycleRecord> records_of(const Columns& c) {
+  std::vector<CycleRecord> r;
+  if (!c.count("cycle")) return r;
+  const std::size_t n = c.at("cycle").size();
+  auto at = [&](const char* name, std::size_t k) {
+    auto it = c.find(name);
+    return it != c.end() && k < it->second.size() ? it->second[k] : 0.0;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    CycleRecord x;
+    x.cycle = static_cast<int>(at("cycle", k));
+    x.gamma_p = at("gamma_p", k), x.rate = at("rate", k), x.gamma_r = at("gamma_r", k);
+    x.m_r = at("m_r", k), x.zeta = at("zeta", k), x.a_h = at("a_h", k), x.b_l = at("b_l", k), x.b_u = at("b_u", k);
+    x.sliding_mean = at("sliding_mean", k), x.phi = at("phi", k), x.z = at("z", k);
+    x.friction = at("friction", k), x.viscous = at("viscous", k);
+    r.push_back(x);
+  }
+  return r;
+}
+
+// --window steady: the run's regime, rate and means over the steady window
+// (docs/model.md §8.10) found from its cycles.csv, in place of its summary's.
+void use_steady_window(Run& r, const AnalysisParams& analysis) {
+  const std::vector<CycleRecord> rec = records_of(r.cycles);
+  AnalysisParams a = analysis;
+  a.window = WindowRule::steady;
+  const Regime g = classify(rec, a);
+  r.row["regime"] = g.name;
+  r.row["rate"] = g.rate;
+  r.row["rate_error"] = g.rate_error;
+  r.row["gamma_r"] = g.gamma_r;
+  r.row["window_first"] = g.window_first;
+  r.row["window_steady"] = g.window_steady;
+  const std::size_t first = rec.empty() ? 0 : static_cast<std::size_t>(std::max(0, g.window_first - rec.front().cycle));
+  auto mean = [&](double CycleRecord::*f) {
+    double s = 0;
+    for (std::size_t k = first; k < rec.size(); ++k) s += rec[k].*f;
+    return first < rec.size() ? s / static_cast<double>(rec.size() - first) : NAN;
+  };
+  r.row["m_r"] = mean(&CycleRecord::m_r), r.row["zeta"] = mean(&CycleRecord::zeta), r.row["a_h"] = mean(&CycleRecord::a_h);
+  r.row["b_l"] = mean(&CycleRecord::b_l), r.row["b_u"] = mean(&CycleRecord::b_u);
+  r.row["sliding_mean"] = mean(&CycleRecord::sliding_mean), r.row["phi"] = mean(&CycleRecord::phi);
+  r.row["z"] = mean(&CycleRecord::z);
+}
+
 struct FitRow {
   std::string quantity, x, curve, model, result, range, paper;
   int n = 0;
@@ -133,6 +210,10 @@ CLI::App* add_report_command(CLI::App& app, ReportOptions& o) {
   c->add_option("--out", o.out, "report directory (default DIR/report)");
   c->add_option("--run", o.run, "the run shown in the single-run figures (default: the first finished)");
   c->add_option("--size", o.size, "figure size WxH (default 900x640)");
+  c->add_option("--window", o.window,
+                "as_run: each run's own rates and means (summary.json); steady: recomputed over the steady window "
+                "found from its cycles.csv (docs/model.md#steady-window)")
+      ->check(CLI::IsMember({"as_run", "steady"}));
   c->add_flag("--no-figures", o.no_figures, "only report.md and fits.csv (no OSMesa needed)");
   c->add_flag("--quiet", o.quiet, "no messages");
   return c;
@@ -164,11 +245,12 @@ int run_report(const ReportOptions& o) {
       r.row = row;
       r.dir = dir / row["dir"].get<std::string>();
       r.cycles = read_csv(r.dir / "cycles.csv");
-      const auto sc = nlohmann::json::parse(slurp(r.dir / "scene.json"));
-      r.p0 = sc["loading"]["p0"].get<double>();
-      r.delta_sigma = sc["loading"]["delta_sigma"].get<double>();
-      r.mu = sc["contact"]["mu"].get<double>();
-      r.kt = sc["contact"]["kt_over_kn"].get<double>();
+      const Scene sc = parse_scene(slurp(r.dir / "scene.json"), (r.dir / "scene.json").string());
+      r.p0 = sc.loading.p0;
+      r.delta_sigma = sc.loading.delta_sigma;
+      r.mu = sc.contact.mu;
+      r.kt = sc.contact.kt_over_kn;
+      if (o.window == "steady") use_steady_window(r, sc.analysis);
       runs.push_back(std::move(r));
     }
     if (runs.empty()) throw std::invalid_argument("no finished runs in '" + dir.string() + "' yet");
@@ -223,7 +305,7 @@ int run_report(const ReportOptions& o) {
       struct Point {
         double x;
         MeanError rate, m_r, zeta, a_h, b_l, b_u, sliding;
-        std::string regimes;
+        std::string regimes, window;
       };
       std::map<std::string, std::vector<Point>> pts;
       for (const auto& [cname, rs] : curves) {
@@ -242,16 +324,30 @@ int run_report(const ReportOptions& o) {
           std::map<std::string, int> reg;
           for (const Run* r : g) reg[r->row.value("regime", "?")]++;
           for (const auto& [n, k] : reg) p.regimes += (p.regimes.empty() ? "" : ", ") + n + " " + std::to_string(k);
+          // The windows' first cycles (min-max over the samples), their
+          // last, and how many were steady (docs/model.md §8.10).
+          int wlo = 1 << 30, whi = 0, last = 0, steady = 0, windows = 0;
+          for (const Run* r : g) {
+            if (!r->row.contains("window_first") || !r->row["window_first"].is_number()) continue;
+            const int w = r->row["window_first"].get<int>();
+            wlo = std::min(wlo, w), whi = std::max(whi, w), ++windows;
+            last = std::max(last, r->row.value("cycles", 0));
+            steady += r->row.value("window_steady", false);
+          }
+          if (windows > 0)
+            p.window = (wlo == whi ? std::to_string(wlo) : std::to_string(wlo) + "-" + std::to_string(whi)) + " .. " +
+                       std::to_string(last) + " (" + std::to_string(steady) + "/" + std::to_string(windows) + " steady)";
           pts[cname].push_back(p);
         }
       }
       // Ensemble table.
       md_tables += "\n### Against " + ax.label + "\n\n| curve | " + ax.short_name +
-                   " | runs | regimes | dγ_P/dN | M_R / P0 | ζ | A_H | B_L | B_U | sliding |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|\n";
+                   " | runs | regimes | window | dγ_P/dN | M_R / P0 | ζ | A_H | B_L | B_U | sliding |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
       for (const auto& [cname, ps] : pts)
         for (const auto& p : ps)
           md_tables += "| " + cname + " | " + fmt(p.x) + " | " + std::to_string(p.rate.n) + " | " + p.regimes + " | " +
+                       (p.window.empty() ? "–" : p.window) + " | " +
                        pm(p.rate.mean, p.rate.error) + " | " + pm(p.m_r.mean, p.m_r.error) + " | " +
                        pm(p.zeta.mean, p.zeta.error) + " | " + pm(p.a_h.mean, p.a_h.error) + " | " +
                        pm(p.b_l.mean, p.b_l.error) + " | " + pm(p.b_u.mean, p.b_u.error) + " | " +
@@ -300,6 +396,7 @@ int run_report(const ReportOptions& o) {
                           pm(pf.coef[2], pf.error[2]);
               if (xs.size() == 3) fr.result += " (3 points: exact, no error)";
               FigSeries c;
+              c.name = "fit " + cname;
               c.color = color;
               c.thickness = 1.0f;
               const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
@@ -333,6 +430,7 @@ int run_report(const ReportOptions& o) {
               if (pf.n == 2) fr.result += pf.exponent_error > 0 ? " (2 points, errors from the seeds)" : " (2 points: no error)";
               if (!(q.column == std::string("m_r") && ax.key == "loading.p0")) {
                 FigSeries c;
+                c.name = "fit " + cname;
                 c.color = color;
                 c.thickness = 1.0f;
                 for (int k = 0; k <= 50; ++k) {
@@ -350,6 +448,39 @@ int run_report(const ReportOptions& o) {
           if (!fr.model.empty()) fits.push_back(fr);
           f.series.push_back(s);
           ++color;
+        }
+        // The paper's law, in grey, dashed in the SVG, over our x range.
+        const PaperLaw law = paper_law(q.column, ax.key);
+        std::vector<double> ax_x, ax_y;
+        for (const auto& [cname, ps] : pts)
+          for (const auto& p : ps)
+            if (std::isfinite(get(p).mean)) ax_x.push_back(p.x), ax_y.push_back(get(p).mean);
+        if (law.kind != PaperLaw::none && ax_x.size() >= 2) {
+          FigSeries ps;
+          ps.name = law.label;
+          ps.color = 4;
+          ps.thickness = 2.0f;
+          ps.dashed = true;
+          const double lo = *std::min_element(ax_x.begin(), ax_x.end()), hi = *std::max_element(ax_x.begin(), ax_x.end());
+          if (law.kind == PaperLaw::polynomial) {
+            for (int k = 0; k <= 50; ++k) {
+              const double x = lo + (hi - lo) * k / 50.0;
+              ps.x.push_back(x), ps.y.push_back(law.coef[0] + law.coef[1] * x + law.coef[2] * x * x);
+            }
+          } else {
+            double lx = 0, ly = 0;
+            int n = 0;
+            for (std::size_t k = 0; k < ax_x.size(); ++k)
+              if (ax_x[k] > 0 && ax_y[k] > 0) lx += std::log(ax_x[k]), ly += std::log(ax_y[k]), ++n;
+            if (n >= 2 && lo > 0) {
+              lx /= n, ly /= n;
+              for (int k = 0; k <= 50; ++k) {
+                const double x = lo * std::pow(hi / lo, k / 50.0);
+                ps.x.push_back(x), ps.y.push_back(std::exp(ly + law.exponent * (std::log(x) - lx)));
+              }
+            }
+          }
+          if (!ps.x.empty()) f.series.push_back(ps);
         }
         figures.push_back(f);
       };
@@ -484,6 +615,20 @@ int run_report(const ReportOptions& o) {
             }
             f.series.push_back(c);
           }
+          {  // The paper's B_L, B_U with our M_R: the shape its Fig. 8 fits.
+            FigSeries c;
+            c.name = "paper B_L = 0.04543, B_U = 0.05554 (our M_R)";
+            c.color = 4;
+            c.dashed = true;
+            for (int branch = 0; branch < 2; ++branch)
+              for (int k = 0; k <= 60; ++k) {
+                const double qs = branch == 0 ? -half + 2 * half * k / 60.0 : half - 2 * half * k / 60.0;
+                const double u = half * half - qs * qs;
+                c.x.push_back(qs / lf.m_r + (branch == 0 ? 0.04543 : -0.05554) * u);
+                c.y.push_back(qs);
+              }
+            f.series.push_back(c);
+          }
           f.notes.push_back("M_R = " + pm(lf.m_r, lf.m_r_error) + " P0");
           f.notes.push_back("B_L = " + pm(lf.b_l, lf.b_l_error) + ", B_U = " + pm(lf.b_u, lf.b_u_error));
           loop_md = "\nLimit loop of " + rep_name + " (last cycle), joint fit with M_R free: M_R = " +
@@ -565,11 +710,14 @@ int run_report(const ReportOptions& o) {
     }
     std::vector<std::string> written;
     std::string fig_note;
+    std::size_t svgs = 0;
     if (!o.no_figures) {
+      svgs = write_report_svgs(out.string(), W, H, figures).size();
 #ifdef RATCHET_HAVE_SNAPSHOT
       written = render_report_figures(out.string(), W, H, figures, vortex_figs, regime_figs);
 #else
-      fig_note = "\n(no figures: this ratchet was built without the renderer, RATCHET_BUILD_GL=OFF)\n";
+      fig_note = "\n(no PNG figures: this ratchet was built without the renderer, RATCHET_BUILD_GL=OFF; the plots "
+                 "are in the .svg files)\n";
 #endif
     }
     std::string md = "# Report: " + table.value("sweep", std::string("sweep")) + "\n\nMade by `ratchet report " +
@@ -577,8 +725,15 @@ int run_report(const ReportOptions& o) {
                      std::to_string(unfinished) + " not finished). Disks: " + std::to_string(runs.front().row.value("n_disks", 0)) +
                      "; seeds:";
     for (int s : seeds) md += " " + std::to_string(s);
-    md += ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
-          "run's second half (summary.json), compression-positive (docs/model.md).\n";
+    md += o.window == "steady"
+              ? ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
+                "run over its steady window, found from its cycles.csv by the MSER rule (docs/model.md §8.10; "
+                "`window`: the first cycles over the samples .. the last, and how many levelled off before half "
+                "the run), compression-positive.\n"
+              : ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
+                "run over its own window (summary.json `window`, docs/model.md §8.10), compression-positive.\n";
+    md += "Each plot is also written as SVG (same name, `.svg`); the paper's law is drawn in grey beside ours "
+          "(its exponent through our mean where the paper gives no prefactor).\n";
     md += md_tables + bl_md + regime_md + loop_md + vortex_md;
     md += "\n### Fits\n\n| quantity | against | curve | model | result | range | points | paper |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& f : fits)
@@ -589,8 +744,8 @@ int run_report(const ReportOptions& o) {
     md += fig_note;
     std::ofstream(out / "report.md") << md;
     if (!o.quiet)
-      std::fprintf(stderr, "report: %s/report.md, fits.csv, %zu figure(s) from %zu finished runs\n", out.c_str(),
-                   written.size(), runs.size());
+      std::fprintf(stderr, "report: %s/report.md, fits.csv, %zu figure(s) and %zu SVG plot(s) from %zu finished runs\n",
+                   out.c_str(), written.size(), svgs, runs.size());
     return 0;
   });
 }

@@ -23,6 +23,7 @@ struct ReportOptions {
   std::string out;            // default DIR/report
   int run = -1;               // the run shown in the single-run figures; -1: the first finished
   std::string size = "900x640";
+  std::string window = "as_run";  // as_run | steady (docs/model.md §8.10)
   bool no_figures = false;
   bool quiet = false;
 };
@@ -38,6 +39,7 @@ struct FigSeries {
   std::vector<double> bar_lo, bar_hi;  // error bars by their ends instead (log axes); empty: err
   int color = 0;                  // palette index
   bool line = true, markers = false;
+  bool dashed = false;            // the paper's laws (SVG; the PNGs draw them thinner)
   float thickness = 1.5f;
 };
 
@@ -62,6 +64,17 @@ struct RegimeFigure {
   std::string file, title;
   RegimeMap map;
 };
+
+// Power-law figures are drawn on log10 axes: the figure with every value and
+// error-bar end transformed (a bar whose lower end is not positive is cut at
+// a hundredth of its value), when all_positive allows it.
+Figure log_axes(const Figure& fig);
+bool all_positive(const Figure& fig);
+
+// The plot figures as SVG (report_svg.cpp): no renderer needed. Returns the files written.
+std::string figure_svg(const Figure& fig, int width, int height);
+std::vector<std::string> write_report_svgs(const std::string& out_dir, int width, int height,
+                                           const std::vector<Figure>& figures);
 
 // Draws them (OSMesa); throws when there is no OSMesa. Returns the files written.
 std::vector<std::string> render_report_figures(const std::string& out_dir, int width, int height,

@@ -41,37 +41,6 @@ void legend(ImDrawList* dl, const pl::Frame& f, const std::vector<std::pair<std:
   }
 }
 
-// The figure on log10 axes: values and bar ends transformed; a bar whose
-// lower end is not positive is cut at a hundredth of its value.
-Figure log_axes(const Figure& fig) {
-  Figure g = fig;
-  g.xlabel = "log10 " + fig.xlabel;
-  g.ylabel = "log10 " + fig.ylabel;
-  g.y_include_zero = false;
-  for (auto& s : g.series) {
-    s.bar_lo.clear();
-    s.bar_hi.clear();
-    for (std::size_t k = 0; k < s.x.size(); ++k) {
-      const double y = s.y[k], e = k < s.err.size() && std::isfinite(s.err[k]) ? s.err[k] : 0.0;
-      if (!s.err.empty()) {
-        s.bar_lo.push_back(std::log10(y - e > 0 ? y - e : y / 100));
-        s.bar_hi.push_back(std::log10(y + e));
-      }
-      s.x[k] = std::log10(s.x[k]);
-      s.y[k] = std::log10(y);
-    }
-    s.err.clear();
-  }
-  return g;
-}
-
-bool all_positive(const Figure& fig) {
-  for (const auto& s : fig.series)
-    for (std::size_t k = 0; k < s.x.size(); ++k)
-      if (std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && !(s.x[k] > 0 && s.y[k] > 0)) return false;
-  return true;
-}
-
 void draw_figure(const Figure& fig_in, float W, float H, RenderedImage& img) {
   const bool log = fig_in.log_xy && all_positive(fig_in);
   Figure fig = log ? log_axes(fig_in) : fig_in;

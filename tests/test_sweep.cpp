@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -89,6 +90,32 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
       EXPECT_NE(md.find(std::string("![](") + png + ")"), std::string::npos) << png;
     }
   }
+  // Every plot also as SVG, the paper's law beside ours where it has one.
+  for (const char* svg : {"gamma_p.svg", "loop.svg", "rate_vs_delta_sigma.svg", "m_r_vs_delta_sigma.svg",
+                          "zeta_vs_delta_sigma.svg", "a_h_vs_delta_sigma.svg", "sliding.svg"}) {
+    const std::string text = slurp(d / "o" / "report" / svg);
+    EXPECT_EQ(text.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u) << svg;
+    EXPECT_NE(text.find("</svg>"), std::string::npos) << svg;
+    EXPECT_EQ(std::count(text.begin(), text.end(), '<'), std::count(text.begin(), text.end(), '>')) << svg;
+  }
+  // (A_H is positive, so its power law and the paper's slope are drawn;
+  // the paper's M_R law whatever ours is.)
+  const std::string a_h = slurp(d / "o" / "report" / "a_h_vs_delta_sigma.svg");
+  EXPECT_NE(a_h.find("paper: slope 3 (through our mean)"), std::string::npos) << a_h;
+  EXPECT_NE(a_h.find("fit classic"), std::string::npos) << a_h;
+  EXPECT_NE(slurp(d / "o" / "report" / "m_r_vs_delta_sigma.svg").find("paper: 335.7 - 316.8 x + 229.1 x^2"),
+            std::string::npos);
+  // The windows: as run (the second half of 3 cycles: cycles 2..3), or
+  // recomputed from cycles.csv; 3 cycles are too few to be steady.
+  EXPECT_NE(md.find("| 2 .. 3 (0/1 steady) |"), std::string::npos) << md;
+  ASSERT_EQ(0, run("report " + (d / "o").string() + " --window steady --no-figures --out " +
+                       (d / "o" / "steady").string(),
+                   &out))
+      << out;
+  const std::string steady = slurp(d / "o" / "steady" / "report.md");
+  EXPECT_NE(steady.find("over its steady window"), std::string::npos);
+  EXPECT_NE(steady.find("| 2 .. 3 (0/1 steady) |"), std::string::npos) << steady;
+  EXPECT_EQ(2, run("report " + (d / "o").string() + " --window late --no-figures", &out));
   // Another sweep into the same directory is refused.
   std::ofstream(d / "other.json") << tiny_sweep(5, R"({"loading.delta_sigma": [0.1, 0.3]})");
   EXPECT_EQ(2, run("sweep " + (d / "other.json").string() + " --out " + (d / "o").string(), &out));
