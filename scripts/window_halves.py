@@ -10,7 +10,6 @@ rate over the two quarters of the second half (cycles n/2+1..3n/4 and
 import csv
 import glob
 import json
-import os
 import sys
 
 import numpy as np
@@ -31,15 +30,13 @@ def main(sweep):
     print("run,delta_sigma,seed,cycles,cut_m_r,cut_dissipation,cut_increment,m_r_q3,m_r_q4,"
           "dissipation_q3,dissipation_q4,rate_q3,rate_q4")
     for d in sorted(glob.glob(sweep + "/runs/[0-9][0-9][0-9][0-9]")):
-        if not os.path.exists(d + "/summary.json"):  # not finished
-            continue
         try:
             rows = list(csv.DictReader(open(d + "/cycles.csv")))
             sc = json.load(open(d + "/scene.json"))
         except OSError:
             continue
         n = len(rows)
-        if n < 8:
+        if n < max(8, sc["loading"]["cycles"]):  # not finished
             continue
         col = lambda k: np.array([float(r[k]) for r in rows])
         m, g, inc = col("m_r"), col("gamma_p"), col("rate")
