@@ -721,7 +721,7 @@ int run_report(const ReportOptions& o) {
 #endif
     }
     std::string md = "# Report: " + table.value("sweep", std::string("sweep")) + "\n\nMade by `ratchet report " +
-                     dir.string() + "` from `table.json` (" + std::to_string(runs.size()) + " finished runs, " +
+                     dir.string() + (o.window == "as_run" ? "" : " --window " + o.window) + "` from `table.json` (" + std::to_string(runs.size()) + " finished runs, " +
                      std::to_string(unfinished) + " not finished). Disks: " + std::to_string(runs.front().row.value("n_disks", 0)) +
                      "; seeds:";
     for (int s : seeds) md += " " + std::to_string(s);
