@@ -49,7 +49,8 @@ void fault_point(const char* where, int cycle) {
 constexpr const char* kSeriesHeader = "t,sigma1,sigma2,sigma1_wall,sigma2_wall,eps1,eps2,gamma,q,sliding,kinetic\n";
 constexpr const char* kCyclesHeader =
     "cycle,t,gamma_p,rate,eps1,eps2,eps1_r,eps2_r,gamma_r,m_r,zeta,a_h,b_l,b_u,sliding_mean,sliding_peak,phi,z,"
-    "work,d_kinetic,d_elastic,friction,viscous,imbalance,rattlers,z_nr,overlap_mean\n";
+    "work,d_kinetic,d_elastic,friction,viscous,imbalance,rattlers,z_nr,overlap_mean,ratchet_contacts,ratchet_dissipation,"
+    "ratchet_age,ratchet_in_cells,contacts_in_cells\n";
 
 std::int64_t file_size(std::FILE* f) {
   const long p = std::ftell(f);
@@ -177,10 +178,12 @@ void RunOutput::series(const SeriesSample& s) {
 void RunOutput::cycle(const CycleRecord& c) {
   std::fprintf(cycles_,
                "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g\n",
+               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g\n",
                c.cycle, c.t, c.gamma_p, c.rate, c.eps1, c.eps2, c.eps1_r, c.eps2_r, c.gamma_r, c.m_r, c.zeta, c.a_h,
                c.b_l, c.b_u, c.sliding_mean, c.sliding_peak, c.phi, c.z, c.work, c.d_kinetic, c.d_elastic,
-               c.friction, c.viscous, c.imbalance, static_cast<int>(c.rattlers), c.z_nr, c.overlap_mean);
+               c.friction, c.viscous, c.imbalance, static_cast<int>(c.rattlers), c.z_nr, c.overlap_mean,
+               static_cast<int>(c.ratchet_contacts), c.ratchet_dissipation, c.ratchet_age, c.ratchet_in_cells,
+               c.contacts_in_cells);
   flush();
   fault_point("row", c.cycle);
 }

@@ -94,6 +94,11 @@ py::dict cycle_dict(const CycleRecord& c) {
   d["rattlers"] = static_cast<int>(c.rattlers);
   d["z_nr"] = c.z_nr;
   d["overlap_mean"] = c.overlap_mean;
+  d["ratchet_contacts"] = static_cast<int>(c.ratchet_contacts);
+  for (const auto& [k, v] : {std::pair<const char*, double>{"ratchet_dissipation", c.ratchet_dissipation},
+                             {"ratchet_age", c.ratchet_age}, {"ratchet_in_cells", c.ratchet_in_cells},
+                             {"contacts_in_cells", c.contacts_in_cells}})
+    d[k] = v;
   return d;
 }
 
@@ -114,6 +119,11 @@ py::dict cycle_columns(const std::vector<CycleRecord>& v) {
   d["rattlers"] = column<std::int64_t>(v, [](const CycleRecord& c) { return static_cast<int>(c.rattlers); });
   d["z_nr"] = column<double>(v, [](const CycleRecord& c) { return c.z_nr; });
   d["overlap_mean"] = column<double>(v, [](const CycleRecord& c) { return c.overlap_mean; });
+  d["ratchet_contacts"] = column<std::int64_t>(v, [](const CycleRecord& c) { return static_cast<int>(c.ratchet_contacts); });
+  d["ratchet_dissipation"] = column<double>(v, [](const CycleRecord& c) { return c.ratchet_dissipation; });
+  d["ratchet_age"] = column<double>(v, [](const CycleRecord& c) { return c.ratchet_age; });
+  d["ratchet_in_cells"] = column<double>(v, [](const CycleRecord& c) { return c.ratchet_in_cells; });
+  d["contacts_in_cells"] = column<double>(v, [](const CycleRecord& c) { return c.contacts_in_cells; });
   return d;
 }
 

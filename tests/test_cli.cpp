@@ -103,7 +103,23 @@ TEST(Cli, FieldsAreWrittenOnlyWhenAsked) {
   EXPECT_EQ(std::count(disp.begin(), disp.end(), '\n'), 61);  // header + 60 disks
   EXPECT_GT(std::count(cont.begin(), cont.end(), '\n'), 30);  // header + the contacts alive all cycle
   // The same physics with or without the fields: they are observers only.
-  EXPECT_EQ(slurp(tmp / "off" / "cycles.csv"), slurp(tmp / "on" / "cycles.csv"));
+  // Only the last two columns, where the ratchet contacts and all contacts
+  // sit against the vortex cells, need the fields: nan without them.
+  auto cut = [](const std::string& csv, std::string* tail) {
+    std::string out, line;
+    std::stringstream ss(csv);
+    while (std::getline(ss, line)) {
+      std::size_t at = line.size();
+      for (int k = 0; k < 2; ++k) at = line.rfind(',', at - 1);
+      out += line.substr(0, at) + "\n";
+      *tail = line.substr(at + 1);
+    }
+    return out;
+  };
+  std::string tail_off, tail_on;
+  EXPECT_EQ(cut(slurp(tmp / "off" / "cycles.csv"), &tail_off), cut(slurp(tmp / "on" / "cycles.csv"), &tail_on));
+  EXPECT_EQ(tail_off, "nan,nan");
+  EXPECT_NE(tail_on.find_first_of("0123456789"), std::string::npos) << tail_on;
 }
 
 TEST(Cli, InterruptedRunResumesBitExactly) {

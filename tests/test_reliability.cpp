@@ -143,14 +143,22 @@ TEST(Checkpoint, ConsistentChecksumButImpossibleStateIsRefused) {
   // (count 0), samples (count ns, 3 doubles each), 8 doubles of cycle
   // energies and peaks, six empty arrays (counts 0), the cycle's rattlers
   // (count, one byte per disk), the last cycle's (count 0), the prepared
-  // state, meta (count 0), checksum.
-  const std::size_t tail = 8 * 8 + 6 * 8 + (8 + 30) + 8 + sizeof(PackingState) + 8 + 8;
+  // state, the ratchet tracker (its flag, a double, the cycle's m contacts
+  // of 56 bytes, three per-disk arrays, no runs, no last list), meta (count
+  // 0), checksum.
   std::size_t at = std::string::npos;
-  for (std::uint64_t ns = 1; ns < 4; ++ns) {
-    const std::size_t samples_at = bytes.size() - tail - 24 * ns - 8;
-    std::uint64_t count;
-    std::memcpy(&count, bytes.data() + samples_at, 8);
-    if (count == ns) at = samples_at - 8 - 8 - 4;
+  for (std::size_t m = 0; m < 200 && at == std::string::npos; ++m) {
+    const std::size_t tracker = 1 + 8 + (8 + 56 * m) + 3 * (8 + 8 * 30) + 8 + 8;
+    const std::size_t tail = 8 * 8 + 6 * 8 + (8 + 30) + 8 + sizeof(PackingState) + tracker + 8 + 8;
+    std::uint64_t tracked;
+    std::memcpy(&tracked, bytes.data() + bytes.size() - 8 - 8 - 8 - 8 - 3 * (8 + 8 * 30) - 56 * m - 8, 8);
+    if (tracked != m) continue;
+    for (std::uint64_t ns = 1; ns < 4; ++ns) {
+      const std::size_t samples_at = bytes.size() - tail - 24 * ns - 8;
+      std::uint64_t count;
+      std::memcpy(&count, bytes.data() + samples_at, 8);
+      if (count == ns) at = samples_at - 8 - 8 - 4;
+    }
   }
   ASSERT_NE(at, std::string::npos);
   long long step_in_file;

@@ -15,9 +15,11 @@
 
 #include "io/binary.h"
 #include "observe/cycle_analysis.h"
+#include "observe/ratchet_contacts.h"
 #include "ratchet/durable_file.h"
 #include "ratchet/rattlers.h"
 #include "ratchet/scene_io.h"
+#include "ratchet/vortex.h"
 #include "run_checks.h"
 #include "world.h"
 
@@ -26,11 +28,12 @@ namespace ratchet {
 namespace {
 
 constexpr char kMagic[8] = {'R', 'A', 'T', 'C', 'H', 'C', 'K', 'P'};
-// 3: the rattlers of the cycle so far and of the last one, and the cycle
+// 4: the ratchet-contact tracker, and the cycle records' ratchet columns.
+// 3 (still read): the rattlers of the cycle so far and of the last one, and the cycle
 // records' rattler columns. 2 (still read): the disks in the engine's
 // internal order, followed by their input ids (integration.disk_order).
 // 1 (still read): no ids, the disks in input order.
-constexpr std::uint32_t kCheckpointFormat = 3;
+constexpr std::uint32_t kCheckpointFormat = 4;
 constexpr std::uint32_t kOldestCheckpointFormat = 1;
 
 // Gaussian radii from mt19937_64 (fully specified by the standard) through
@@ -63,6 +66,11 @@ struct CycleRecordFormat2 {
   double v[24];
 };
 static_assert(offsetof(CycleRecord, imbalance) + sizeof(double) == sizeof(CycleRecordFormat2));
+// And as format 3 stored it: up to overlap_mean.
+struct CycleRecordFormat3 {
+  double v[27];
+};
+static_assert(offsetof(CycleRecord, overlap_mean) + sizeof(double) == sizeof(CycleRecordFormat3));
 
 struct Packing {
   std::vector<double> x, y, r;
@@ -249,6 +257,7 @@ struct Simulation::Impl {
   // of the last completed cycle (what its displacement field is read with).
   std::vector<std::uint8_t> cycle_rattler, last_rattler;
   PackingState prep_state;      // at the start of cyclic loading
+  RatchetTracker ratchet;       // ratchet contacts (docs/model.md §8.10)
   bool from_prepared = false;   // prep.start = as_prepared: the state is the checkpoint's
 
   // The rattlers at this instant (internal order).
@@ -294,6 +303,7 @@ struct Simulation::Impl {
     for (std::size_t k = 0; k < now.size(); ++k) cycle_rattler[k] |= now[k];
   }
 
+  RatchetTracker::Law ratchet_law() const { return {world.law.law, world.law.k_t}; }
   double eps(int k) const { return (L0[k] - world.walls.L[k]) / L0[k]; }
   double wall_stress(int k) const { return world.walls.f_disks[k] / world.walls.L[1 - k]; }
   double sliding_fraction() const {
@@ -604,6 +614,7 @@ static void begin_cycle(Simulation::Impl& m, const Scene& sc) {
   m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
   m.cycle_rattler.assign(w.disks.size(), 0);
   m.add_rattlers(sc);
+  m.ratchet.begin_cycle(w.disks, w.contacts, m.ratchet_law());
   if (w.ledger) {
     m.e_kin0 = w.kinetic_energy();
     m.e_el0 = w.elastic_energy();
@@ -726,6 +737,7 @@ bool Simulation::step() {
   if (k % every == 0) {
     m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
     m.add_rattlers(scene_);
+    m.ratchet.sample(w.disks, w.contacts, m.ratchet_law());
   }
   if (m.sink && k % (spc / scene_.output.series_per_cycle) == 0) m.sink(sample());
   if (2 * k == spc) {
@@ -762,10 +774,40 @@ bool Simulation::step() {
     rec.imbalance = rec.work - rec.d_kinetic - rec.d_elastic - rec.friction - rec.viscous;
   }
   end_cycle_fields(m, scene_);
+  const int K = scene_.analysis.ratchet_cycles;
+  const RatchetStats rs = m.ratchet.end_cycle(w.disks, scene_.analysis.ratchet_slip * m.r_mean, K);
+  rec.ratchet_contacts = rs.count;
+  rec.ratchet_dissipation = rs.dissipation_share;
+  rec.ratchet_age = rs.mean_age;
+  if (scene_.output.fields && !m.field_dx.empty()) ratchet_at_cells(rec, K);
   m.records.push_back(rec);
   ++m.cycle;
   m.cycle_step = 0;
   return true;
+}
+
+// Where the cycle's ratchet contacts, and all its contacts, sit against the
+// vortex cells of its field: the cells as the run's own files find them (the
+// same call on the same input-order arrays as RunVortex).
+void Simulation::ratchet_at_cells(CycleRecord& rec, int K) const {
+  const Impl& m = *impl_;
+  const Snapshot s = snapshot(false);
+  const VortexCells cells = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, VortexParams{}, s.rattler);
+  std::vector<double> x, y;
+  for (const RatchetContact& c : m.ratchet.last())
+    if (c.age >= K) x.push_back(c.cx), y.push_back(c.cy);
+  rec.ratchet_in_cells = fraction_at_cells(cells, x, y);
+  x.clear(), y.clear();
+  const Disks& d = m.world.disks;
+  for (const Pair& p : m.world.contacts.pairs) {
+    if (!p.touching) continue;
+    const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
+    const double dist = std::hypot(dx, dy);
+    const double a = lens(d.r[p.i], d.r[p.j], dist).a_i;
+    x.push_back(d.x[p.i] - (dist > 0 ? a * dx / dist : a));
+    y.push_back(d.y[p.i] - (dist > 0 ? a * dy / dist : 0.0));
+  }
+  rec.contacts_in_cells = fraction_at_cells(cells, x, y);
 }
 
 void Simulation::run_cycle() {
@@ -850,6 +892,8 @@ Snapshot Simulation::snapshot(bool with_contacts) const {
   s.sigma2_wall = m.wall_stress(1);
   s.p0 = scene_.loading.p0 * scene_.contact.k_n;
   s.embedded = m.contact_disp;
+  s.ratchet = m.ratchet.last();
+  s.ratchet_cycles = scene_.analysis.ratchet_cycles;
   // Every per-disk array in input order: internal disk k is input disk d.id[k].
   const std::size_t n = d.size();
   s.x = input_order(d, d.x), s.y = input_order(d, d.y), s.r = input_radii(d), s.phi = input_order(d, d.phi);
@@ -1010,6 +1054,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::map<std::st
   b.put_vec(m.cycle_rattler);
   b.put_vec(m.last_rattler);
   b.put(m.prep_state);
+  m.ratchet.save(b);
   b.put<std::uint64_t>(meta.size());
   for (const auto& [k, v] : meta) {
     b.put_str(k);
@@ -1129,8 +1174,14 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   m.L0[1] = b.get<double>();
   m.cycle = b.get<int>();
   m.cycle_step = b.get<long long>();
-  if (format >= 3) {
+  if (format >= 4) {
     m.records = b.get_vec<CycleRecord>();
+  } else if (format == 3) {  // the records before the ratchet columns
+    for (const auto& old : b.get_vec<CycleRecordFormat3>()) {
+      CycleRecord r;
+      std::memcpy(static_cast<void*>(&r), &old, sizeof old);
+      m.records.push_back(r);
+    }
   } else {  // the records before the rattler columns
     for (const auto& old : b.get_vec<CycleRecordFormat2>()) {
       CycleRecord r;
@@ -1155,6 +1206,7 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
     m.last_rattler = b.get_vec<std::uint8_t>();
     m.prep_state = b.get<PackingState>();
   }
+  if (format >= 4) m.ratchet.load(b, n);
   const auto nmeta = b.get<std::uint64_t>();
   if (nmeta > 1000) b.fail("implausible metadata");
   for (std::uint64_t k = 0; k < nmeta; ++k) {

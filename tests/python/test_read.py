@@ -26,7 +26,8 @@ def test_read_run_without_pandas_gives_the_same_numbers(cli_run):
     b = ratchet.read_run(cli_run, pandas=False)
     assert isinstance(b.cycles, dict) and b.cycles.units["m_r"] == "P0"
     for c in a.cycles.columns:
-        assert np.array_equal(a.cycles[c].to_numpy(), b.cycles[c]), c
+        # (the vortex-cell columns are nan without output.fields: nan equals nan here)
+        assert np.array_equal(a.cycles[c].to_numpy(), b.cycles[c], equal_nan=True), c
     assert b.cycles["cycle"].dtype == np.int64
 
 

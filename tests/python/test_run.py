@@ -1,6 +1,7 @@
 """ratchet.Simulation: the same files as `ratchet run`, bit for bit; resume."""
 import filecmp
 import json
+import math
 
 import numpy as np
 import pytest
@@ -40,7 +41,8 @@ def test_records_are_the_rows_of_cycles_csv(py_run):
     for r in records:
         row = run.cycles[run.cycles.cycle == r["cycle"]].iloc[0]
         for k, v in r.items():
-            assert row[k] == v, k  # %.17g reads back to the same double
+            # %.17g reads back to the same double; nan (the vortex-cell columns without fields) as nan
+            assert row[k] == v or (math.isnan(row[k]) and math.isnan(v)), k
     assert np.array_equal(sim.cycles["gamma_p"].to_numpy(), run.cycles["gamma_p"].to_numpy())
     assert len(sim.series) == len(run.series) == 3 * TINY["output.series_per_cycle"]
     assert np.array_equal(sim.series["gamma"].to_numpy(), run.series["gamma"].to_numpy())

@@ -4,6 +4,7 @@
 // load, as the paper plots it). Stresses in N/m, q and Delta sigma in units of P0.
 #pragma once
 
+#include <limits>
 #include <string>
 
 namespace ratchet {
@@ -42,6 +43,17 @@ struct CycleRecord {
   double rattlers = 0.0;          // how many (a count, kept as a double for the raw record layout)
   double z_nr = 0.0;              // contacts per disk among the non-rattlers, at the end
   double overlap_mean = 0.0;      // mean disk-disk overlap / mean radius over touching contacts, at the end
+  // Ratchet contacts (ratchet/ratchet_contacts.h, docs/model.md §8.10): how
+  // many slid the same way for analysis.ratchet_cycles cycles in a row up to
+  // this one, their share of the contacts' friction work (sample estimates),
+  // their mean age in cycles; and, with output.fields, the fraction of them,
+  // and of every touching disk-disk contact, inside a vortex cell or at its
+  // rim at the cycle's end (NaN without fields or without ratchet contacts).
+  double ratchet_contacts = 0.0;  // a count, kept as a double for the raw record layout
+  double ratchet_dissipation = 0.0;
+  double ratchet_age = 0.0;
+  double ratchet_in_cells = std::numeric_limits<double>::quiet_NaN();
+  double contacts_in_cells = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The packing at one instant (prepare's report, the viewer's status): solid

@@ -126,6 +126,12 @@ struct AnalysisParams {
   // The cycle-to-cycle correlations of the non-affine field and of the
   // vorticity (output.fields) are reported at lags 1..persistence_lags.
   int persistence_lags = 10;
+  // Ratchet contacts (docs/model.md §8.10): a whole-cycle contact slid in a
+  // cycle when its sliding displacement exceeds ratchet_slip mean radii; it
+  // is a ratchet contact once it has slid the same way ratchet_cycles cycles
+  // in a row.
+  int ratchet_cycles = 3;
+  double ratchet_slip = 1.0e-6;
 };
 
 struct Scene {

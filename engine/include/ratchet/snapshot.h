@@ -7,6 +7,8 @@
 #include <memory>
 #include <vector>
 
+#include "ratchet/ratchet_contacts.h"
+
 namespace ratchet {
 
 struct VortexCells;  // ratchet/vortex.h
@@ -52,6 +54,11 @@ struct Snapshot {
   // The contact picture of the last completed cycle (empty unless
   // output.contact_displacements is on).
   std::vector<EmbeddedContactDisplacement> embedded;
+  // The whole-cycle contacts that slid over the last completed cycle, with
+  // their ages (ratchet/ratchet_contacts.h); those of age >= ratchet_cycles
+  // are the ratchet contacts.
+  std::vector<RatchetContact> ratchet;
+  int ratchet_cycles = 3;
   // The vortex cells of dx, dy with their tracking ids, when the producer
   // tracked them (the viewer's engine thread); null otherwise, and a view
   // that needs them finds them itself (untracked).

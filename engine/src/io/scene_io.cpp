@@ -320,7 +320,9 @@ const std::vector<Section>& sections() {
         RATCHET_FIELD(analysis, AnalysisParams, accel_sigmas),
         RATCHET_FIELD(analysis, AnalysisParams, accel_ratio),
         RATCHET_FIELD(analysis, AnalysisParams, rattler_contacts),
-        RATCHET_FIELD(analysis, AnalysisParams, persistence_lags)}},
+        RATCHET_FIELD(analysis, AnalysisParams, persistence_lags),
+        RATCHET_FIELD(analysis, AnalysisParams, ratchet_cycles),
+        RATCHET_FIELD(analysis, AnalysisParams, ratchet_slip)}},
   };
   return table;
 }
@@ -573,6 +575,10 @@ void check_analysis(const Ranges& r, const AnalysisParams& a) {
   r.closed("analysis.rattler_contacts", a.rattler_contacts, 1, 6,
            "load-bearing contacts a disk needs not to be a rattler: 2 with friction, 3 without");
   r.closed("analysis.persistence_lags", a.persistence_lags, 0, 1000, "0 = no persistence correlations");
+  r.closed("analysis.ratchet_cycles", a.ratchet_cycles, 2, 1000,
+           "cycles in a row a contact must slide the same way to be a ratchet contact (2: the previous cycle's way)");
+  r.open_closed("analysis.ratchet_slip", a.ratchet_slip, 0.0, 1.0,
+                "the least sliding displacement over a cycle, in mean radii, that counts as a slip");
 }
 
 void validate_scene(const Scene& scene, const std::string& origin, std::map<std::string, Json>* record = nullptr) {
