@@ -15,6 +15,7 @@
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 #include "cli_args.h"
+#include "compare.h"
 #include "exit_codes.h"
 #include "run_output.h"
 #include "report.h"
@@ -177,7 +178,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", RATCHET_VERSION);
 
-  std::string scene_arg, out_dir, packing_out, bench_packing;
+  std::string scene_arg, out_dir, packing_out, bench_packing, compare_arg;
   std::vector<std::string> sets;
   int cycles = -1, threads = 0, vtk_every = -1, bench_steps = 2000, bench_repeats = 3, bench_warmup = -1;
   bool quiet = false, force = false;
@@ -200,6 +201,9 @@ int main(int argc, char** argv) {
   run->add_option("--vtk-every", vtk_every, "write VTK files every K cycles")->check(kCount);
   run->add_flag("--quiet", quiet, "no progress display");
   run->add_flag("--force", force, "overwrite an existing run in the output directory");
+  run->add_option("--compare", compare_arg,
+                  "KEY=VALUE: run the scene twice from one prepared sample, A as it is and B with this key "
+                  "changed, into DIR/A, DIR/B and the table DIR/compare.csv (docs/outputs.md#compare)");
   frame_options(run);
 
   auto* resume = app.add_subcommand("resume", "continue a run from its last checkpoint, bit-exactly");
@@ -332,6 +336,13 @@ int main(int argc, char** argv) {
       if (vtk_every >= 0) scene.output.vtk_every = vtk_every;
       validate(scene);
       if (out_dir.empty()) out_dir = "out/" + scene.name;
+      if (!compare_arg.empty()) {
+        if (snapshot_every > 0)
+          throw std::invalid_argument("--snapshot-every with --compare: frames are written for single runs; render "
+                                      "the pair with `ratchet snapshot SCENE --compare KEY=VALUE`");
+        return run_compare(scene, {compare_arg, out_dir, force, quiet},
+                           [&](Simulation& sim, RunOutput& out, int n) { return drive(sim, out, n, quiet); });
+      }
       make_frames(scene);
       Simulation sim(scene);
       RunOutput out = RunOutput::create(out_dir, sim, force);

@@ -142,6 +142,11 @@ CLI::App* add_snapshot_command(CLI::App& app, SnapshotOptions& o) {
   s->add_option("--set", o.sets, "override a scene key: section.key=value")->take_all();
   s->add_option("--out", o.out, "PNG file to write")->required();
   s->add_flag("--quiet", o.quiet, "no progress messages");
+  s->add_option("--compare", o.compare,
+                "KEY=VALUE: the scene prepared once and run twice, A as it is and B with this key, drawn side by "
+                "side in a scene view (docs/outputs.md#compare)");
+  s->add_flag("--difference", o.difference,
+              "with --compare: draw the displacement of B minus A since the start in the vortex view instead");
   return s;
 }
 
@@ -170,10 +175,27 @@ int run_snapshot(const SnapshotOptions& o) {
     // Everything that can fail cheaply fails before a long preparation.
     check_writable(o.out);
     { OsmesaContext probe(OsmesaContext::kMinSide, OsmesaContext::kMinSide); }
-    const ViewNeeds need = view_needs(view, params);
-    const ViewData data = load_view_data(o, need);
+    if (o.difference && o.compare.empty())
+      throw std::invalid_argument("--difference needs --compare KEY=VALUE: the difference of which two runs?");
+    if (!o.compare.empty() && !o.difference && !is_scene_view(view))
+      throw std::invalid_argument("--compare draws two scene views side by side (disks, contacts, embedded, vortex, "
+                                  "ratchet), not --view " + o.view + "; both runs' curves: `ratchet run SCENE "
+                                  "--compare KEY=VALUE` writes compare.csv");
+    const ViewNeeds need = view_needs(o.difference ? SnapshotView::vortex : view, params);
+    ViewData data;
+    ComparePair pair;
+    if (o.compare.empty()) {
+      data = load_view_data(o, need);
+    } else {
+      pair = load_compare_pair(o, need);
+      data = o.difference ? difference_view(pair, o.compare) : pair.a;
+    }
     const auto t0 = std::chrono::steady_clock::now();
-    const RenderedImage img = render_offscreen(data, view, w, h, params);
+    const RenderedImage img =
+        o.compare.empty() || o.difference
+            ? render_offscreen(data, o.difference ? SnapshotView::vortex
+                                                  : view, w, h, o.difference ? default_params(SnapshotView::vortex) : params)
+            : render_pair_offscreen(pair.a, pair.b, view, w, h, params);
     const auto t1 = std::chrono::steady_clock::now();
     write_png(o.out, img.width, img.height, img.rgb);
     const auto t2 = std::chrono::steady_clock::now();

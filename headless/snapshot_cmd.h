@@ -31,6 +31,8 @@ struct SnapshotOptions {
   double magnification = 0.0;      // vortex arrows; 0: automatic
   std::string out;                 // FILE.png
   bool quiet = false;
+  std::string compare;             // KEY=VALUE: the scene twice from one prepared sample (snapshot_compare.cpp)
+  bool difference = false;         // with compare: B - A since the start instead of the pair
 };
 
 // Adds the "snapshot" subcommand with its options bound to `opts`.
@@ -50,5 +52,13 @@ void parse_size(const std::string& s, int& w, int& h);
 // The dashboard needs 960x600 pixels to show the scene and seven plots whole
 // (legends and titles are cut below that); throws naming `option` otherwise.
 void check_view_size(SnapshotView view, int w, int h, const std::string& option);
+
+// --compare: A (the scene) and B (the scene with KEY=VALUE) from one sample
+// prepared once, each after --cycles cycles; their displacement difference.
+struct ComparePair {
+  ViewData a, b;
+};
+ComparePair load_compare_pair(const SnapshotOptions& opts, const ViewNeeds& need);
+ViewData difference_view(const ComparePair& pair, const std::string& assignment);
 
 }  // namespace ratchet

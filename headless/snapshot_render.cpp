@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 const std::vector<SnapshotView>& all_views() {
   static const std::vector<SnapshotView> v = {
       SnapshotView::disks,   SnapshotView::contacts, SnapshotView::embedded, SnapshotView::vortex,
-      SnapshotView::loop,    SnapshotView::gamma_p,  SnapshotView::sliding,  SnapshotView::mr_zeta,
+      SnapshotView::ratchet, SnapshotView::loop,    SnapshotView::gamma_p,  SnapshotView::sliding,  SnapshotView::mr_zeta,
       SnapshotView::energy,  SnapshotView::dashboard};
   return v;
 }
@@ -33,6 +33,7 @@ const char* to_string(SnapshotView v) {
     case SnapshotView::contacts: return "contacts";
     case SnapshotView::embedded: return "embedded";
     case SnapshotView::vortex: return "vortex";
+    case SnapshotView::ratchet: return "ratchet";
     case SnapshotView::loop: return "loop";
     case SnapshotView::gamma_p: return "gamma_p";
     case SnapshotView::sliding: return "sliding";
@@ -81,6 +82,10 @@ draw::DrawParams default_params(SnapshotView v) {
       break;
     case SnapshotView::vortex:  // plain pale disks: the arrows carry the picture
       p.vortex = true;
+      p.color = draw::ColorField::uniform;
+      break;
+    case SnapshotView::ratchet:  // the same: pale disks under the slip arrows
+      p.ratchet = true;
       p.color = draw::ColorField::uniform;
       break;
     case SnapshotView::loop:
@@ -160,6 +165,7 @@ void scene_panel(draw::Renderer& renderer, const ViewData& d, const draw::DrawPa
     pre.cells = draw::vortex_cells_of(d.snapshot);
   }
   if (p.embedded) pre.embedded = draw::embedded_arrows(d.snapshot, p, 1.0);
+  if (p.ratchet) pre.ratchet = draw::ratchet_arrows(d.snapshot, p, 1.0);
   const bool legend = p.disks && p.color != draw::ColorField::uniform;
   const float color_w = legend ? std::clamp(0.4f * (x1 - x0), 160.0f, 300.0f) : 0.0f;
   const float color_h = legend ? draw::color_legend_height() : 0.0f;
@@ -232,7 +238,8 @@ RenderedImage OffscreenRenderer::render(const ViewData& d, SnapshotView view, co
       case SnapshotView::disks:
       case SnapshotView::contacts:
       case SnapshotView::embedded:
-      case SnapshotView::vortex: scene_panel(renderer, d, p, 0, 0, W, H, w, h, img); break;
+      case SnapshotView::vortex:
+      case SnapshotView::ratchet: scene_panel(renderer, d, p, 0, 0, W, H, w, h, img); break;
       case SnapshotView::loop:
         plot_panel("loop", pl::loop_axes(), pl::loop_series(d.series, d.cycles, d.period), ImVec2(0, 0), ImVec2(W, H),
                    img);
@@ -296,6 +303,24 @@ RenderedImage OffscreenRenderer::render_custom(const std::function<void(draw::Re
   impl_->imgui.render();
   img.rgb = impl_->gl.read_rgb();
   return img;
+}
+
+bool is_scene_view(SnapshotView v) {
+  return v == SnapshotView::disks || v == SnapshotView::contacts || v == SnapshotView::embedded ||
+         v == SnapshotView::vortex || v == SnapshotView::ratchet;
+}
+
+RenderedImage render_pair_offscreen(const ViewData& a, const ViewData& b, SnapshotView view, int w, int h,
+                                    const draw::DrawParams& p) {
+  if (!is_scene_view(view)) throw std::invalid_argument(std::string("a pair is drawn in scene views, not ") + to_string(view));
+  OffscreenRenderer r(w, h);
+  return r.render_custom([&](draw::Renderer& renderer, RenderedImage& img) {
+    const float W = static_cast<float>(w), H = static_cast<float>(h), split = std::floor(0.5f * W);
+    draw::clear_framebuffer(p.background, w, h);
+    scene_panel(renderer, a, p, 0, 0, split, H, w, h, img);
+    scene_panel(renderer, b, p, split, 0, W, H, w, h, img);
+    ImGui::GetBackgroundDrawList()->AddLine(ImVec2(split + 0.5f, 0), ImVec2(split + 0.5f, H), IM_COL32(170, 170, 170, 255));
+  });
 }
 
 RenderedImage render_offscreen(const ViewData& d, SnapshotView view, int w, int h, const draw::DrawParams& p) {

@@ -21,9 +21,10 @@
 namespace ratchet {
 
 // Scene views (disks; contacts: force chains; embedded: the paper's contact
-// picture; vortex: the non-affine displacement field), single plots, and a
+// picture; vortex: the non-affine displacement field; ratchet: the ratchet
+// contacts, docs/model.md §8.10), single plots, and a
 // dashboard of the scene beside every plot.
-enum class SnapshotView { disks, contacts, embedded, vortex, loop, gamma_p, sliding, mr_zeta, energy, dashboard };
+enum class SnapshotView { disks, contacts, embedded, vortex, ratchet, loop, gamma_p, sliding, mr_zeta, energy, dashboard };
 const std::vector<SnapshotView>& all_views();
 const char* to_string(SnapshotView v);
 bool parse_view(const std::string& s, SnapshotView& out);
@@ -96,6 +97,13 @@ RenderedImage render_offscreen(const ViewData& data, SnapshotView view, int widt
 inline RenderedImage render_offscreen(const ViewData& data, SnapshotView view, int width, int height) {
   return render_offscreen(data, view, width, height, default_params(view));
 }
+
+// Two runs' scene views side by side, A in the left half and B in the right,
+// each as scene_panel draws a single view (caption, box, legends). `view`
+// must be a scene view (disks, contacts, embedded, vortex, ratchet).
+RenderedImage render_pair_offscreen(const ViewData& a, const ViewData& b, SnapshotView view, int width, int height,
+                                    const draw::DrawParams& params);
+bool is_scene_view(SnapshotView v);
 
 // PNG output lives with the renderer (the viewer's screenshots use it too).
 using draw::check_writable;

@@ -16,7 +16,8 @@ add_executable(ratchet_image_tests
   test_semantics_more.cpp
   test_vortex_view.cpp
   test_snapshot_cli.cpp
-  test_run_frames.cpp)
+  test_run_frames.cpp
+  test_compare_view.cpp)
 target_link_libraries(ratchet_image_tests PRIVATE ratchet_headless_render ratchet_engine PkgConfig::STB
                       GTest::gtest_main)
 target_compile_definitions(ratchet_image_tests PRIVATE

@@ -39,6 +39,7 @@ add_library(ratchet_draw STATIC
   src/geometry.cpp
   src/renderer.cpp
   src/plots.cpp
+  src/ratchet_layer.cpp
   src/png.cpp
   src/series_csv.cpp
   src/overlay.cpp

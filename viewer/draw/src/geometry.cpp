@@ -205,7 +205,7 @@ std::vector<DiskInstance> disk_instances(const Snapshot& s, const DrawParams& p,
     if (!cells) cells = (found = vortex_cells_of(s)).get();
     if (cells) omega = disk_vorticity(s, *cells);
   }
-  const float paleness = (p.contacts || p.vortex) ? p.pale_under_overlays : 0.0f;
+  const float paleness = (p.contacts || p.vortex || p.ratchet) ? p.pale_under_overlays : 0.0f;
   const double rm = std::max(mean_radius(s), 1e-300);
   for (std::size_t i = 0; i < n; ++i) {
     Rgba c = p.uniform_color;
@@ -314,8 +314,8 @@ VortexField vortex_field(const Snapshot& s, const DrawParams& p) {
 
 namespace {
 
-// An arrow from (x0, y0) to (x1, y1): the shaft and two head strokes, 30 % of
-// the arrow, 2.5 to 8 px (none when the arrow is under 2 px: a dot).
+}  // namespace
+
 void append_arrow(std::vector<SegmentInstance>& out, double x0, double y0, double x1, double y1, float width_px,
                   Rgba8 c, double px_per_m) {
   const double ax = x1 - x0, ay = y1 - y0, lw = std::hypot(ax, ay);
@@ -331,8 +331,6 @@ void append_arrow(std::vector<SegmentInstance>& out, double x0, double y0, doubl
                    static_cast<float>(y1 + hy), width_px, c});
   }
 }
-
-}  // namespace
 
 std::vector<SegmentInstance> vortex_arrows(const Snapshot& s, const VortexField& f, const DrawParams& p,
                                            double px_per_m) {

@@ -132,6 +132,23 @@ std::vector<std::pair<ImU32, std::string>> line_legend_rows(const DrawParams& p,
       rows.emplace_back(0, "run with output.contact_displacements = true");
     }
   }
+  if (p.ratchet) {
+    const RatchetArrows& a = r.ratchet;
+    if (a.valid) {
+      std::snprintf(b, sizeof b, "%d ratchet contacts: same way >= %d cycles", a.ratchet, a.K);
+      rows.emplace_back(to_imgui(ratchet_age_color(a.K, a.K, a.max_age)), b);
+      if (a.max_age > a.K) {
+        std::snprintf(b, sizeof b, "... colour: age, up to %d cycles", a.max_age);
+        rows.emplace_back(to_imgui(ratchet_age_color(a.max_age, a.K, a.max_age)), b);
+      }
+      std::snprintf(b, sizeof b, "%d younger sliders", a.sliding - a.ratchet);
+      rows.emplace_back(to_imgui(p.ratchet_young_color), b);
+      std::snprintf(b, sizeof b, "slip per cycle along t x%.3g, %d clipped", a.magnification, a.clipped);
+      rows.emplace_back(0, b);
+    } else {
+      rows.emplace_back(to_imgui(p.ratchet_young_color), "no completed cycle yet");
+    }
+  }
   return rows;
 }
 

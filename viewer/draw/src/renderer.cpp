@@ -393,6 +393,12 @@ DrawResult Renderer::draw(const Snapshot& s, const DrawParams& p, const ViewTran
     a.segments.clear();
     r.embedded = std::move(a);
   }
+  if (p.ratchet) {
+    RatchetArrows a = ratchet_arrows(s, p, v.scale);
+    segs.insert(segs.end(), a.segments.begin(), a.segments.end());
+    a.segments.clear();
+    r.ratchet = std::move(a);
+  }
   if (p.walls) {
     const auto w = wall_segments(s, p);
     segs.insert(segs.end(), w.begin(), w.end());

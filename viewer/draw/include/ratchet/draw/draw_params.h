@@ -59,6 +59,16 @@ struct DrawParams {
   Rgba embedded_i_color{0.85f, 0.40f, 0.00f, 1.0f};  // the point on disk i
   Rgba embedded_j_color{0.00f, 0.50f, 0.55f, 1.0f};  // the point on disk j
 
+  // Ratchet contacts (docs/model.md §8.10): at each whole-cycle contact that
+  // slid over the last cycle, an arrow along its tangent the way disk i's
+  // surface slid against disk j's, its length ~ the slip; the ratchet
+  // contacts (age >= analysis.ratchet_cycles) coloured by their age, the
+  // younger ones thin and grey.
+  bool ratchet = false;
+  double ratchet_magnification = 0.0;  // arrow length / slip; 0: automatic (the p.vortex_clip quantile one mean radius)
+  float ratchet_width_px = 2.4f;
+  Rgba ratchet_young_color{0.40f, 0.40f, 0.42f, 1.0f};
+
   // Walls: the four sides of the box, with the measured stress on the moving ones.
   bool walls = true;
   float wall_width_px = 3.0f;

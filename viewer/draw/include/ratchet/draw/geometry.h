@@ -95,6 +95,11 @@ struct EmbeddedArrows {
 };
 EmbeddedArrows embedded_arrows(const Snapshot& s, const DrawParams& p, double px_per_m);
 
+// An arrow from (x0, y0) to (x1, y1): the shaft and two head strokes, 30 % of
+// the arrow, 2.5 to 8 px (none when the arrow is under 2 px: a dot).
+void append_arrow(std::vector<SegmentInstance>& out, double x0, double y0, double x1, double y1, float width_px,
+                  Rgba8 c, double px_per_m);
+
 // The disk under world point (x, y), or -1 (the topmost, i.e. the last drawn, wins).
 int pick_disk(const Snapshot& s, double x, double y);
 

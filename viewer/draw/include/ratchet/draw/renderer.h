@@ -12,6 +12,7 @@
 
 #include "ratchet/draw/draw_params.h"
 #include "ratchet/draw/geometry.h"
+#include "ratchet/draw/ratchet_layer.h"
 #include "ratchet/draw/view.h"
 #include "ratchet/snapshot.h"
 
@@ -23,6 +24,7 @@ struct DrawResult {
   VortexField vortex;  // ux/uy left empty; valid, magnification, clip_length, clipped filled
   double force_ref = 0.0;
   EmbeddedArrows embedded;  // segments left empty
+  RatchetArrows ratchet;    // segments left empty
   std::shared_ptr<const VortexCells> cells;  // vortex view: what was shaded and outlined
   double omega_max = 0.0;                    // the shading's range, +-
   int disks = 0, segments = 0;
