@@ -5,9 +5,10 @@
 find_package(glfw3 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-add_executable(ratchet-viewer main.cpp app.cpp engine_thread.cpp status.cpp)
+add_executable(ratchet-viewer main.cpp app.cpp compare.cpp engine_thread.cpp status.cpp)
 target_link_libraries(ratchet-viewer PRIVATE ratchet_draw ratchet_imgui_gl ratchet_engine glfw CLI11::CLI11
                       Threads::Threads)
+target_sources(ratchet-viewer PRIVATE ${PROJECT_SOURCE_DIR}/headless/compare_scene.cpp)  # the key's check
 # headless/exit_codes.h and cli_args.h: the viewer's errors and exit codes are ratchet's.
 target_include_directories(ratchet-viewer PRIVATE ${PROJECT_SOURCE_DIR}/headless)
 
@@ -34,6 +35,16 @@ if(XVFB_RUN)
                    --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer_hover.png)
   set_tests_properties(viewer.hover_tooltip_under_xvfb PROPERTIES TIMEOUT 180 LABELS "viewer"
                        PASS_REGULAR_EXPRESSION "tooltip over disk 17:\ndisk 17 .*f_n = ")
+  # The compare preset: the default scene prepared once, run under the classic
+  # (A) and the objective (B) law in two engine threads in lock step; 60
+  # frames of the pair, then the two runs' phases must be within the lock's slack.
+  add_test(NAME viewer.compare_laws_under_xvfb
+           COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:ratchet-viewer> --compare compare_laws
+                   --frames 60 --width 1280 --height 800 --timeout 280
+                   --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer_compare.png)
+  set_tests_properties(viewer.compare_laws_under_xvfb PROPERTIES TIMEOUT 420 LABELS "viewer"
+                       PASS_REGULAR_EXPRESSION "compare: B contact.tangential=objective, tangential law A/B classic/objective, 1000/1000 disks.* in lock step"
+                       FAIL_REGULAR_EXPRESSION "error:|NOT in lock step")
 endif()
 
 # The engine thread's commands without a window (plain build).

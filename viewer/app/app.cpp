@@ -50,7 +50,8 @@ bool enum_combo(const char* label, E& value, std::initializer_list<E> options) {
 
 }  // namespace
 
-App::App(EngineThread& engine, const AppOptions& options) : engine_(engine), options_(options) {
+App::App(EngineThread& engine, const AppOptions& options, EngineThread* engine_b, PhaseLock* lock)
+    : engine_(engine), engine_b_(engine_b), lock_(lock), options_(options) {
   params_.contacts = true;
   params_.color = draw::ColorField::coordination;
   std::error_code ec;
@@ -62,7 +63,21 @@ App::App(EngineThread& engine, const AppOptions& options) : engine_(engine), opt
   }
   std::sort(presets_.begin(), presets_.end());
   if (options_.paused) engine_.send({Command::pause, {}, {}, 0.0});
-  load_input(options_.input);
+  compare_.lock_step = !options_.free_running;
+  compare_.difference = options_.difference;
+  if (!options_.compare.empty() && engine_b_) {
+    try {
+      const bool preset = options_.compare == "compare_laws";
+      Scene a = preset ? load_scene(find_scene("ratcheting"))
+                       : options_.input.empty() ? DefaultScene() : load_scene(find_scene(options_.input));
+      edit_ = a;
+      start_compare(a, preset ? "contact.tangential=objective" : options_.compare);
+    } catch (const std::exception& e) {
+      note(e.what());
+    }
+  } else {
+    load_input(options_.input);
+  }
   if (options_.run) engine_.send({Command::run, {}, {}, 0.0});
   fps_t0_ = now_s();
 }
@@ -115,6 +130,7 @@ void App::load_input(const std::string& input) {
 }
 
 void App::update_from_engine() {
+  compare_update();
   if (!engine_.poll()) return;
   const Frame& f = engine_.frame();
   if (f.run != edit_run_ && f.has_snapshot) {  // a new run: the panels show its parameters
@@ -242,6 +258,7 @@ void App::controls_panel(float x, float y, float w, float h) {
     }
     if (ImGui::Button("Load preset")) load_input(presets_[preset_]);
   }
+  compare_panel();
   if (ImGui::CollapsingHeader("Checkpoint")) {
     ImGui::InputText("file", &checkpoint_path_);
     if (ImGui::Button("Save")) engine_.send({Command::save_checkpoint, {}, checkpoint_path_, 0.0});
@@ -264,6 +281,11 @@ void App::controls_panel(float x, float y, float w, float h) {
       ImGui::SameLine();
       ImGui::Checkbox("vortex cells", &params_.vortex_cells);
     }
+    ImGui::Checkbox("ratchet contacts", &params_.ratchet);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("contacts sliding the same way cycle after cycle: slip per cycle as arrows, colour: age "
+                        "(docs/model.md 8.10)");
+    ImGui::SameLine();
     ImGui::Checkbox("contact picture", &params_.embedded);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("at each contact, the two embedded points' displacements over the last cycle");
@@ -307,6 +329,11 @@ void App::plots_panel(float x, float y, float w, float h) {
   const float avail = ImGui::GetContentRegionAvail().y - 3 * ImGui::GetStyle().ItemSpacing.y;
   const float full = ImGui::GetContentRegionAvail().x;
   const float half = std::floor(0.5f * (full - ImGui::GetStyle().ItemSpacing.x));
+  if (compare_running()) {
+    compare_plots(full, avail);
+    ImGui::End();
+    return;
+  }
   pl::plot_widget("##loop", ImVec2(full, std::floor(avail * 0.31f)), pl::loop_axes(),
                   pl::loop_series(series_, cycles, f.period));
   pl::plot_widget("##gamma_p", ImVec2(full, std::floor(avail * 0.19f)), pl::gamma_p_axes(), pl::gamma_p_series(cycles));
@@ -376,10 +403,22 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
                                             f.state == EngineState::preparing ? "preparing the sample ..." : "no sample");
     return;
   }
-  const Snapshot& snap = f.snapshot;
+  if (compare_running()) {
+    compare_views(renderer, x, y, w, h, fb_w, fb_h, s);
+    return;
+  }
+  canvas(renderer, f.snapshot, f.scene.name, params_, x, y, w, h, fb_w, fb_h, s, true);
+}
+
+// One canvas: `snap` drawn with `params` through view_ shifted to the
+// rectangle (x, y, w, h). interactive: the mouse pans and zooms view_ here
+// (every canvas of the compare mode is, so that they move together).
+void App::canvas(draw::Renderer& renderer, const Snapshot& snap, const std::string& title,
+                 const draw::DrawParams& params, float x, float y, float w, float h, int fb_w, int fb_h, float s,
+                 bool hover) {
   ImGuiIO& io = ImGui::GetIO();
-  const std::string caption = draw::wrap_fields(f.scene.name + "   " + draw::snapshot_caption(snap), w - 20);
-  const float lab = params_.walls && params_.wall_labels ? draw::wall_label_height() : 0.0f;
+  const std::string caption = draw::wrap_fields(title + "   " + draw::snapshot_caption(snap), w - 20);
+  const float lab = params.walls && params.wall_labels ? draw::wall_label_height() : 0.0f;
   const float cap = ImGui::CalcTextSize(caption.c_str()).y + 12 + lab, leg = draw::color_legend_height() + 10 + lab;
   // Fit: the box in the area between the caption and the legend strip.
   if (auto_fit_) view_ = draw::ViewTransform::fit(snap.box_w, snap.box_h, x, y + cap, w, h - cap - leg, 12.0);
@@ -402,7 +441,7 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
     }
     if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) auto_fit_ = true;
     // Hovering a disk: what it is and what touches it.
-    if (!ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
+    if (hover && !ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
       const draw::Vec2d wpt = view_.to_world(m.x, m.y);
       const int k = draw::pick_disk(snap, wpt.x, wpt.y);
       if (k >= 0) {
@@ -415,7 +454,7 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
   // The same transform in framebuffer pixels (HiDPI: fb_scale per window pixel).
   draw::ViewTransform fbv = view_;
   fbv.vx *= s, fbv.vy *= s, fbv.vw = std::floor(fbv.vw * s), fbv.vh = std::floor(fbv.vh * s), fbv.scale *= s;
-  draw::DrawParams p = params_;
+  draw::DrawParams p = params;
   p.clear = false;
   const draw::DrawResult r = renderer.draw(snap, p, fbv, fb_w, fb_h);
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
@@ -427,7 +466,7 @@ void App::scene_view(draw::Renderer& renderer, float x, float y, float w, float 
     draw::draw_color_legend(dl, ImVec2(lx, ly), 260, r.scale);
     lx += 270;
   }
-  if (p.contacts || p.vortex) draw::draw_line_legend(dl, ImVec2(lx, ly), p, r);
+  if (p.contacts || p.vortex || p.ratchet) draw::draw_line_legend(dl, ImVec2(lx, ly), p, r);
 }
 
 }  // namespace ratchet::viewer

@@ -23,12 +23,16 @@ struct AppOptions {
   bool run = false;        // start running (a checkpoint otherwise opens paused)
   bool paused = false;     // a new sample stays paused after its preparation
   int hover_disk = -1;     // scripted mode: the pointer rests on this disk (tests the tooltip)
+  std::string compare;     // KEY=VALUE: start in compare mode (compare.cpp); "compare_laws": the preset
+  bool free_running = false;  // compare mode: the two engines not in lock step
+  bool difference = false;    // compare mode: one canvas, B minus A
   int width = 1600, height = 960;
 };
 
 class App {
  public:
-  App(EngineThread& engine, const AppOptions& options);
+  // engine_b and lock: the second engine of the compare mode (compare.cpp), or none.
+  App(EngineThread& engine, const AppOptions& options, EngineThread* engine_b = nullptr, PhaseLock* lock = nullptr);
   ~App();  // waits for screenshots still being encoded
 
   // Takes the newest frame from the engine (if any) and refreshes the plot data.
@@ -41,12 +45,17 @@ class App {
   // reads the framebuffer after ImGui has drawn and hands it to save_screenshot.
   std::string take_screenshot_request();
   void save_screenshot(const std::string& path, int w, int h, std::vector<std::uint8_t> rgb_bottom_up, bool wait);
-  bool has_snapshot() const { return engine_.frame().has_snapshot; }
+  // Scripted mode starts counting frames at this: a snapshot on screen (in
+  // compare mode, both runs' from the shared sample).
+  bool has_snapshot() const { return engine_.frame().has_snapshot && (compare_.stage == CompareStage::off || compare_running()); }
   // Where disk k's centre was drawn in the last frame (window pixels); false
   // before a frame showed it.
   bool pixel_of_disk(int k, float& px, float& py) const;
   // The disk whose tooltip the last frame showed, or -1; and what it said.
   int hovered_disk() const { return hovered_; }
+  // Compare mode: where the two runs are ("" when off), and whether they are
+  // within the lock's slack of each other in cycle phase (always, free-running).
+  std::string compare_report(bool* in_step) const;
   const std::string& hover_text() const { return hover_text_; }
 
  private:
@@ -55,10 +64,35 @@ class App {
   void status_bar(float x, float y, float w, float h);
   void scene_view(draw::Renderer& renderer, float x, float y, float w, float h, int fb_w, int fb_h, float fb_scale);
   void send_scene();
+  void canvas(draw::Renderer& renderer, const Snapshot& snap, const std::string& title, const draw::DrawParams& params,
+              float x, float y, float w, float h, int fb_w, int fb_h, float fb_scale, bool hover);
+  // Compare mode (compare.cpp).
+  enum class CompareStage { off, preparing, saving, running };
+  struct CompareParams {  // what the compare panel edits
+    int key = 0;          // into compare_keys()
+    std::string value = "objective";
+    bool lock_step = true;
+    bool difference = false;
+    CompareStage stage = CompareStage::off;
+    std::string assignment;  // of the comparison running
+    std::string sample;      // the shared checkpoint
+    std::uint64_t a_run = 0;  // engine A's run before the new sample
+  };
+  void compare_panel();
+  void compare_update();
+  bool compare_running() const;
+  void start_compare(const Scene& a, const std::string& assignment);
+  void compare_views(draw::Renderer& renderer, float x, float y, float w, float h, int fb_w, int fb_h, float fb_scale);
+  void compare_plots(float full, float avail);
   void load_input(const std::string& input);
   void note(const std::string& m);
 
   EngineThread& engine_;
+  EngineThread* engine_b_ = nullptr;
+  PhaseLock* lock_ = nullptr;
+  CompareParams compare_;
+  std::vector<SeriesSample> series_b_;
+  std::uint64_t series_b_run_ = ~0ull;
   AppOptions options_;
   Scene edit_;                   // the parameters as being edited
   std::uint64_t edit_run_ = ~0ull;

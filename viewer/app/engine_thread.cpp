@@ -64,7 +64,15 @@ struct EngineThread::Worker {
   std::int64_t rate_steps0 = 0;
   double steps_per_s = 0.0;
 
+  PhaseLock* lock = nullptr;
+  int side = 0;
   Worker(CommandQueue<Command>& c, TripleBuffer<Frame>& f) : commands(c), frames(f) {}
+
+  double phase() const {
+    return sim && sim->prepared()
+               ? sim->cycle() + static_cast<double>(sim->step_in_cycle()) / static_cast<double>(sim->scales().steps_per_cycle)
+               : 0.0;
+  }
 
   void say(const std::string& m) {
     message = m;
@@ -271,7 +279,10 @@ struct EngineThread::Worker {
 
   void apply(Command& c) {
     switch (c.kind) {
-      case Command::new_sample: new_sample(c.scene); break;
+      case Command::new_sample:
+        new_sample(c.scene);
+        if (lock) lock->set(side, phase());
+        break;
       case Command::set_scene: set_scene(c.scene); break;
       case Command::run:
         run_after_prep = true;
@@ -301,7 +312,10 @@ struct EngineThread::Worker {
           say(e.what());
         }
         break;
-      case Command::load_checkpoint: load_checkpoint(c.path); break;
+      case Command::load_checkpoint:
+        load_checkpoint(c.path);
+        if (lock) lock->set(side, phase());
+        break;
       case Command::set_speed:
         speed = c.value;
         step_credit = 0.0;
@@ -332,8 +346,13 @@ struct EngineThread::Worker {
     long long n = 0;
     try {
       while (allowed < 0 || n < allowed) {
+        if (lock && !lock->may_step(side)) {  // ahead of the other engine: let it catch up
+          if (n == 0) commands.wait_for(std::chrono::milliseconds(1));
+          break;
+        }
         const bool ended = sim->step();
         ++n;
+        if (lock) lock->set(side, phase());
         if (ended) {
           on_cycle_end();
           if (to_cycle_end) {
@@ -381,7 +400,9 @@ struct EngineThread::Worker {
   }
 };
 
-EngineThread::EngineThread() : worker_(std::make_unique<Worker>(commands_, frames_)) {
+EngineThread::EngineThread(PhaseLock* lock, int side) : worker_(std::make_unique<Worker>(commands_, frames_)) {
+  worker_->lock = lock;
+  worker_->side = side;
   thread_ = std::thread([this] { worker_->loop(); });
 }
 

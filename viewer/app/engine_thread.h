@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "command_queue.h"
+#include "phase_lock.h"
 #include "ratchet/records.h"
 #include "ratchet/scene.h"
 #include "ratchet/snapshot.h"
@@ -77,7 +78,8 @@ struct Command {
 
 class EngineThread {
  public:
-  EngineThread();
+  // lock: shared with a second engine (compare mode), this one its `side` (0 or 1).
+  explicit EngineThread(PhaseLock* lock = nullptr, int side = 0);
   ~EngineThread();  // quits and joins
   EngineThread(const EngineThread&) = delete;
   EngineThread& operator=(const EngineThread&) = delete;

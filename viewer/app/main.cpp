@@ -108,6 +108,11 @@ int main(int argc, char** argv) {
   cli.add_flag("--report-fps", report_fps, "scripted: print the median frame time of the --frames frames");
   cli.add_flag("--run", o.run, "start running (checkpoints otherwise open paused)");
   cli.add_flag("--paused", o.paused, "stay paused after preparing a new sample");
+  cli.add_option("--compare", o.compare,
+                 "KEY=VALUE: two runs of one prepared sample, A the scene and B with this key, side by side "
+                 "(or compare_laws: the default scene under the classic and the objective law)");
+  cli.add_flag("--free-running", o.free_running, "compare mode: the two engines not in lock step by cycle phase");
+  cli.add_flag("--difference", o.difference, "compare mode: one canvas, the displacement of B minus A");
   // The panels, plots and status bar fit whole from 1280x800 up (at 1280x720
   // the energy legend is cut): smaller windows are refused, not drawn cut.
   constexpr int kMinWidth = 1280, kMinHeight = 800;
@@ -173,8 +178,10 @@ int main(int argc, char** argv) {
   int status = 0;
   {
     draw::Renderer renderer;
-    viewer::EngineThread engine;
-    viewer::App app(engine, o);
+    // The second engine and the lock of the compare mode: idle threads otherwise.
+    viewer::PhaseLock lock;
+    viewer::EngineThread engine(&lock, 0), engine_b(&lock, 1);
+    viewer::App app(engine, o, &engine_b, &lock);
     int shown = 0;
     const auto start = std::chrono::steady_clock::now();
     FrameTimes times;
@@ -264,6 +271,12 @@ int main(int argc, char** argv) {
                      app.hovered_disk() < 0 ? "no tooltip" : ("disk " + std::to_string(app.hovered_disk()) + "'s tooltip").c_str());
         status = 1;
       }
+    }
+    if (scripted && !o.compare.empty() && status == 0) {
+      bool in_step = false;
+      const std::string r = app.compare_report(&in_step);
+      std::printf("ratchet-viewer: %s\n", r.empty() ? "compare: not running" : r.c_str());
+      if (r.empty() || !in_step) status = 1;
     }
     if (scripted && !o.screenshot.empty() && status == 0) {
       std::FILE* f = std::fopen(o.screenshot.c_str(), "rb");
