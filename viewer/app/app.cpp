@@ -328,7 +328,6 @@ void App::plots_panel(float x, float y, float w, float h) {
   namespace pl = draw::plot;
   const float avail = ImGui::GetContentRegionAvail().y - 3 * ImGui::GetStyle().ItemSpacing.y;
   const float full = ImGui::GetContentRegionAvail().x;
-  const float half = std::floor(0.5f * (full - ImGui::GetStyle().ItemSpacing.x));
   if (compare_running()) {
     compare_plots(full, avail);
     ImGui::End();
@@ -340,9 +339,13 @@ void App::plots_panel(float x, float y, float w, float h) {
   pl::plot_widget("##sliding", ImVec2(full, std::floor(avail * 0.16f)), pl::sliding_axes(f.period),
                   pl::sliding_series(series_, f.period));
   pl::plot_widget("##energy", ImVec2(full, std::floor(avail * 0.17f)), pl::energy_axes(), pl::energy_series(cycles));
-  pl::plot_widget("##m_r", ImVec2(half, std::floor(avail * 0.17f)), pl::m_r_axes(), pl::m_r_series(cycles));
+  // The bottom row in thirds: M_R, zeta, and the ratchet contacts per cycle.
+  const float third = std::floor((full - 2 * ImGui::GetStyle().ItemSpacing.x) / 3);
+  pl::plot_widget("##m_r", ImVec2(third, std::floor(avail * 0.17f)), pl::m_r_axes(), pl::m_r_series(cycles));
   ImGui::SameLine();
-  pl::plot_widget("##zeta", ImVec2(half, std::floor(avail * 0.17f)), pl::zeta_axes(), pl::zeta_series(cycles));
+  pl::plot_widget("##zeta", ImVec2(third, std::floor(avail * 0.17f)), pl::zeta_axes(), pl::zeta_series(cycles));
+  ImGui::SameLine();
+  pl::plot_widget("##ratchet", ImVec2(third, std::floor(avail * 0.17f)), ratchet_axes(), ratchet_series(cycles));
   ImGui::End();
 }
 

@@ -11,6 +11,7 @@
 
 #include "engine_thread.h"
 #include "ratchet/draw/draw_params.h"
+#include "ratchet/draw/plots.h"
 #include "ratchet/draw/renderer.h"
 #include "ratchet/draw/view.h"
 
@@ -117,6 +118,10 @@ class App {
   int hovered_ = -1;
   std::string hover_text_;
 };
+
+// The number of ratchet contacts per cycle (docs/model.md §8.10), for the plots.
+std::vector<draw::plot::Series> ratchet_series(const std::vector<CycleRecord>& c);
+draw::plot::Axes ratchet_axes();
 
 // What ratchet run checks before it runs, for the input given on the command
 // line: the scene (keys, ranges, the sample, the time step's bound) or the

@@ -51,6 +51,22 @@ std::vector<draw::plot::Series> recolor(std::vector<draw::plot::Series> v, ImU32
 
 }  // namespace
 
+std::vector<draw::plot::Series> ratchet_series(const std::vector<CycleRecord>& c) {
+  draw::plot::Series s;
+  s.name = "ratchet contacts";
+  s.markers = c.size() <= 60;
+  s.monotonic_x = true;
+  for (const auto& r : c) s.x.push_back(r.cycle), s.y.push_back(r.ratchet_contacts);
+  return c.empty() ? std::vector<draw::plot::Series>{} : std::vector<draw::plot::Series>{s};
+}
+
+draw::plot::Axes ratchet_axes() {
+  draw::plot::Axes a = draw::plot::gamma_p_axes();
+  a.title = "ratchet contacts";
+  a.ylabel = "count";
+  return a;
+}
+
 bool App::compare_running() const { return compare_.stage == CompareStage::running && engine_b_; }
 
 void App::start_compare(const Scene& a, const std::string& assignment) {
@@ -246,7 +262,7 @@ void App::compare_plots(float full, float avail) {
   loops.insert(loops.end(), loops_b.begin(), loops_b.end());
   pl::Axes loop_axes = pl::loop_axes();
   loop_axes.title += "  (A blue, B orange)";
-  pl::plot_widget("##loop_ab", ImVec2(full, std::floor(avail * 0.25f)), loop_axes, loops);
+  pl::plot_widget("##loop_ab", ImVec2(full, std::floor(avail * 0.27f)), loop_axes, loops);
   // gamma_P of both, and B - A per cycle.
   auto gp = both(pl::gamma_p_series(ca), pl::gamma_p_series(cb));
   pl::Series diff;
@@ -257,11 +273,11 @@ void App::compare_plots(float full, float avail) {
     diff.x.push_back(ca[k].cycle);
     diff.y.push_back(cb[k].gamma_p - ca[k].gamma_p);
   }
-  pl::plot_widget("##gamma_p_ab", ImVec2(full, std::floor(avail * 0.17f)), legend(pl::gamma_p_axes()), gp);
+  pl::plot_widget("##gamma_p_ab", ImVec2(full, std::floor(avail * 0.19f)), legend(pl::gamma_p_axes()), gp);
   pl::Axes da = pl::gamma_p_axes();
   da.title = "difference of the permanent strain";
   da.ylabel = "gamma_P(B) - gamma_P(A)";
-  pl::plot_widget("##d_gamma_p", ImVec2(full, std::floor(avail * 0.13f)), da,
+  pl::plot_widget("##d_gamma_p", ImVec2(full, std::floor(avail * 0.16f)), da,
                   diff.x.empty() ? std::vector<pl::Series>{} : std::vector<pl::Series>{diff});
   auto energy = [](const std::vector<CycleRecord>& c) {  // dissipation per cycle
     pl::Series s;
@@ -273,25 +289,13 @@ void App::compare_plots(float full, float avail) {
   pl::Axes ea = pl::energy_axes();
   ea.title = "dissipation per cycle";
   ea.legend = true;
-  pl::plot_widget("##energy_ab", ImVec2(full, std::floor(avail * 0.13f)), ea, both(energy(ca), energy(cb)));
-  const float half = std::floor(0.5f * (full - ImGui::GetStyle().ItemSpacing.x));
-  pl::plot_widget("##m_r_ab", ImVec2(half, std::floor(avail * 0.16f)), legend(pl::m_r_axes()),
-                  both(pl::m_r_series(ca), pl::m_r_series(cb)));
+  pl::plot_widget("##energy_ab", ImVec2(full, std::floor(avail * 0.16f)), ea, both(energy(ca), energy(cb)));
+  const float third = std::floor((full - 2 * ImGui::GetStyle().ItemSpacing.x) / 3), h = std::floor(avail * 0.18f);
+  pl::plot_widget("##m_r_ab", ImVec2(third, h), pl::m_r_axes(), both(pl::m_r_series(ca), pl::m_r_series(cb)));
   ImGui::SameLine();
-  pl::plot_widget("##zeta_ab", ImVec2(half, std::floor(avail * 0.16f)), legend(pl::zeta_axes()),
-                  both(pl::zeta_series(ca), pl::zeta_series(cb)));
-  auto ratchet = [](const std::vector<CycleRecord>& c) {
-    pl::Series s;
-    s.name = "ratchet contacts";
-    s.markers = true;
-    for (const auto& r : c) s.x.push_back(r.cycle), s.y.push_back(r.ratchet_contacts);
-    return c.empty() ? std::vector<pl::Series>{} : std::vector<pl::Series>{s};
-  };
-  pl::Axes ra = pl::gamma_p_axes();
-  ra.title = "ratchet contacts";
-  ra.ylabel = "count";
-  ra.legend = true;
-  pl::plot_widget("##ratchet_ab", ImVec2(full, std::floor(avail * 0.12f)), ra, both(ratchet(ca), ratchet(cb)));
+  pl::plot_widget("##zeta_ab", ImVec2(third, h), pl::zeta_axes(), both(pl::zeta_series(ca), pl::zeta_series(cb)));
+  ImGui::SameLine();
+  pl::plot_widget("##ratchet_ab", ImVec2(third, h), ratchet_axes(), both(ratchet_series(ca), ratchet_series(cb)));
 }
 
 }  // namespace ratchet::viewer
