@@ -3,6 +3,7 @@
 // a checkpoint, build and prepare a new sample, abandon a preparation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -124,6 +125,33 @@ TEST(EngineThread, ErrorsAreReportedNotThrown) {
   EXPECT_FALSE(e.frame().has_snapshot);
   e.send({Command::step, {}, {}, 0.0});  // nothing to step: ignored
   e.send({Command::save_checkpoint, {}, "/tmp/never.bin", 0.0});
+}
+
+// Two engines on one PhaseLock (the compare mode): with the lock on, the
+// unlimited one waits for the one held to 3000 steps/s, so their cycle
+// phases stay within the slack; with it off, the unlimited one runs ahead.
+TEST(EngineThread, PhaseLockKeepsTwoEnginesTogether) {
+  PhaseLock lock;
+  EngineThread a(&lock, 0), b(&lock, 1);
+  for (EngineThread* e : {&a, &b}) e->send({Command::load_checkpoint, {}, kInput, 0.0});
+  for (EngineThread* e : {&a, &b})
+    ASSERT_TRUE(wait_for(*e, [](const Frame& f) { return f.has_snapshot && f.state == EngineState::paused; }));
+  const double per_step = 1.0 / static_cast<double>(a.frame().steps_per_cycle);
+  b.send({Command::set_speed, {}, {}, 3000.0});
+  lock.on = true;
+  a.send({Command::run, {}, {}, 0.0});
+  b.send({Command::run, {}, {}, 0.0});
+  double widest = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1500)) {
+    widest = std::max(widest, lock.phase[0].load() - lock.phase[1].load());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  // A checks before each step: it is never more than the slack and one step ahead.
+  EXPECT_LE(widest, lock.slack + per_step);
+  EXPECT_GT(lock.phase[1].load(), 2.0 + 1000 * per_step);  // B did run (about 4500 steps)
+  lock.on = false;
+  ASSERT_TRUE(wait_for(a, [&](const Frame&) { return lock.phase[0].load() - lock.phase[1].load() > 10 * lock.slack; }));
 }
 
 }  // namespace
