@@ -43,3 +43,8 @@ while read -r view size; do
   env -u DISPLAY "$build/headless/ratchet-snapshot" "$input" --view "$view" --size "$size" --out "$golden/$view.png" --quiet
   echo "wrote $golden/$view.png ($size)"
 done < "$golden/manifest.txt"
+# The pair of `ratchet snapshot --compare` (tests/images/test_compare_view.cpp):
+# the input's scene prepared once, two cycles under each law, side by side.
+env -u DISPLAY "$build/headless/ratchet-snapshot" "$input/scene.json" --compare contact.tangential=objective --cycles 2 \
+  --view ratchet --size 960x480 --out "$golden/compare_ratchet.png" --quiet
+echo "wrote $golden/compare_ratchet.png (960x480)"

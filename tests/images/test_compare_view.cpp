@@ -113,6 +113,20 @@ TEST(SnapshotCompare, PairIsOneSampleTwiceAndDeterministic) {
   EXPECT_EQ(read_png(dir + "/difference.png").w, 480);
 }
 
+// The pair as scripts/regen_goldens.sh renders it: the image tests' scene,
+// two cycles under each law, the ratchet view side by side.
+TEST(SnapshotCompare, PairMatchesItsGolden) {
+  const std::string out_png = out_dir() + "/compare_ratchet.png";
+  std::string out;
+  ASSERT_EQ(0, run("'" + golden_dir() + "/input/scene.json' --compare contact.tangential=objective --cycles 2 --view "
+                   "ratchet --size 960x480 --quiet --out '" + out_png + "'", &out)) << out;
+  const Image got = read_png(out_png), want = read_png(golden_dir() + "/compare_ratchet.png");
+  ASSERT_GT(want.w, 0) << "scripts/regen_goldens.sh writes assets/golden/compare_ratchet.png";
+  const Diff diff = compare(got, want, kThreshold);
+  EXPECT_TRUE(within_tolerance(diff)) << "max " << diff.max << ", mean " << diff.mean << ", " << diff.over
+                                      << " pixels off; picture: " << out_png << " (if intended: scripts/regen_goldens.sh)";
+}
+
 TEST(SnapshotCompare, BadUseIsRefused) {
   const std::string scene = tiny_scene(), dir = out_dir();
   std::string out;
