@@ -170,11 +170,15 @@ void RatchetTracker::load(BinaryReader& b, std::size_t disks) {
   runs_ = b.get_vec<Run>();
   const auto n = b.get<std::uint64_t>();
   if (n > (1u << 26)) b.fail("implausible ratchet-contact count");
-  last_.resize(n);
-  for (RatchetContact& c : last_) {
+  // Entry by entry: a crafted count runs out of data before it allocates much.
+  last_.clear();
+  last_.reserve(std::min<std::uint64_t>(n, 1u << 12));
+  for (std::uint64_t k = 0; k < n; ++k) {
+    RatchetContact c;
     c.i = b.get<int>(), c.j = b.get<int>(), c.cx = b.get<double>(), c.cy = b.get<double>();
     c.nx = b.get<double>(), c.ny = b.get<double>(), c.slip = b.get<double>();
     c.dissipation = b.get<double>(), c.age = b.get<int>();
+    last_.push_back(c);
   }
   const int nd = static_cast<int>(disks);
   for (const auto* v : {&px_, &py_, &pphi_})
