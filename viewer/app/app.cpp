@@ -152,7 +152,10 @@ void App::update_from_engine() {
   }
 }
 
-void App::send_scene() { engine_.send({Command::set_scene, edit_, {}, 0.0}); }
+void App::send_scene() {
+  engine_.send({Command::set_scene, edit_, {}, 0.0});
+  compare_send_scene();  // B gets the same change, its key kept
+}
 
 std::string App::take_screenshot_request() {
   std::string s;

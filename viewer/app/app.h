@@ -81,6 +81,7 @@ class App {
   };
   void compare_panel();
   void compare_update();
+  void compare_send_scene();
   bool compare_running() const;
   void start_compare(const Scene& a, const std::string& assignment);
   void compare_views(draw::Renderer& renderer, float x, float y, float w, float h, int fb_w, int fb_h, float fb_scale);

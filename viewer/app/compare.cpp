@@ -155,6 +155,18 @@ std::string App::compare_report(bool* in_step) const {
   return out;
 }
 
+// A live change made in the panels applies to both runs: B gets the edited
+// parameters with its key set again (a change of that key itself then
+// applies to A only, which is what makes the two differ).
+void App::compare_send_scene() {
+  if (!compare_running()) return;
+  try {
+    engine_b_->send({Command::set_scene, compare_scene(edit_, compare_.assignment), {}, 0.0});
+  } catch (const std::exception& e) {  // A now has B's value: the two runs are the same law
+    note(std::string("B not changed: ") + e.what());
+  }
+}
+
 void App::compare_panel() {
   if (!engine_b_ || !ImGui::CollapsingHeader("Compare (two runs of one sample)", compare_.stage != CompareStage::off
                                                                                      ? ImGuiTreeNodeFlags_DefaultOpen
