@@ -103,6 +103,9 @@ row CLI "--cycles abc" -- "$R" run n400 --cycles abc
 row CLI "no subcommand" -- "$R"
 row CLI "dashboard smaller than 960x600" -- "$R" snapshot good --view dashboard --size 400x300 --out d.png --quiet
 row CLI "viewer window below 1280x800" -- "$V" --width 1024 --height 700 --frames 1
+row CLI "--compare with a key the sample fixes" -- "$R" run n400 --quiet --compare contact.k_n=3e6 --out c1
+row CLI "--compare with the scene's own value" -- "$R" run n400 --quiet --compare contact.tangential=classic --out c1
+row CLI "snapshot --compare with a plot view" -- "$R" snapshot n400 --compare contact.mu=0.2 --view loop --out c.png --quiet
 row output "existing run, no --force" -- "$R" run "${ok_run[@]}" --out good
 touch afile
 row output "directory under a regular file" -- "$R" run "${ok_run[@]}" --out afile/run
