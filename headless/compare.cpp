@@ -21,9 +21,10 @@ int run_compare(const Scene& scene, const CompareOptions& opt, const CompareDriv
   Simulation::time_scales(scene);
   Simulation::time_scales(b_scene);
   const fs::path dir = opt.dir;
-  if (fs::exists(dir / "compare.csv") && !opt.force)
-    throw std::invalid_argument("'" + opt.dir + "' holds a comparison already (compare.csv): choose another --out, "
-                                "or pass --force to overwrite it");
+  for (const char* f : {"compare.csv", "A/cycles.csv", "B/cycles.csv"})
+    if (fs::exists(dir / f) && !opt.force)
+      throw std::invalid_argument("'" + opt.dir + "' holds a comparison already (" + f +
+                                  "): choose another --out, or pass --force to overwrite it");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create output directory '" + opt.dir + "': " + ec.message());

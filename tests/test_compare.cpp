@@ -46,6 +46,12 @@ TEST(Compare, OnePackingTwoLaws) {
   ASSERT_EQ(0, run("run " + scene.string() + " --quiet" + cmp + " --out " + (tmp / "two").string()));
   for (const char* f : {"A/cycles.csv", "B/cycles.csv", "A/series.csv", "B/series.csv", "compare.csv"})
     EXPECT_EQ(slurp(tmp / "one" / f), slurp(tmp / "two" / f)) << f;
+  // Again into the same directory: refused before anything runs, unless --force.
+  std::string out;
+  const std::string before = slurp(tmp / "one" / "A" / "cycles.csv");
+  EXPECT_EQ(2, run("run " + scene.string() + " --quiet" + cmp + " --out " + (tmp / "one").string(), &out));
+  EXPECT_NE(out.find("holds a comparison already"), std::string::npos) << out;
+  EXPECT_EQ(before, slurp(tmp / "one" / "A" / "cycles.csv"));
   // A: the scene run from the prepared sample, and the scene run directly.
   ASSERT_EQ(0, run("run " + scene.string() + " --quiet --set particles.packing=" +
                    (tmp / "one" / "prepared.ckpt").string() + " --set prep.start=as_prepared --out " +
