@@ -19,7 +19,6 @@
 #include "ratchet/durable_file.h"
 #include "ratchet/rattlers.h"
 #include "ratchet/scene_io.h"
-#include "ratchet/vortex.h"
 #include "run_checks.h"
 #include "world.h"
 
@@ -779,35 +778,13 @@ bool Simulation::step() {
   rec.ratchet_contacts = rs.count;
   rec.ratchet_dissipation = rs.dissipation_share;
   rec.ratchet_age = rs.mean_age;
-  if (scene_.output.fields && !m.field_dx.empty()) ratchet_at_cells(rec, K);
+  if (scene_.output.fields && !m.field_dx.empty())
+    ratchet_at_cells(snapshot(false), w.disks, w.contacts, m.ratchet.last(), K, rec.ratchet_in_cells,
+                     rec.contacts_in_cells);
   m.records.push_back(rec);
   ++m.cycle;
   m.cycle_step = 0;
   return true;
-}
-
-// Where the cycle's ratchet contacts, and all its contacts, sit against the
-// vortex cells of its field: the cells as the run's own files find them (the
-// same call on the same input-order arrays as RunVortex).
-void Simulation::ratchet_at_cells(CycleRecord& rec, int K) const {
-  const Impl& m = *impl_;
-  const Snapshot s = snapshot(false);
-  const VortexCells cells = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, VortexParams{}, s.rattler);
-  std::vector<double> x, y;
-  for (const RatchetContact& c : m.ratchet.last())
-    if (c.age >= K) x.push_back(c.cx), y.push_back(c.cy);
-  rec.ratchet_in_cells = fraction_at_cells(cells, x, y);
-  x.clear(), y.clear();
-  const Disks& d = m.world.disks;
-  for (const Pair& p : m.world.contacts.pairs) {
-    if (!p.touching) continue;
-    const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
-    const double dist = std::hypot(dx, dy);
-    const double a = lens(d.r[p.i], d.r[p.j], dist).a_i;
-    x.push_back(d.x[p.i] - (dist > 0 ? a * dx / dist : a));
-    y.push_back(d.y[p.i] - (dist > 0 ? a * dy / dist : 0.0));
-  }
-  rec.contacts_in_cells = fraction_at_cells(cells, x, y);
 }
 
 void Simulation::run_cycle() {

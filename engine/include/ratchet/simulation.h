@@ -133,7 +133,6 @@ class Simulation {
   void begin_loading();
   void adopt_prepared();
   void prepare_to_solid_fraction(const std::function<bool(double)>& progress);
-  void ratchet_at_cells(CycleRecord& rec, int K) const;
   Scene scene_;
   TimeScales scales_;
   std::unique_ptr<Impl> impl_;

@@ -7,6 +7,7 @@
 
 #include "contact_law.h"
 #include "io/binary.h"
+#include "ratchet/snapshot.h"
 #include "ratchet/vortex.h"
 
 namespace ratchet {
@@ -206,6 +207,25 @@ double fraction_at_cells(const VortexCells& cells, const std::vector<double>& x,
     at += hit;
   }
   return static_cast<double>(at) / static_cast<double>(x.size());
+}
+
+void ratchet_at_cells(const Snapshot& s, const Disks& d, const ContactList& c, const std::vector<RatchetContact>& last,
+                      int K, double& ratchet_fraction, double& contacts_fraction) {
+  const VortexCells cells = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, VortexParams{}, s.rattler);
+  std::vector<double> x, y;
+  for (const RatchetContact& r : last)
+    if (r.age >= K) x.push_back(r.cx), y.push_back(r.cy);
+  ratchet_fraction = fraction_at_cells(cells, x, y);
+  x.clear(), y.clear();
+  for (const Pair& p : c.pairs) {
+    if (!p.touching) continue;
+    const double dx = d.x[p.i] - d.x[p.j], dy = d.y[p.i] - d.y[p.j];
+    const double dist = std::hypot(dx, dy);
+    const double a = lens(d.r[p.i], d.r[p.j], dist).a_i;
+    x.push_back(d.x[p.i] - (dist > 0 ? a * dx / dist : a));
+    y.push_back(d.y[p.i] - (dist > 0 ? a * dy / dist : 0.0));
+  }
+  contacts_fraction = fraction_at_cells(cells, x, y);
 }
 
 }  // namespace ratchet

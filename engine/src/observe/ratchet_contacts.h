@@ -18,6 +18,7 @@ namespace ratchet {
 
 class BinaryWriter;
 class BinaryReader;
+struct Snapshot;
 
 class RatchetTracker {
  public:
@@ -69,5 +70,12 @@ class RatchetTracker {
   std::vector<Run> runs_;               // sorted by (i, j)
   std::vector<RatchetContact> last_;
 };
+
+// Where a cycle's ratchet contacts (age >= K in `last`), and all its touching
+// contacts, sit against the vortex cells of its field: the cells found as the
+// run's own files find them (RunVortex: the snapshot's input-order arrays,
+// the default parameters, its rattlers left out); fraction_at_cells of each.
+void ratchet_at_cells(const Snapshot& s, const Disks& d, const ContactList& c, const std::vector<RatchetContact>& last,
+                      int K, double& ratchet_fraction, double& contacts_fraction);
 
 }  // namespace ratchet
