@@ -23,7 +23,7 @@ struct ReportOptions {
   std::string out;            // default DIR/report
   int run = -1;               // the run shown in the single-run figures; -1: the first finished
   std::string size = "900x640";
-  std::string window = "as_run";  // as_run | steady (docs/model.md §8.10)
+  std::string window = "as_run";  // as_run | steady (docs/model.md §8.11)
   bool no_figures = false;
   bool quiet = false;
 };

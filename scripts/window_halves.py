@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Is a sweep's run steady over its second half? For each finished run of
-SWEEP_DIR/runs/ (an independent numpy implementation of): the MSER cuts (docs/model.md §8.10) of M_R, the dissipation
+SWEEP_DIR/runs/ (an independent numpy implementation of): the MSER cuts (docs/model.md §8.11) of M_R, the dissipation
 per cycle and the gamma_P increment, and M_R, the dissipation and the fitted
 rate over the two quarters of the second half (cycles n/2+1..3n/4 and
 3n/4+1..n). A steady run has cuts below n/2 and quarters that agree.
