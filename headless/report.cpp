@@ -150,7 +150,7 @@ std::vector<CycleRecord> records_of(const Columns& c) {
 }
 
 // --window steady: the run's regime, rate and means over the steady window
-// (docs/model.md §8.10) found from its cycles.csv, in place of its summary's.
+// (docs/model.md §8.11) found from its cycles.csv, in place of its summary's.
 void use_steady_window(Run& r, const AnalysisParams& analysis) {
   const std::vector<CycleRecord> rec = records_of(r.cycles);
   AnalysisParams a = analysis;
@@ -302,7 +302,7 @@ int run_report(const ReportOptions& o) {
           for (const Run* r : g) reg[r->row.value("regime", "?")]++;
           for (const auto& [n, k] : reg) p.regimes += (p.regimes.empty() ? "" : ", ") + n + " " + std::to_string(k);
           // The windows' first cycles (min-max over the samples), their
-          // last, and how many were steady (docs/model.md §8.10).
+          // last, and how many were steady (docs/model.md §8.11).
           int wlo = 1 << 30, whi = 0, last = 0, steady = 0, windows = 0;
           for (const Run* r : g) {
             if (!r->row.contains("window_first") || !r->row["window_first"].is_number()) continue;
@@ -698,17 +698,17 @@ int run_report(const ReportOptions& o) {
 #endif
     }
     std::string md = "# Report: " + table.value("sweep", std::string("sweep")) + "\n\nMade by `ratchet report " +
-                     dir.string() + "` from `table.json` (" + std::to_string(runs.size()) + " finished runs, " +
+                     dir.string() + (o.window == "as_run" ? "" : " --window " + o.window) + "` from `table.json` (" + std::to_string(runs.size()) + " finished runs, " +
                      std::to_string(unfinished) + " not finished). Disks: " + std::to_string(runs.front().row.value("n_disks", 0)) +
                      "; seeds:";
     for (int s : seeds) md += " " + std::to_string(s);
     md += o.window == "steady"
               ? ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
-                "run over its steady window, found from its cycles.csv by the MSER rule (docs/model.md §8.10; "
+                "run over its steady window, found from its cycles.csv by the MSER rule (docs/model.md §8.11; "
                 "`window`: the first cycles over the samples .. the last, and how many levelled off before half "
                 "the run), compression-positive.\n"
               : ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
-                "run over its own window (summary.json `window`, docs/model.md §8.10), compression-positive.\n";
+                "run over its own window (summary.json `window`, docs/model.md §8.11), compression-positive.\n";
     md += "Each plot is also written as SVG (same name, `.svg`); the paper's law is drawn in grey beside ours "
           "(its exponent through our mean where the paper gives no prefactor).\n";
     md += md_tables + bl_md + regime_md + loop_md + vortex_md;

@@ -3,7 +3,7 @@ include(GoogleTest)
 # listed below), the ratchet command driven as a user does (cli), and the
 # bits a scene gives (determinism: thread counts alike, the shipped scenes'
 # golden state hashes). Render and viewer tests: tests/images/, viewer/app/.
-set(RATCHET_CLI_TEST_SOURCES test_cli.cpp test_cli_input.cpp test_sweep.cpp test_vortex_cmd.cpp)
+set(RATCHET_CLI_TEST_SOURCES test_cli.cpp test_cli_input.cpp test_compare.cpp test_sweep.cpp test_vortex_cmd.cpp)
 set(RATCHET_DETERMINISM_TEST_SOURCES test_determinism.cpp test_state_hash.cpp)
 file(GLOB RATCHET_ENGINE_TEST_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM RATCHET_ENGINE_TEST_SOURCES ${RATCHET_CLI_TEST_SOURCES} ${RATCHET_DETERMINISM_TEST_SOURCES})

@@ -1,4 +1,4 @@
-// The steady window (docs/model.md §8.10, ratchet/steady_window.h): the MSER
+// The steady window (docs/model.md §8.11, ratchet/steady_window.h): the MSER
 // truncation on series whose answer is known in closed form, and the window
 // of synthetic runs with a post-compaction transient.
 #include <gtest/gtest.h>

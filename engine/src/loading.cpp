@@ -37,6 +37,7 @@ static void begin_cycle(Simulation::Impl& m, const Scene& sc) {
   m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
   m.cycle_rattler.assign(w.disks.size(), 0);
   m.add_rattlers(sc);
+  m.ratchet.begin_cycle(w.disks, w.contacts, m.ratchet_law());
   if (w.ledger) {
     m.e_kin0 = w.kinetic_energy();
     m.e_el0 = w.elastic_energy();
@@ -159,6 +160,7 @@ bool Simulation::step() {
   if (k % every == 0) {
     m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
     m.add_rattlers(scene_);
+    m.ratchet.sample(w.disks, w.contacts, m.ratchet_law());
   }
   if (m.sink && k % (spc / scene_.output.series_per_cycle) == 0) m.sink(sample());
   if (2 * k == spc) {
@@ -195,6 +197,14 @@ bool Simulation::step() {
     rec.imbalance = rec.work - rec.d_kinetic - rec.d_elastic - rec.friction - rec.viscous;
   }
   end_cycle_fields(m, scene_);
+  const int K = scene_.analysis.ratchet_cycles;
+  const RatchetStats rs = m.ratchet.end_cycle(w.disks, scene_.analysis.ratchet_slip * m.r_mean, K);
+  rec.ratchet_contacts = rs.count;
+  rec.ratchet_dissipation = rs.dissipation_share;
+  rec.ratchet_age = rs.mean_age;
+  if (scene_.output.fields && !m.field_dx.empty())
+    ratchet_at_cells(snapshot(false), w.disks, w.contacts, m.ratchet.last(), K, rec.ratchet_in_cells,
+                     rec.contacts_in_cells);
   m.records.push_back(rec);
   ++m.cycle;
   m.cycle_step = 0;

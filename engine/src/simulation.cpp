@@ -226,6 +226,8 @@ Snapshot Simulation::snapshot(bool with_contacts) const {
   s.sigma2_wall = m.wall_stress(1);
   s.p0 = scene_.loading.p0 * scene_.contact.k_n;
   s.embedded = m.contact_disp;
+  s.ratchet = m.ratchet.last();
+  s.ratchet_cycles = scene_.analysis.ratchet_cycles;
   // Every per-disk array in input order: internal disk k is input disk d.id[k].
   const std::size_t n = d.size();
   s.x = input_order(d, d.x), s.y = input_order(d, d.y), s.r = input_radii(d), s.phi = input_order(d, d.phi);

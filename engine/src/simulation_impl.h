@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "observe/cycle_analysis.h"
+#include "observe/ratchet_contacts.h"
 #include "ratchet/rattlers.h"
 #include "ratchet/simulation.h"
 #include "run_checks.h"
@@ -48,6 +49,7 @@ struct Simulation::Impl {
   // of the last completed cycle (what its displacement field is read with).
   std::vector<std::uint8_t> cycle_rattler, last_rattler;
   PackingState prep_state;      // at the start of cyclic loading
+  RatchetTracker ratchet;       // ratchet contacts (docs/model.md §8.10)
   bool from_prepared = false;   // prep.start = as_prepared: the state is the checkpoint's
 
   // The rattlers at this instant (internal order).
@@ -93,6 +95,7 @@ struct Simulation::Impl {
     for (std::size_t k = 0; k < now.size(); ++k) cycle_rattler[k] |= now[k];
   }
 
+  RatchetTracker::Law ratchet_law() const { return {world.law.law, world.law.k_t}; }
   double eps(int k) const { return (L0[k] - world.walls.L[k]) / L0[k]; }
   double wall_stress(int k) const { return world.walls.f_disks[k] / world.walls.L[1 - k]; }
   double sliding_fraction() const {

@@ -1,5 +1,5 @@
 // The steady window of a run: the cycles after the post-compaction transient,
-// found from the run's own records (docs/model.md §8.10).
+// found from the run's own records (docs/model.md §8.11).
 //
 // A freshly prepared sample compacts under its first cycles: M_R rises, the
 // dissipation per cycle falls and gamma_P grows fast, then they level off.

@@ -25,6 +25,11 @@ struct CycleRecordFormat2 {
   double v[24];
 };
 static_assert(offsetof(CycleRecord, imbalance) + sizeof(double) == sizeof(CycleRecordFormat2));
+// And as format 3 stored it: up to overlap_mean.
+struct CycleRecordFormat3 {
+  double v[27];
+};
+static_assert(offsetof(CycleRecord, overlap_mean) + sizeof(double) == sizeof(CycleRecordFormat3));
 
 // The header first: a file of another version is named as such, even when
 // its layout (or its checksum) differs from ours. Leaves `b` after the
@@ -152,8 +157,14 @@ void read_protocol(BinaryReader& b, Simulation::Impl& m, std::uint32_t format) {
   m.L0[1] = b.get<double>();
   m.cycle = b.get<int>();
   m.cycle_step = b.get<long long>();
-  if (format >= 3) {
+  if (format >= 4) {
     m.records = b.get_vec<CycleRecord>();
+  } else if (format == 3) {  // the records before the ratchet columns
+    for (const auto& old : b.get_vec<CycleRecordFormat3>()) {
+      CycleRecord r;
+      std::memcpy(static_cast<void*>(&r), &old, sizeof old);
+      m.records.push_back(r);
+    }
   } else {  // the records before the rattler columns
     for (const auto& old : b.get_vec<CycleRecordFormat2>()) {
       CycleRecord r;
@@ -178,6 +189,12 @@ void read_protocol(BinaryReader& b, Simulation::Impl& m, std::uint32_t format) {
     m.last_rattler = b.get_vec<std::uint8_t>();
     m.prep_state = b.get<PackingState>();
   }
+}
+
+// The ratchet-contact tracker (format 4 on; an older file starts it afresh
+// at its next cycle, as a run that had none).
+void read_ratchet_contacts(BinaryReader& b, Simulation::Impl& m, std::uint32_t format) {
+  if (format >= 4) m.ratchet.load(b, m.world.disks.r.size());
 }
 
 void read_meta(BinaryReader& b, std::map<std::string, std::int64_t>* meta) {
@@ -299,6 +316,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::map<std::st
   b.put_vec(m.cycle_rattler);
   b.put_vec(m.last_rattler);
   b.put(m.prep_state);
+  m.ratchet.save(b);
   b.put<std::uint64_t>(meta.size());
   for (const auto& [k, v] : meta) {
     b.put_str(k);
@@ -329,6 +347,7 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
   const bool never_built = read_walls_and_contacts(b, w);
   const SavedIntegrator integrator = read_integrator(b);
   read_protocol(b, m, format);
+  read_ratchet_contacts(b, m, format);
   read_meta(b, meta);
   if (b.pos() != data.size() - 8) b.fail("unexpected data after the end");
   check_state(b, m, integrator.state, never_built);
