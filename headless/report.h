@@ -5,6 +5,7 @@
 // renderer on OSMesa (the same path as `ratchet snapshot`).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,11 @@ struct RegimeFigure {
 // a hundredth of its value), when all_positive allows it.
 Figure log_axes(const Figure& fig);
 bool all_positive(const Figure& fig);
+// The extent of the finite points and their error bars (lo > hi: none).
+struct FigureRange {
+  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+};
+FigureRange data_range(const Figure& fig);
 
 // The plot figures as SVG (report_svg.cpp): no renderer needed. Returns the files written.
 std::string figure_svg(const Figure& fig, int width, int height);

@@ -53,15 +53,8 @@ void draw_figure(const Figure& fig_in, float W, float H, RenderedImage& img) {
   ax.y_include_zero = fig.y_include_zero;
   ax.empty_note = "no finished runs with this quantity";
   // Ranges by hand so that error bars fit inside.
-  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-  for (const auto& s : fig.series)
-    for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
-      const double e = k < s.err.size() && std::isfinite(s.err[k]) ? s.err[k] : 0.0;
-      xlo = std::min(xlo, s.x[k]), xhi = std::max(xhi, s.x[k]);
-      ylo = std::min(ylo, s.y[k] - e), yhi = std::max(yhi, s.y[k] + e);
-      if (k < s.bar_lo.size()) ylo = std::min(ylo, s.bar_lo[k]), yhi = std::max(yhi, s.bar_hi[k]);
-    }
+  const FigureRange range = data_range(fig);
+  double xlo = range.xlo, xhi = range.xhi, ylo = range.ylo, yhi = range.yhi;
   std::vector<pl::Series> series;
   if (xlo <= xhi) {
     if (fig.y_include_zero) ylo = std::min(ylo, 0.0), yhi = std::max(yhi, 0.0);

@@ -1,6 +1,7 @@
 // The report's plot figures as SVG: vector copies of the PNGs for use in a
 // paper, from the same Figure data (axes, log scales, error bars, legend),
 // with no renderer, so they are written by every build.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -89,21 +90,27 @@ bool all_positive(const Figure& fig) {
   return true;
 }
 
+FigureRange data_range(const Figure& fig) {
+  FigureRange r;
+  for (const auto& s : fig.series)
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      const double e = k < s.err.size() && std::isfinite(s.err[k]) ? s.err[k] : 0.0;
+      r.xlo = std::min(r.xlo, s.x[k]), r.xhi = std::max(r.xhi, s.x[k]);
+      r.ylo = std::min(r.ylo, s.y[k] - e), r.yhi = std::max(r.yhi, s.y[k] + e);
+      if (k < s.bar_lo.size()) r.ylo = std::min(r.ylo, s.bar_lo[k]), r.yhi = std::max(r.yhi, s.bar_hi[k]);
+    }
+  return r;
+}
+
 std::string figure_svg(const Figure& fig_in, int W, int H) {
   const bool log = fig_in.log_xy && all_positive(fig_in);
   Figure fig = log ? log_axes(fig_in) : fig_in;
   if (fig_in.log_xy && !log) fig.notes.push_back("linear axes: a value is not positive");
   const double L = 70, R = 16, T = 40, B = 48;
   const double x0 = L, x1 = W - R, y0 = T, y1 = H - B;
-  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-  for (const auto& s : fig.series)
-    for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
-      const double e = k < s.err.size() && std::isfinite(s.err[k]) ? s.err[k] : 0.0;
-      xlo = std::min(xlo, s.x[k]), xhi = std::max(xhi, s.x[k]);
-      ylo = std::min(ylo, s.y[k] - e), yhi = std::max(yhi, s.y[k] + e);
-      if (k < s.bar_lo.size()) ylo = std::min(ylo, s.bar_lo[k]), yhi = std::max(yhi, s.bar_hi[k]);
-    }
+  const FigureRange range = data_range(fig);
+  double xlo = range.xlo, xhi = range.xhi, ylo = range.ylo, yhi = range.yhi;
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
     << " " << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
