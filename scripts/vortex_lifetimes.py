@@ -10,7 +10,7 @@ with output.fields (docs/model.md §8.7, §8.9), from their own files:
     fields/cells_NNNNNN.csv (the cells alive at the last cycle, with their
     ages so far: lifetimes cut by the run's end, "censored").
 
-    scripts/vortex_lifetimes.py [--from N] [--out DIR] RUN_DIR [RUN_DIR ...]
+    scripts/vortex_lifetimes.py [--from N] [--to N] [--out DIR] RUN_DIR [RUN_DIR ...]
 
 Writes DIR/persistence_curve.csv (lag, runs, c_u, c_u_se, c_omega, c_omega_se),
 DIR/lifetimes.csv (lifetime, ended, alive_at_end) and DIR/vortex_lifetimes.png
@@ -19,7 +19,6 @@ directory.
 """
 import argparse
 import csv
-import glob
 import os
 import sys
 
@@ -35,6 +34,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--from", dest="first", type=int, default=1, help="first cycle N of the averages")
+    ap.add_argument("--to", dest="last", type=int, default=None,
+                    help="last cycle N (default: each run's last): the analysis as the runs stood at cycle N, "
+                         "so that it reproduces after the runs are continued")
     ap.add_argument("--out", default=".")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -46,16 +48,26 @@ def main():
             if not os.path.exists(os.path.join(d, need)):
                 sys.exit(f"error: {d} has no {need}: run it with output.fields = true "
                          "(and analysis.persistence_lags > 0)")
-        rows = [r for r in read_rows(os.path.join(d, "persistence.csv")) if int(r["cycle"]) >= a.first]
+        end = int(read_rows(os.path.join(d, "cycles.csv"))[-1]["cycle"])
+        if a.last is not None:
+            if a.last > end:
+                sys.exit(f"error: {d} has {end} cycles, fewer than --to {a.last}: run it further "
+                         f"(ratchet resume {d} --cycles {a.last - end}) or lower --to")
+            end = a.last
+        rows = [r for r in read_rows(os.path.join(d, "persistence.csv"))
+                if a.first <= int(r["cycle"]) <= end]
         lags = {}
         for r in rows:
             lags.setdefault(int(r["lag"]), []).append((float(r["c_nonaffine"]), float(r["c_vorticity"])))
         per_run.append({k: np.mean(v, axis=0) for k, v in lags.items()})
-        ended += [int(r["lifetime"]) for r in read_rows(os.path.join(d, "vortex_lives.csv"))]
-        last = sorted(glob.glob(os.path.join(d, "fields", "cells_*.csv")))
-        if last:
-            alive += [int(r["age"]) for r in read_rows(last[-1])]
-        cycles.append(int(read_rows(os.path.join(d, "cycles.csv"))[-1]["cycle"]))
+        # A cell whose last cycle is before the end had ended by then; the
+        # cells alive at the end are in that cycle's cells file, with their ages.
+        ended += [int(r["lifetime"]) for r in read_rows(os.path.join(d, "vortex_lives.csv"))
+                  if int(r["last"]) < end]
+        cells = os.path.join(d, "fields", f"cells_{end:06d}.csv")
+        if os.path.exists(cells):
+            alive += [int(r["age"]) for r in read_rows(cells)]
+        cycles.append(end)
     lags = sorted(set().union(*[set(p) for p in per_run]))
     curve = []
     for k in lags:
