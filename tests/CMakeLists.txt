@@ -60,6 +60,11 @@ find_program(RATCHET_SYSTEM_PYTHON python3)
 add_test(NAME scene_schema COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/scene_schema.py
                                    $<TARGET_FILE:ratchet> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scene_schema PROPERTIES TIMEOUT 120 LABELS engine)
+# The reproduction scripts (scripts/vortex_lifetimes.py, scripts/window_halves.py)
+# on run directories with known contents.
+add_test(NAME analysis_scripts COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis_scripts.py
+                                       ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/analysis_scripts)
+set_tests_properties(analysis_scripts PROPERTIES TIMEOUT 120 LABELS docs)
 # cmake --install of a build without tests, the sources deleted, the prefix
 # moved, `ratchet run two_disks` from another directory (a few minutes: it builds).
 add_test(NAME install_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_tree.sh ${PROJECT_SOURCE_DIR}

@@ -1,0 +1,99 @@
+#!/usr/bin/python3
+"""The reproduction scripts against run directories built here with known
+contents: scripts/vortex_lifetimes.py (averages over cycles FROM..TO, cells
+ended or alive at TO) and scripts/window_halves.py (the MSER cut of a step,
+the quarters' fitted rates of a straight gamma_P).
+
+    tests/tools/analysis_scripts.py REPO_ROOT WORK_DIR
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+ROOT, WORK = sys.argv[1], sys.argv[2]
+failures = []
+
+
+def check(what, ok):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def write_csv(path, header, rows):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(",".join(header) + "\n")
+        for r in rows:
+            f.write(",".join(str(x) for x in r) + "\n")
+
+
+def script(name, *args):
+    return subprocess.run([sys.executable, os.path.join(ROOT, "scripts", name), *args],
+                          capture_output=True, text=True)
+
+
+# A vortex run of 10 cycles: C(lag 1) at cycle N is N/100, C(lag 2) is N/200;
+# cells (id, born, last): 1 lives 1..3, 2 lives 2..6, 3 lives 4..9.
+run = os.path.join(WORK, "vortex_run")
+write_csv(os.path.join(run, "cycles.csv"), ["cycle", "gamma_p"], [(n, 0) for n in range(1, 11)])
+write_csv(os.path.join(run, "persistence.csv"),
+          ["cycle", "lag", "disks", "c_nonaffine", "c_nonaffine_all", "vorticity_disks", "c_vorticity"],
+          [(n, k, 100, n / (100 * k), 0, 100, n / (100 * k) / 2) for n in range(2, 11) for k in (1, 2) if n > k])
+lives = [(1, 1, 1, 3), (2, -1, 2, 6), (3, 1, 4, 9)]
+write_csv(os.path.join(run, "vortex_lives.csv"), ["id", "sense", "born", "last", "lifetime", "mean_radius"],
+          [(i, s, b, l, l - b + 1, 0.03) for i, s, b, l in lives])
+head = ["id", "sense", "cx", "cy", "nodes", "area", "radius", "circulation", "rotation", "peak", "born", "age",
+        "radius_sum"]
+for n in range(1, 11):
+    alive = [(i, s, b) for i, s, b, l in lives if b <= n <= l]
+    write_csv(os.path.join(run, "fields", f"cells_{n:06d}.csv"), head,
+              [(i, s, 0.5, 0.5, 6, 0.002, 0.03, 1e-6, 1e-4, 3e-4, b, n - b + 1) for i, s, b in alive])
+
+out = os.path.join(WORK, "vortex_to6")
+r = script("vortex_lifetimes.py", "--from", "3", "--to", "6", "--out", out, run)
+check("vortex_lifetimes --to 6 runs", r.returncode == 0)
+curve = {int(x["lag"]): x for x in csv.DictReader(open(os.path.join(out, "persistence_curve.csv")))}
+check("C_u(1) is the mean over cycles 3..6", abs(float(curve[1]["c_u"]) - 0.045) < 1e-9)
+check("C_omega(2) is the mean over cycles 3..6", abs(float(curve[2]["c_omega"]) - 0.045 / 4) < 1e-9)
+lt = {int(x["lifetime"]): (int(x["ended"]), int(x["alive_at_end"]))
+      for x in csv.DictReader(open(os.path.join(out, "lifetimes.csv")))}
+# At cycle 6: cell 1 had ended (3 cycles); cell 2 (age 5) and cell 3 (age 3) alive.
+check("at cycle 6: one ended, two alive with their ages", lt == {3: (1, 1), 5: (0, 1)})
+
+out = os.path.join(WORK, "vortex_all")
+r = script("vortex_lifetimes.py", "--from", "3", "--out", out, run)
+lt = {int(x["lifetime"]): (int(x["ended"]), int(x["alive_at_end"]))
+      for x in csv.DictReader(open(os.path.join(out, "lifetimes.csv")))}
+check("at the last cycle (10): all three ended", r.returncode == 0 and lt == {3: (1, 0), 5: (1, 0), 6: (1, 0)})
+curve = {int(x["lag"]): x for x in csv.DictReader(open(os.path.join(out, "persistence_curve.csv")))}
+check("C_u(1) is the mean over cycles 3..10", abs(float(curve[1]["c_u"]) - 0.065) < 1e-9)
+
+r = script("vortex_lifetimes.py", "--to", "11", "--out", os.path.join(WORK, "vortex_bad"), run)
+check("--to beyond the run is refused, naming the fix",
+      r.returncode != 0 and "fewer than --to 11" in r.stderr and "ratchet resume" in r.stderr)
+
+# A sweep of one finished run of 40 cycles: M_R steps down after cycle 10
+# (the MSER cut is 10), gamma_P grows by 2e-5 per cycle (both quarters' rate).
+sweep = os.path.join(WORK, "sweep")
+d = os.path.join(sweep, "runs", "0000")
+os.makedirs(d, exist_ok=True)
+with open(os.path.join(d, "scene.json"), "w") as f:
+    json.dump({"loading": {"cycles": 40, "delta_sigma": 0.2}, "particles": {"seed": 3}}, f)
+write_csv(os.path.join(d, "cycles.csv"), ["cycle", "gamma_p", "rate", "m_r", "friction", "viscous"],
+          [(n, 2e-5 * n, 2e-5, 120.0 if n <= 10 else 100.0, 0.01, 0.002) for n in range(1, 41)])
+r = script("window_halves.py", sweep)
+rows = list(csv.DictReader(r.stdout.splitlines()))
+check("window_halves reads the one finished run", r.returncode == 0 and len(rows) == 1)
+if rows:
+    x = rows[0]
+    check("the MSER cut of M_R is the step", int(x["cut_m_r"]) == 10)
+    check("M_R over both quarters is the level after the step",
+          float(x["m_r_q3"]) == 100.0 and float(x["m_r_q4"]) == 100.0)
+    check("both quarters' rates are the slope",
+          abs(float(x["rate_q3"]) - 2e-5) < 1e-9 and abs(float(x["rate_q4"]) - 2e-5) < 1e-9)
+    check("seed and delta sigma from scene.json", x["seed"] == "3" and x["delta_sigma"] == "0.2")
+
+sys.exit(1 if failures else 0)
