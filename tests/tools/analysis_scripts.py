@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """The reproduction scripts against run directories built here with known
 contents: scripts/vortex_lifetimes.py (averages over cycles FROM..TO, cells
-ended or alive at TO) and scripts/window_halves.py (the MSER cut of a step,
-the quarters' fitted rates of a straight gamma_P).
+ended or alive at TO) scripts/window_halves.py (the MSER cut of a step,
+the quarters' fitted rates of a straight gamma_P) and scripts/branch_windows.py
+(a branch's rate against its source's over the same window).
 
     tests/tools/analysis_scripts.py REPO_ROOT WORK_DIR
 """
@@ -95,5 +96,31 @@ if rows:
     check("both quarters' rates are the slope",
           abs(float(x["rate_q3"]) - 2e-5) < 1e-9 and abs(float(x["rate_q4"]) - 2e-5) < 1e-9)
     check("seed and delta sigma from scene.json", x["seed"] == "3" and x["delta_sigma"] == "0.2")
+
+# A run of 20 cycles at 3e-5 per cycle and its branch from cycle 10 under the
+# objective law at 1e-5 per cycle from there.
+src, br = os.path.join(WORK, "src_run"), os.path.join(WORK, "branch_run")
+cols = ["cycle", "gamma_p", "m_r", "zeta", "sliding_mean", "overlap_mean", "friction"]
+write_csv(os.path.join(src, "cycles.csv"), cols, [(n, 3e-5 * n, 300, 0.3, 0.08, 0.004, 1e-3) for n in range(1, 21)])
+write_csv(os.path.join(br, "cycles.csv"), cols,
+          [(n, 3e-5 * min(n, 10) + 1e-5 * max(n - 10, 0), 310, 0.3, 0.06, 0.004, 1e-3) for n in range(1, 21)])
+with open(os.path.join(src, "scene.json"), "w") as f:
+    json.dump({"contact": {"tangential": "classic"}}, f)
+with open(os.path.join(br, "scene.json"), "w") as f:
+    json.dump({"contact": {"tangential": "objective"}}, f)
+with open(os.path.join(br, "branch.json"), "w") as f:
+    json.dump({"from": os.path.abspath(src), "cycle": 10, "set": ["contact.tangential=objective"]}, f)
+r = script("branch_windows.py", "--window", "11", "20", src, br)
+table, _, ratios = r.stdout.partition("\n\n")
+rows = list(csv.DictReader(table.splitlines()))
+check("branch_windows reads both runs", r.returncode == 0 and len(rows) == 2)
+if len(rows) == 2:
+    check("each run's law and rate", rows[0]["tangential"] == "classic" and rows[1]["tangential"] == "objective"
+          and abs(float(rows[0]["rate"]) - 3e-5) < 1e-9 and abs(float(rows[1]["rate"]) - 1e-5) < 1e-9)
+    check("the branch's means over the window", float(rows[1]["sliding_mean"]) == 0.06 and float(rows[1]["m_r"]) == 310)
+ratio = list(csv.DictReader(ratios.strip().splitlines()))
+check("the branch's rate over its source's", len(ratio) == 1 and abs(float(ratio[0]["ratio"]) - 1 / 3) < 1e-3)
+r = script("branch_windows.py", "--window", "11", "30", src)
+check("a window beyond the run is refused, naming the fix", r.returncode != 0 and "ratchet resume" in r.stderr)
 
 sys.exit(1 if failures else 0)
