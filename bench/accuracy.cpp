@@ -95,8 +95,8 @@ Impact simulate(Integrator kind, double dt, double v0, double gamma_n) {
     w.step();
     const double g = (w.disks.x[1] - w.disks.x[0]) - 2 * kR;
     // Onset and release interpolated linearly between steps, as the reference.
-    if (g < 0 && t_on < 0) t_on = w.time - dt * g / (g - prev);
-    if (g >= 0 && t_on >= 0) t_off = w.time - dt * g / (g - prev);
+    if (g < 0 && t_on < 0) t_on = w.clock.time - dt * g / (g - prev);
+    if (g >= 0 && t_on >= 0) t_off = w.clock.time - dt * g / (g - prev);
     peak = std::max(peak, -g);
     prev = g;
     ++r.steps;

@@ -59,8 +59,8 @@ TEST(Friction, DiskSqueezedBetweenWallsSlidesAsCoulombSays) {
   for (int s = 0; s < 2000000 && x_stop < 0; ++s) {
     w.step();
     const double v = w.disks.vx[0];
-    if (t1 < 0 && w.time > 0.25 * v0 / a) t1 = w.time, v1 = v;
-    if (t2 < 0 && w.time > 0.75 * v0 / a) t2 = w.time, v2 = v;
+    if (t1 < 0 && w.clock.time > 0.25 * v0 / a) t1 = w.clock.time, v1 = v;
+    if (t2 < 0 && w.clock.time > 0.75 * v0 / a) t2 = w.clock.time, v2 = v;
     if (t1 > 0 && t2 < 0) {
       for (const WallContact& c : w.contacts.walls)
         if (c.touching && (c.wall == kBottom || c.wall == kTop)) {
@@ -84,7 +84,7 @@ double closed_path_residual(TangentialLaw law, double* expected_classic) {
   World w = make_world({{0.05, 0.05, r}, {0.05 + d0, 0.05, r}}, 0.2, 0.2);
   w.law.mu = 10.0;  // never slides: the path is purely elastic
   w.law.law = law;
-  w.law.dt = 1e-6;
+  w.clock.dt = 1e-6;
   w.contacts.rebuild(w.disks, w.walls);
   const int n = 1000;
   auto drive = [&](double vxj, double omega) {
@@ -92,12 +92,12 @@ double closed_path_residual(TangentialLaw law, double* expected_classic) {
       w.disks.vx[1] = vxj;
       w.disks.w[0] = w.disks.w[1] = omega;
       w.compute_forces();
-      w.disks.x[1] += vxj * w.law.dt;
-      w.disks.phi[0] += omega * w.law.dt;
-      w.disks.phi[1] += omega * w.law.dt;
+      w.disks.x[1] += vxj * w.clock.dt;
+      w.disks.phi[0] += omega * w.clock.dt;
+      w.disks.phi[1] += omega * w.clock.dt;
     }
   };
-  const double u = push / (n * w.law.dt), om = alpha / (n * w.law.dt);
+  const double u = push / (n * w.clock.dt), om = alpha / (n * w.clock.dt);
   drive(-u, 0.0);
   const double d1 = w.disks.x[1] - w.disks.x[0];
   drive(0.0, om);
@@ -131,7 +131,7 @@ TEST(Friction, RigidRotationOfAPairStoresNothingInObjective) {
     World w = make_world({{0.1 - d / 2, 0.1, r}, {0.1 + d / 2, 0.1, r}}, 0.2, 0.2);
     w.law.mu = 10.0;
     w.law.law = law;
-    w.law.dt = dt;
+    w.clock.dt = dt;
     w.contacts.rebuild(w.disks, w.walls);
     double th = 0.0;
     for (int k = 0; k < 2000; ++k) {

@@ -223,7 +223,7 @@ TEST(RatchetContacts, WorkEstimateAgainstLedger) {
     const double fn = w.contacts.pairs.at(0).fn;
     const double A = 40.0 * w.law.mu * fn / w.law.k_t;
     const int steps = 40000, every = 100;
-    const double dt = w.law.dt, T = steps * dt;
+    const double dt = w.clock.dt, T = steps * dt;
     RatchetTracker tr;
     const RatchetTracker::Law law{tl, w.law.k_t};
     w.energy = {};

@@ -40,8 +40,8 @@ Impact simulate(Integrator kind, double dt_over_scale, double gamma_n) {
   for (int s = 0; s < 2000000 && t_off < 0; ++s) {
     w.step();
     const double g = (w.disks.x[1] - w.disks.x[0]) - 2 * kR;  // surface gap
-    if (g < 0 && t_on < 0) t_on = w.time - w.law.dt * g / (g - prev_gap);
-    if (g >= 0 && t_on >= 0) t_off = w.time - w.law.dt * g / (g - prev_gap);
+    if (g < 0 && t_on < 0) t_on = w.clock.time - w.clock.dt * g / (g - prev_gap);
+    if (g >= 0 && t_on >= 0) t_off = w.clock.time - w.clock.dt * g / (g - prev_gap);
     peak = std::max(peak, -g);
     prev_gap = g;
   }

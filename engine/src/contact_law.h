@@ -133,7 +133,6 @@ struct ContactLaw {
   double k_n = 0.0, k_t = 0.0, mu = 0.0, mu_wall = 0.0;
   double gamma_n = 0.0, gamma_t = 0.0, gamma_b = 0.0;  // 1/s
   TangentialLaw law = TangentialLaw::classic;
-  double dt = 0.0;
   bool friction() const { return mu > 0.0 && k_t > 0.0; }
   bool wall_friction() const { return mu_wall > 0.0 && k_t > 0.0; }
 };

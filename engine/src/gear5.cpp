@@ -10,11 +10,11 @@ namespace {
 
 class Gear5 final : public TimeIntegrator {
  public:
-  Gear5(double dt, bool rotations, bool velocity_forces) : TimeIntegrator(dt, rotations) {
+  Gear5(bool rotations, bool velocity_forces) : TimeIntegrator(rotations) {
     c_ = {velocity_forces ? 3.0 / 20.0 : 3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0};
   }
 
-  void reset(const Disks& d, const Walls& w) override {
+  void reset(const Disks& d, const Walls& w, double dt) override {
     const std::size_t n = d.size();
     for (int k = 1; k < 6; ++k) {
       X_[k].assign(n, 0.0);
@@ -22,18 +22,18 @@ class Gear5 final : public TimeIntegrator {
       P_[k].assign(n, 0.0);
     }
     for (std::size_t i = 0; i < n; ++i) {
-      X_[1][i] = d.vx[i] * dt_;
-      Y_[1][i] = d.vy[i] * dt_;
-      P_[1][i] = d.w[i] * dt_;
+      X_[1][i] = d.vx[i] * dt;
+      Y_[1][i] = d.vy[i] * dt;
+      P_[1][i] = d.w[i] * dt;
     }
     for (int m = 0; m < 2; ++m) {
       W_[m] = {};
-      W_[m][1] = w.v[m] * dt_;
+      W_[m][1] = w.v[m] * dt;
     }
   }
 
-  void prime(const Disks& d, const Walls& w) override {
-    const double h2 = 0.5 * dt_ * dt_;
+  void prime(const Disks& d, const Walls& w, double dt) override {
+    const double h2 = 0.5 * dt * dt;
     for (std::size_t i = 0; i < d.size(); ++i) {
       X_[2][i] = h2 * d.fx[i] * d.inv_m[i];
       Y_[2][i] = h2 * d.fy[i] * d.inv_m[i];
@@ -42,37 +42,37 @@ class Gear5 final : public TimeIntegrator {
     for (int m = 0; m < 2; ++m) W_[m][2] = h2 * w.accel(m);
   }
 
-  void predict_disks(Disks& d, int b, int e) override {
-    predict_dof(d.x, X_, d.vx, b, e);
-    predict_dof(d.y, Y_, d.vy, b, e);
-    if (rotations_) predict_dof(d.phi, P_, d.w, b, e);
+  void predict_disks(Disks& d, int b, int e, double dt) override {
+    predict_dof(d.x, X_, d.vx, b, e, 1.0 / dt);
+    predict_dof(d.y, Y_, d.vy, b, e, 1.0 / dt);
+    if (rotations_) predict_dof(d.phi, P_, d.w, b, e, 1.0 / dt);
   }
 
-  void predict_walls(Walls& w) override {
+  void predict_walls(Walls& w, double dt) override {
     for (int m = 0; m < 2; ++m) {
       auto& r = W_[m];
       r[0] = w.L[m];
       pascal(r);
       w.L[m] = r[0];
-      w.v[m] = r[1] / dt_;
+      w.v[m] = r[1] / dt;
     }
   }
 
-  void correct_disks(Disks& d, int b, int e) override {
-    const double h2 = 0.5 * dt_ * dt_;
-    correct_dof(d.x, X_, d.vx, d.fx, d.inv_m, h2, b, e);
-    correct_dof(d.y, Y_, d.vy, d.fy, d.inv_m, h2, b, e);
-    if (rotations_) correct_dof(d.phi, P_, d.w, d.tq, d.inv_I, h2, b, e);
+  void correct_disks(Disks& d, int b, int e, double dt) override {
+    const double h2 = 0.5 * dt * dt;
+    correct_dof(d.x, X_, d.vx, d.fx, d.inv_m, h2, b, e, 1.0 / dt);
+    correct_dof(d.y, Y_, d.vy, d.fy, d.inv_m, h2, b, e, 1.0 / dt);
+    if (rotations_) correct_dof(d.phi, P_, d.w, d.tq, d.inv_I, h2, b, e, 1.0 / dt);
   }
 
-  void correct_walls(Walls& w) override {
-    const double h2 = 0.5 * dt_ * dt_;
+  void correct_walls(Walls& w, double dt) override {
+    const double h2 = 0.5 * dt * dt;
     for (int m = 0; m < 2; ++m) {
       auto& r = W_[m];
       const double delta = h2 * w.accel(m) - r[2];
       for (int k = 0; k < 6; ++k) r[k] += c_[k] * delta;
       w.L[m] = r[0];
-      w.v[m] = r[1] / dt_;
+      w.v[m] = r[1] / dt;
     }
   }
 
@@ -108,15 +108,15 @@ class Gear5 final : public TimeIntegrator {
     r[4] += 5 * r[5];
   }
 
-  void predict_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v, int b, int e) const {
+  void predict_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v, int b, int e, double inv_dt) const {
     predict_kernel(e - b, x.data() + b, r[1].data() + b, r[2].data() + b, r[3].data() + b, r[4].data() + b,
-                   r[5].data() + b, v.data() + b, 1.0 / dt_);
+                   r[5].data() + b, v.data() + b, inv_dt);
   }
 
   void correct_dof(std::vector<double>& x, Derivs& r, std::vector<double>& v, const std::vector<double>& f,
-                   const std::vector<double>& inv_mass, double h2, int b, int e) const {
+                   const std::vector<double>& inv_mass, double h2, int b, int e, double inv_dt) const {
     correct_kernel(e - b, x.data() + b, r[1].data() + b, r[2].data() + b, r[3].data() + b, r[4].data() + b,
-                   r[5].data() + b, v.data() + b, f.data() + b, inv_mass.data() + b, h2, 1.0 / dt_, c_.data());
+                   r[5].data() + b, v.data() + b, f.data() + b, inv_mass.data() + b, h2, inv_dt, c_.data());
   }
 
   // The loops over every disk, every step. Restrict-qualified parameters
@@ -160,8 +160,8 @@ class Gear5 final : public TimeIntegrator {
 
 }  // namespace
 
-std::unique_ptr<TimeIntegrator> make_gear5(double dt, bool rotations, bool velocity_forces) {
-  return std::make_unique<Gear5>(dt, rotations, velocity_forces);
+std::unique_ptr<TimeIntegrator> make_gear5(bool rotations, bool velocity_forces) {
+  return std::make_unique<Gear5>(rotations, velocity_forces);
 }
 
 }  // namespace ratchet

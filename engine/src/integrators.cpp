@@ -12,9 +12,9 @@ double TimeIntegrator::stability_limit(Integrator kind) {
   return kind == Integrator::verlet ? 2.0 : 0.30;
 }
 
-std::unique_ptr<TimeIntegrator> make_integrator(Integrator kind, double dt, bool rotations, bool velocity_forces) {
-  if (kind == Integrator::verlet) return make_verlet(dt, rotations);
-  return make_gear5(dt, rotations, velocity_forces);
+std::unique_ptr<TimeIntegrator> make_integrator(Integrator kind, bool rotations, bool velocity_forces) {
+  if (kind == Integrator::verlet) return make_verlet(rotations);
+  return make_gear5(rotations, velocity_forces);
 }
 
 }  // namespace ratchet

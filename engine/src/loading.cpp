@@ -19,7 +19,8 @@ void Simulation::begin_loading() {
   w.drag = 0.0;
   w.ledger = scene_.output.energy;
   w.energy = {};
-  w.time = 0.0;
+  w.clock.time = 0.0;
+  w.clock.count_from(0);
   w.walls.sigma[0] = w.walls.sigma[1] = p0;
   w.start(scene_.integration.integrator, scales_.dt);
   m.L0[0] = w.walls.L[0];
@@ -152,7 +153,6 @@ bool Simulation::step() {
   const long long check_every = check_period(scales_);
   w.scan_with_step = k % check_every == 0;  // check_world follows this step
   w.step();
-  w.time = (static_cast<double>(m.cycle) * static_cast<double>(spc) + static_cast<double>(k)) * scales_.dt;
   m.cycle_step = k;
 
   const long long every = spc / scene_.analysis.samples_per_cycle;
@@ -179,7 +179,7 @@ bool Simulation::step() {
   in.delta_sigma = scene_.loading.delta_sigma;
   CycleRecord rec;
   rec.cycle = m.cycle + 1;
-  rec.t = w.time;
+  rec.t = w.clock.time;
   analyse_cycle(in, rec);
   const PackingState st = m.packing_state(scene_.analysis.rattler_contacts);
   rec.phi = st.phi;

@@ -41,7 +41,7 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
   const double *X = ds.x.data(), *Y = ds.y.data(), *R = ds.r.data(), *VX = ds.vx.data(), *VY = ds.vy.data(),
                *W = ds.w.data(), *IR = a.inv_r;
   const ContactLaw& law = *a.law;
-  const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = law.dt;
+  const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = a.dt;
   Pair* pairs = a.pairs;
   int q0 = begin;
   for (; q0 + 4 <= end; q0 += 4) {
@@ -84,7 +84,7 @@ void pair_range_avx2(const PairArgs& a, int begin, int end, Sink& sink) {
     auto scalar = [&](int l) {
       Pair& q = *p[l];
       double f_x, f_y, t_i, t_j, v, f;
-      if (pair_force<Friction, Ledger, Law>(q, ds, IR, a.meff[kk[l]], a.inv_rs[kk[l]], law, f_x, f_y, t_i, t_j, v,
+      if (pair_force<Friction, Ledger, Law>(q, ds, IR, a.meff[kk[l]], a.inv_rs[kk[l]], law, dt, f_x, f_y, t_i, t_j, v,
                                             f))
         sink(kk[l], q.i, q.j, f_x, f_y, t_i, t_j, v, f);
     };

@@ -17,7 +17,8 @@
 namespace ratchet {
 
 // What the pair loop reads. meff = 1 / (1/m_i + 1/m_j) and inv_rs =
-// 1 / (r_i + r_j) per pair, inv_r = 1 / r per disk: World's derived arrays.
+// 1 / (r_i + r_j) per pair, inv_r = 1 / r per disk: World's derived arrays;
+// dt: the step, from the World's clock.
 struct PairArgs {
   Pair* pairs = nullptr;
   const Disks* disks = nullptr;
@@ -25,13 +26,14 @@ struct PairArgs {
   const double* meff = nullptr;
   const double* inv_rs = nullptr;
   const ContactLaw* law = nullptr;
+  double dt = 0.0;
 };
 
 // One pair's forces at the current state; updates the pair's history and
 // records. Returns false when the pair does not touch (nothing to add).
 template <bool Friction, bool Ledger, class Law>
 inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double meff, double inv_rs,
-                       const ContactLaw& law, double& fx, double& fy, double& ti, double& tj, double& viscous,
+                       const ContactLaw& law, double dt, double& fx, double& fy, double& ti, double& tj, double& viscous,
                        double& friction) {
   const int i = p.i, j = p.j;
   const double* x = disks.x.data();
@@ -48,7 +50,7 @@ inline bool pair_force(Pair& p, const Disks& disks, const double* inv_r, double 
   const double* vx = disks.vx.data();
   const double* vy = disks.vy.data();
   const double* w = disks.w.data();
-  const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t, dt = law.dt;
+  const double kn = law.k_n, kt = law.k_t, mu = law.mu, gn = law.gamma_n, gt = law.gamma_t;
   const double d = std::sqrt(d2);
   // The pair's only division (d = 0 is the "inside" case: lens() does not
   // use inv_d there).
@@ -112,7 +114,7 @@ inline void pair_range(const PairArgs& a, int begin, int end, Sink& sink) {
   for (int k = begin; k < end; ++k) {
     Pair& p = a.pairs[k];
     double f_x, f_y, ti, tj, v, f;
-    if (pair_force<Friction, Ledger, Law>(p, *a.disks, a.inv_r, a.meff[k], a.inv_rs[k], *a.law, f_x, f_y, ti, tj, v,
+    if (pair_force<Friction, Ledger, Law>(p, *a.disks, a.inv_r, a.meff[k], a.inv_rs[k], *a.law, a.dt, f_x, f_y, ti, tj, v,
                                           f))
       sink(k, p.i, p.j, f_x, f_y, ti, tj, v, f);
   }

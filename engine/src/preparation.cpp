@@ -56,7 +56,7 @@ void Simulation::adopt_prepared() {
   // The walls' inertia and damping are this scene's (walls.mass_rows, damping_ratio).
   for (int k = 0; k < 2; ++k) w.walls.mass[k] = mass[k], w.walls.damping[k] = damping[k];
   w.steps = from.world.steps;
-  w.time = from.world.time;
+  w.clock.time = from.world.clock.time;
   configure_world(w, scene_, scales_);
   m.from_prepared = true;
 }
@@ -79,22 +79,22 @@ void Simulation::prepare(const std::function<bool(double)>& progress) {
   w.ledger = false;
   const long long check_every = check_period(scales_);
   const double ke_scale = static_cast<double>(w.disks.size()) * p0 * m.r_mean * m.r_mean;
-  const double t_begin = w.time;
+  const double t_begin = w.clock.time;
   // To rest at P0 (ramped over p0_ramp on the first pass): the documented
   // criteria held for rest_hold.
   auto relax = [&](const char* stage, bool ramped) {
     w.start(scene_.integration.integrator, scales_.dt);
     double rest_since = -1.0;
-    const double t_stage = w.time;
+    const double t_stage = w.clock.time;
     for (long long s = 0;; ++s) {
-      const double t = (w.time - t_stage) / ts;
+      const double t = (w.clock.time - t_stage) / ts;
       const double ramp = ramped ? std::min(1.0, t / scene_.prep.p0_ramp) : 1.0;
       w.walls.sigma[0] = w.walls.sigma[1] = p0 * ramp;
       w.scan_with_step = s % check_every == 0;  // check_world follows this step
       w.step();
       if (s % check_every) continue;
       check_world(w, "preparation", run_limits(m, scene_));
-      const double tn = (w.time - t_begin) / ts;
+      const double tn = (w.clock.time - t_begin) / ts;
       const bool quiet = w.kinetic_energy() < scene_.prep.rest_ke * ke_scale;
       const bool loaded = ramp >= 1.0 && std::fabs(m.wall_stress(0) / p0 - 1.0) < scene_.prep.rest_stress &&
                           std::fabs(m.wall_stress(1) / p0 - 1.0) < scene_.prep.rest_stress;

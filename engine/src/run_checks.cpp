@@ -116,7 +116,7 @@ bool all_pass(const World& w, const RunLimits& limits) {
 void check_world(const World& w, const char* phase, const RunLimits& limits, bool verdict_first) {
   const Disks& d = w.disks;
   const long long step = static_cast<long long>(w.steps);
-  const double dt = w.law.dt;
+  const double dt = w.clock.dt;
   for (int a = 0; a < 2; ++a) {
     const char* name = a == 0 ? "right" : "top";
     if (!finite(w.walls.L[a], w.walls.v[a], w.walls.f_disks[a]) || !std::isfinite(w.walls.sigma[a]) ||

@@ -110,7 +110,7 @@ const PackingState& Simulation::prepared_state() const { return impl_->prep_stat
 int Simulation::cycle() const { return impl_->cycle; }
 long long Simulation::step_in_cycle() const { return impl_->cycle_step; }
 double Simulation::loading_box(int k) const { return impl_->L0[k & 1]; }
-double Simulation::time() const { return impl_->world.time; }
+double Simulation::time() const { return impl_->world.clock.time; }
 const std::vector<CycleRecord>& Simulation::cycles() const { return impl_->records; }
 Regime Simulation::regime() const { return classify(impl_->records, scene_.analysis); }
 void Simulation::set_series_sink(std::function<void(const SeriesSample&)> sink) { impl_->sink = std::move(sink); }
@@ -193,7 +193,7 @@ SeriesSample Simulation::sample() const {
   const World& w = m.world;
   const double p0 = scene_.loading.p0 * scene_.contact.k_n;
   SeriesSample s;
-  s.t = w.time;
+  s.t = w.clock.time;
   s.sigma1 = w.walls.sigma[0];
   s.sigma2 = w.walls.sigma[1];
   s.sigma1_wall = m.wall_stress(0);
@@ -214,7 +214,7 @@ Snapshot Simulation::snapshot(bool with_contacts) const {
   const World& w = m.world;
   const Disks& d = w.disks;
   Snapshot s;
-  s.time = w.time;
+  s.time = w.clock.time;
   s.time_s = scales_.t_s;
   s.cycle = m.cycle;
   s.phase = m.prepared ? 1 : 0;
@@ -318,6 +318,7 @@ void Simulation::update_scene(const Scene& next) {
   }
   if (restart_integrator) w.start(scene_.integration.integrator, scales_.dt);
   if (new_period) m.cycle_step = 0;  // the cycle restarts with the new period
+  if (m.prepared) m.count_loading_steps(scales_.steps_per_cycle);
 }
 
 std::uint64_t Simulation::state_hash() const {

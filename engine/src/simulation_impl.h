@@ -29,6 +29,11 @@ struct Simulation::Impl {
   double L0[2] = {0.0, 0.0};
   int cycle = 0;
   long long cycle_step = 0;
+  // The loading counts its steps on the world's clock (clock.h): after
+  // restoring or changing the cycle, the count the next step continues.
+  void count_loading_steps(long long steps_per_cycle) {
+    world.clock.count_from(static_cast<std::int64_t>(cycle) * steps_per_cycle + cycle_step);
+  }
   std::vector<CycleRecord> records;
   std::function<void(const SeriesSample&)> sink;
 

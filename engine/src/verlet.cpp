@@ -9,16 +9,16 @@ namespace {
 
 class Verlet final : public TimeIntegrator {
  public:
-  Verlet(double dt, bool rotations) : TimeIntegrator(dt, rotations) {}
+  explicit Verlet(bool rotations) : TimeIntegrator(rotations) {}
 
-  void reset(const Disks& d, const Walls&) override {
+  void reset(const Disks& d, const Walls&, double) override {
     ax_.assign(d.size(), 0.0);
     ay_.assign(d.size(), 0.0);
     al_.assign(d.size(), 0.0);
     aw_[0] = aw_[1] = 0.0;
   }
 
-  void prime(const Disks& d, const Walls& w) override {
+  void prime(const Disks& d, const Walls& w, double) override {
     for (std::size_t i = 0; i < d.size(); ++i) {
       ax_[i] = d.fx[i] * d.inv_m[i];
       ay_[i] = d.fy[i] * d.inv_m[i];
@@ -27,27 +27,27 @@ class Verlet final : public TimeIntegrator {
     for (int m = 0; m < 2; ++m) aw_[m] = w.accel(m);
   }
 
-  void predict_disks(Disks& d, int b, int e) override {
-    const double h = 0.5 * dt_;
+  void predict_disks(Disks& d, int b, int e, double dt) override {
+    const double h = 0.5 * dt;
     drift(e - b, d.x.data() + b, d.y.data() + b, d.vx.data() + b, d.vy.data() + b, ax_.data() + b, ay_.data() + b, h,
-          dt_);
+          dt);
     if (rotations_)
       for (int i = b; i < e; ++i) {
         d.w[i] += h * al_[i];
-        d.phi[i] += dt_ * d.w[i];
+        d.phi[i] += dt * d.w[i];
       }
   }
 
-  void predict_walls(Walls& w) override {
-    const double h = 0.5 * dt_;
+  void predict_walls(Walls& w, double dt) override {
+    const double h = 0.5 * dt;
     for (int m = 0; m < 2; ++m) {
       w.v[m] += h * aw_[m];
-      w.L[m] += dt_ * w.v[m];
+      w.L[m] += dt * w.v[m];
     }
   }
 
-  void correct_disks(Disks& d, int b, int e) override {
-    const double h = 0.5 * dt_;
+  void correct_disks(Disks& d, int b, int e, double dt) override {
+    const double h = 0.5 * dt;
     kick(e - b, d.vx.data() + b, d.vy.data() + b, ax_.data() + b, ay_.data() + b, d.fx.data() + b, d.fy.data() + b,
          d.inv_m.data() + b, h);
     if (rotations_)
@@ -57,8 +57,8 @@ class Verlet final : public TimeIntegrator {
       }
   }
 
-  void correct_walls(Walls& w) override {
-    const double h = 0.5 * dt_;
+  void correct_walls(Walls& w, double dt) override {
+    const double h = 0.5 * dt;
     for (int m = 0; m < 2; ++m) {
       aw_[m] = w.accel(m);
       w.v[m] += h * aw_[m];
@@ -113,8 +113,8 @@ class Verlet final : public TimeIntegrator {
 
 }  // namespace
 
-std::unique_ptr<TimeIntegrator> make_verlet(double dt, bool rotations) {
-  return std::make_unique<Verlet>(dt, rotations);
+std::unique_ptr<TimeIntegrator> make_verlet(bool rotations) {
+  return std::make_unique<Verlet>(rotations);
 }
 
 }  // namespace ratchet

@@ -12,11 +12,11 @@ namespace ratchet {
 
 void World::start(Integrator kind, double dt, bool prime) {
   kind_ = kind;
-  law.dt = dt;
+  clock.dt = dt;
   const bool velocity_forces = law.gamma_n > 0 || law.gamma_t > 0 || law.gamma_b > 0 || drag > 0 ||
                                walls.damping[0] > 0 || walls.damping[1] > 0;
-  integrator_ = make_integrator(kind, dt, rotations(), velocity_forces);
-  integrator_->reset(disks, walls);
+  integrator_ = make_integrator(kind, rotations(), velocity_forces);
+  integrator_->reset(disks, walls, dt);
   if (!prime) return;
   if (contacts.stale(disks, walls)) contacts.rebuild(disks, walls);
   // Forces for the initial accelerations, leaving the contact history and the
@@ -25,7 +25,7 @@ void World::start(Integrator kind, double dt, bool prime) {
   const std::vector<WallContact> wall_contacts = contacts.walls;
   const EnergyAccumulators e = energy;
   compute_forces();
-  integrator_->prime(disks, walls);
+  integrator_->prime(disks, walls, dt);
   contacts.pairs = pairs;
   contacts.walls = wall_contacts;
   energy = e;
@@ -45,15 +45,15 @@ void World::step() {
     double max2 = 0.0;
     for (int b = 0; b < n; b += 1024) {
       const int e = std::min(n, b + 1024);
-      integrator_->predict_disks(disks, b, e);
+      integrator_->predict_disks(disks, b, e, clock.dt);
       if (built) max2 = std::max(max2, contacts.max_displacement2(disks, b, e));
     }
-    integrator_->predict_walls(walls);
+    integrator_->predict_walls(walls, clock.dt);
     const std::uint64_t t1 = ticks();
     if (!built || contacts.stale_given(max2, walls)) contacts.rebuild(disks, walls);
     compute_forces();
     const std::uint64_t t2 = ticks();
-    integrator_->correct(disks, walls);
+    integrator_->correct(disks, walls, clock.dt);
     const std::uint64_t t3 = ticks();
     if (threads == 1 && contacts.builds == builds) {  // a serial step of a threaded World is not timed
       if (work_log_.size() != 1) work_log_.assign(1, WorkLog{});
@@ -67,10 +67,10 @@ void World::step() {
     for (int m = 0; m < 2; ++m) {
       // The load pushes inward: its work is -sigma L_other dL (loads at the step's end).
       energy.boundary_work -= walls.load(m) * (walls.L[m] - L_before[m]);
-      energy.viscous += walls.damping[m] * walls.v[m] * walls.v[m] * law.dt;
+      energy.viscous += walls.damping[m] * walls.v[m] * walls.v[m] * clock.dt;
     }
   }
-  time += law.dt;
+  clock.tick();
   ++steps;
 }
 
@@ -138,7 +138,7 @@ void World::pair_forces() {
   std::fill_n(disks.fy.data(), n, 0.0);
   std::fill_n(disks.tq.data(), n, 0.0);
   if (!parallel) {
-    PairArgs a{contacts.pairs.data(), &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law};
+    PairArgs a{contacts.pairs.data(), &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law, clock.dt};
     SerialSink<Ledger> sink{disks.fx.data(), disks.fy.data(), disks.tq.data(), &energy.viscous, &energy.friction};
     if (simd) pair_range_avx2<Friction, Ledger, Law>(a, 0, np, sink);
     else pair_range<Friction, Ledger, Law>(a, 0, np, sink);
@@ -194,7 +194,7 @@ void World::drag_forces() {
     tq[a] -= drag * I * disks.w[a];
     if (ledger)
       energy.drag += drag * (m * (disks.vx[a] * disks.vx[a] + disks.vy[a] * disks.vy[a]) +
-                             I * disks.w[a] * disks.w[a]) * law.dt;
+                             I * disks.w[a] * disks.w[a]) * clock.dt;
   }
 }
 
@@ -234,7 +234,7 @@ void World::wall_forces_with() {
     const double fn_e = WallLaw::elastic(law.k_n, delta);
     const double fn = WallLaw::with_damping(fn_e, law.gamma_b, m, vn);
     double fx = fn * nx, fy = fn * ny, ft = 0.0;
-    if (Ledger) (Record ? o.viscous_n : energy.viscous) += law.gamma_b * m * vn * vn * law.dt;
+    if (Ledger) (Record ? o.viscous_n : energy.viscous) += law.gamma_b * m * vn * vn * clock.dt;
     if (fr) {
       const double tx = -ny, ty = nx;
       const double b = Law::wall_branch(disks.r[i], delta);
@@ -242,7 +242,7 @@ void World::wall_forces_with() {
       if (!c.touching) c.xi = 0.0;
       bool sliding;
       double slip;
-      const double ft_e = tangential_update(c.xi, vt, law.dt, law.k_t, law.mu_wall * fn_e, sliding, slip);
+      const double ft_e = tangential_update(c.xi, vt, clock.dt, law.k_t, law.mu_wall * fn_e, sliding, slip);
       ft = ft_e - law.gamma_t * m * vt;
       c.sliding = sliding;
       fx += ft * tx;
@@ -250,7 +250,7 @@ void World::wall_forces_with() {
       if (Record) o.tq = b * ft;
       else disks.tq[i] -= b * ft;
       if (Ledger) {
-        (Record ? o.viscous_t : energy.viscous) += law.gamma_t * m * vt * vt * law.dt;
+        (Record ? o.viscous_t : energy.viscous) += law.gamma_t * m * vt * vt * clock.dt;
         (Record ? o.friction : energy.friction) += std::fabs(ft_e * slip);
       }
     }

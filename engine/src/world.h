@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "clock.h"
 #include "contact_law.h"
 #include "contacts.h"
 #include "disks.h"
@@ -34,7 +35,7 @@ class World {
   double drag = 0.0;             // 1/s, preparation-only drag on the disks
   bool ledger = false;           // accumulate EnergyAccumulators
   EnergyAccumulators energy;
-  double time = 0.0;             // s
+  Clock clock;                   // dt and time (clock.h); step() ticks it
   std::int64_t steps = 0;
   int threads = 1;
   // Smallest contact list worth a parallel loop: below it the loops' fork and

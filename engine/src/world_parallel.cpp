@@ -107,7 +107,7 @@ void World::pair_forces_team(int t, bool owners_sum) {
   double* fx = disks.fx.data();
   double* fy = disks.fy.data();
   double* tq = disks.tq.data();
-  const PairArgs a{pairs, &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law};
+  const PairArgs a{pairs, &disks, inv_r_.data(), pair_meff_.data(), pair_inv_rs_.data(), &law, clock.dt};
   ChunkSink<Ledger> sink{fx, fy, tq, shared_.data(), pair_out_.data(), block_sums_.data()};
   const int* pair_cut = pair_cut_.data();
   double* block_sums = block_sums_.data();
@@ -214,8 +214,8 @@ void World::step_parallel() {
 void World::member_predict(int t, bool built) {
   TimeIntegrator& integ = *integrator_;
   const int b = cut_[t], e = cut_[t + 1];
-  integ.predict_disks(disks, b, e);
-  if (t == 0) integ.predict_walls(walls);
+  integ.predict_disks(disks, b, e, clock.dt);
+  if (t == 0) integ.predict_walls(walls, clock.dt);
   if (built) max2_[t] = contacts.max_displacement2(disks, b, e);
   std::fill(disks.fx.begin() + b, disks.fx.begin() + e, 0.0);
   std::fill(disks.fy.begin() + b, disks.fy.begin() + e, 0.0);
@@ -251,10 +251,10 @@ void World::member_forces_with_drag(int t, bool scan) {
     drag_forces();
     if (ledger) wall_forces<true, false>();
     else wall_forces<false, false>();
-    integ.correct_walls(walls);
+    integ.correct_walls(walls, clock.dt);
   }
   team_->barrier();
-  integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+  integ.correct_disks(disks, cut_[t], cut_[t + 1], clock.dt);
   if (scan) disk_scan[t] = scan_disks(cut_[t], cut_[t + 1]);
 }
 
@@ -277,11 +277,11 @@ void World::member_forces(int t, bool scan, std::array<std::uint64_t, 3>& phase)
   start = ticks();
   for (int q = shared_cut_[t]; q < shared_cut_[t + 1]; ++q) sum_shared(shared_list_[q]);
   add_wall_records(cut_[t], cut_[t + 1]);
-  integ.correct_disks(disks, cut_[t], cut_[t + 1]);
+  integ.correct_disks(disks, cut_[t], cut_[t + 1], clock.dt);
   if (scan) disk_scan[t] = scan_disks(cut_[t], cut_[t + 1]);
   if (t == 0) {
     if (ledger) add_ledger_blocks(), add_wall_ledger();
-    integ.correct_walls(walls);
+    integ.correct_walls(walls, clock.dt);
   }
   phase[2] = ticks() - start;
 }

@@ -150,7 +150,7 @@ void read_protocol(BinaryReader& b, Simulation::Impl& m, std::uint32_t format) {
   World& w = m.world;
   w.drag = b.get<double>();
   w.energy = b.get<EnergyAccumulators>();
-  w.time = b.get<double>();
+  w.clock.time = b.get<double>();
   w.steps = b.get<std::int64_t>();
   m.prepared = b.get<std::uint8_t>() != 0;
   m.L0[0] = b.get<double>();
@@ -288,12 +288,12 @@ void Simulation::save_checkpoint(const std::string& path, const std::map<std::st
   b.put_vec(w.contacts.incident_start);
   b.put_vec(w.contacts.incident);
   b.put(static_cast<std::int32_t>(w.integrator_kind()));
-  b.put(w.has_integrator() ? w.law.dt : scales_.dt);
+  b.put(w.has_integrator() ? w.clock.dt : scales_.dt);
   // No integrator yet before the preparation starts: an empty state.
   b.put_vec(w.has_integrator() ? w.integrator().save() : std::vector<double>{});
   b.put(w.drag);
   b.put(w.energy);
-  b.put(w.time);
+  b.put(w.clock.time);
   b.put(w.steps);
   b.put(static_cast<std::uint8_t>(m.prepared));
   b.put(m.L0[0]);
@@ -373,6 +373,7 @@ Simulation Simulation::load_checkpoint_data(const std::string& data, const std::
     w.start(integrator.kind, integrator.dt, /*prime=*/false);
     w.integrator().load(integrator.state);
   }
+  if (m.prepared) m.count_loading_steps(s.scales_.steps_per_cycle);
   return s;
 }
 
