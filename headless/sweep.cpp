@@ -23,6 +23,7 @@
 
 #include "cli_args.h"
 #include "ratchet/assets.h"
+#include "ratchet/run_dir.h"
 #include "ratchet/scene_io.h"
 #include "exit_codes.h"
 #include "run_output.h"
@@ -258,24 +259,22 @@ struct RunStatus {
 
 RunStatus run_status(const fs::path& dir, const Scene& scene) {
   RunStatus s;
-  const fs::path sum = dir / "summary.json";
-  if (fs::exists(sum)) {
+  if (fs::exists(dir / run_dir::kSummary)) {
     try {
-      const auto j = nlohmann::json::parse(slurp(sum));
-      const std::string st = j.value("status", "");
-      if (st == "finished" && j.value("cycles", -1) >= scene.loading.cycles) {
+      const run_dir::Summary sum = run_dir::read_summary(dir.string());
+      if (sum.status == "finished" && sum.cycles.value_or(-1) >= scene.loading.cycles) {
         s.state = RunState::done;
         return s;
       }
-      if (st.rfind("failed", 0) == 0) {
+      if (sum.status.rfind("failed", 0) == 0) {
         s.state = RunState::failed;
-        s.detail = st;
+        s.detail = sum.status;
         return s;
       }
     } catch (const std::exception&) {  // a damaged summary: the checkpoint decides
     }
   }
-  if (fs::exists(dir / "checkpoint.bin")) s.state = RunState::resume;
+  if (fs::exists(dir / run_dir::kCheckpoint)) s.state = RunState::resume;
   return s;
 }
 
@@ -401,6 +400,40 @@ const char* const kColumns[] = {"cycles", "regime", "rate", "rate_error", "gamma
                                 "vortex_max_lifetime", "c_nonaffine_lag1", "c_vorticity_lag1", "window_first",
                                 "window_steady", "wall_clock_s"};
 
+// A number of the table: null for NaN (a NaN in the summary, or a value it lacks).
+ojson table_number(double v) { return std::isnan(v) ? ojson(nullptr) : ojson(v); }
+
+// A run's columns of the table from its summary.json.
+void add_summary(ojson& row, const run_dir::Summary& s) {
+  row["cycles"] = s.cycles.value_or(0);
+  row["regime"] = s.regime;
+  row["rate"] = table_number(s.rate);
+  row["rate_error"] = table_number(s.rate_error);
+  row["gamma_r"] = table_number(s.gamma_r);
+  for (const char* k : {"m_r", "zeta", "b_l", "b_u", "a_h", "sliding_mean", "phi", "z", "z_nr", "rattlers"}) {
+    const auto it = s.late_means.find(k);
+    row[k] = table_number(it == s.late_means.end() ? 0.0 : it->second);
+  }
+  if (s.preparation) {
+    row["prep_phi"] = table_number(s.preparation->phi);
+    row["prep_z"] = table_number(s.preparation->z);
+    row["prep_z_nr"] = table_number(s.preparation->z_nr);
+    row["prep_rattler_fraction"] = table_number(s.preparation->rattler_fraction);
+  }
+  if (s.vortex) {
+    row["vortex_mean_cells"] = table_number(s.vortex->mean_cells_per_cycle);
+    row["vortex_mean_lifetime"] = table_number(s.vortex->mean_lifetime);
+    row["vortex_max_lifetime"] = s.vortex->max_lifetime;
+    row["c_nonaffine_lag1"] = table_number(s.vortex->c_nonaffine_lag1);
+    row["c_vorticity_lag1"] = table_number(s.vortex->c_vorticity_lag1);
+  }
+  if (s.window) {
+    row["window_first"] = s.window->first_cycle;
+    row["window_steady"] = s.window->steady;
+  }
+  row["wall_clock_s"] = table_number(s.wall_clock_s);
+}
+
 std::string csv_value(const ojson& v) {
   if (v.is_string()) {
     std::string s = v.get<std::string>();
@@ -438,39 +471,9 @@ int write_table(const Sweep& sw, const fs::path& out, bool quiet) {
                     : st.state == RunState::resume ? "unfinished"
                                                    : "not run";
     for (const char* c : kColumns) row[c] = nullptr;
-    if (fs::exists(dir / "summary.json")) {
+    if (fs::exists(dir / run_dir::kSummary)) {
       try {
-        const auto s = ojson::parse(slurp(dir / "summary.json"));
-        row["cycles"] = s.value("cycles", 0);
-        row["regime"] = s["regime"].value("name", "");
-        row["rate"] = s["regime"].value("rate", 0.0);
-        row["rate_error"] = s["regime"].value("rate_error", 0.0);
-        row["gamma_r"] = s["regime"].value("gamma_r", 0.0);
-        for (const char* k : {"m_r", "zeta", "b_l", "b_u", "a_h", "sliding_mean", "phi", "z", "z_nr", "rattlers"})
-          row[k] = s["late_means"].value(k, 0.0);
-        if (s.contains("preparation") && s["preparation"].is_object()) {
-          const auto& p = s["preparation"];
-          row["prep_phi"] = p.value("phi", 0.0);
-          row["prep_z"] = p.value("z", 0.0);
-          row["prep_z_nr"] = p.value("z_nr", 0.0);
-          row["prep_rattler_fraction"] = p.value("rattler_fraction", 0.0);
-        }
-        if (s.contains("vortex") && s["vortex"].is_object()) {
-          row["vortex_mean_cells"] = s["vortex"].value("mean_cells_per_cycle", 0.0);
-          row["vortex_mean_lifetime"] = s["vortex"].value("mean_lifetime", 0.0);
-          row["vortex_max_lifetime"] = s["vortex"].value("max_lifetime", 0);
-          if (s["vortex"].contains("persistence"))
-            for (const auto& l : s["vortex"]["persistence"]["lags"])
-              if (l.value("lag", 0) == 1) {
-                row["c_nonaffine_lag1"] = l["c_nonaffine"];
-                row["c_vorticity_lag1"] = l["c_vorticity"];
-              }
-        }
-        if (s.contains("window") && s["window"].is_object()) {
-          row["window_first"] = s["window"].value("first_cycle", 0);
-          row["window_steady"] = s["window"].value("steady", false);
-        }
-        row["wall_clock_s"] = s.value("wall_clock_s", 0.0);
+        add_summary(row, run_dir::read_summary(dir.string()));
       } catch (const std::exception& e) {
         row["status"] = std::string("unreadable summary: ") + e.what();
       }
@@ -493,7 +496,10 @@ int write_table(const Sweep& sw, const fs::path& out, bool quiet) {
   for (std::size_t k = 0; k < cols.size(); ++k) csv += (k ? "," : "") + cols[k];
   csv += "\n";
   for (const auto& row : rows) {
-    for (std::size_t k = 0; k < cols.size(); ++k) csv += (k ? "," : "") + csv_value(row[cols[k]]);
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      if (k) csv += ',';
+      csv += csv_value(row[cols[k]]);
+    }
     csv += "\n";
   }
   write_file(out / "table.csv", csv);

@@ -1,12 +1,14 @@
 // A run directory (`ratchet run SCENE --out DIR`): the names of its files,
 // the formats of the two it appends to row by row (series.csv, cycles.csv:
-// docs/outputs.md), the readers of those files and of its scene.json, and
-// what a SCENE|CHECKPOINT|RUN_DIR argument names. The CLI's run, resume,
+// docs/outputs.md), the readers of those files, of its scene.json and of its
+// summary.json, and what a SCENE|CHECKPOINT|RUN_DIR argument names. The CLI's run, resume,
 // snapshot, report and vortex commands and the viewer go through it; the
 // writing itself (durably, cut back on resume) is headless/run_output.cpp's.
 #pragma once
 
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +48,38 @@ std::vector<SeriesSample> read_series(const std::string& path, double t_max);
 
 // The run's scene.json, parsed as a scene (ratchet/scene_io.h: its errors).
 Scene read_scene(const std::string& dir);
+
+// What a sweep reads of a run's summary.json (docs/outputs.md: the keys; the
+// writer is headless/run_output.cpp). A missing key reads as the default
+// below, a JSON null (a NaN written) as NaN; the groups the run may lack
+// (preparation, vortex, window) are empty when absent.
+struct Summary {
+  std::string status;                // "finished", "interrupted", "failed: ..."
+  std::optional<long long> cycles;   // cycles finished
+  std::string regime;                // regime.name
+  double rate = 0.0, rate_error = 0.0, gamma_r = 0.0;  // regime.*
+  std::map<std::string, double> late_means;  // late_means.*, its numbers by key
+  struct Preparation {
+    double phi = 0.0, z = 0.0, z_nr = 0.0, rattler_fraction = 0.0;
+  };
+  std::optional<Preparation> preparation;
+  struct Vortex {
+    double mean_cells_per_cycle = 0.0, mean_lifetime = 0.0;
+    long long max_lifetime = 0;
+    // persistence.lags[] at lag 1 (NaN when absent or null).
+    double c_nonaffine_lag1 = std::numeric_limits<double>::quiet_NaN(), c_vorticity_lag1 = std::numeric_limits<double>::quiet_NaN();
+  };
+  std::optional<Vortex> vortex;
+  struct Window {
+    long long first_cycle = 0;
+    bool steady = false;
+  };
+  std::optional<Window> window;
+  double wall_clock_s = 0.0;
+};
+// The summary.json in run directory dir; throws std::invalid_argument
+// naming the file when it is missing or not such a summary.
+Summary read_summary(const std::string& dir);
 
 // What a SCENE|CHECKPOINT|RUN_DIR argument names: a run directory stands
 // for its checkpoint.bin; an existing file is a scene when it reads as scene

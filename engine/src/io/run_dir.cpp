@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "ratchet/scene_io.h"
 
 namespace fs = std::filesystem;
@@ -141,6 +143,66 @@ std::vector<SeriesSample> read_series(const std::string& path, double t_max) {
 }
 
 Scene read_scene(const std::string& dir) { return load_scene((fs::path(dir) / kScene).string()); }
+
+namespace {
+
+// A number at j[key]: def when the key is missing, NaN for null (how a NaN is written).
+double number(const nlohmann::json& j, const char* key, double def) {
+  const auto it = j.find(key);
+  if (it == j.end()) return def;
+  return it->is_null() ? NAN : it->get<double>();
+}
+
+}  // namespace
+
+Summary read_summary(const std::string& dir) {
+  const std::string path = (fs::path(dir) / kSummary).string();
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot be read");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (!j.is_object()) throw std::invalid_argument("not a JSON object");
+    Summary s;
+    s.status = j.value("status", "");
+    if (j.contains("cycles")) s.cycles = j["cycles"].get<long long>();
+    const nlohmann::json none = nlohmann::json::object();
+    const nlohmann::json& regime = j.contains("regime") ? j["regime"] : none;
+    s.regime = regime.value("name", "");
+    s.rate = number(regime, "rate", 0.0);
+    s.rate_error = number(regime, "rate_error", 0.0);
+    s.gamma_r = number(regime, "gamma_r", 0.0);
+    if (j.contains("late_means"))
+      for (const auto& [k, v] : j["late_means"].items())
+        if (v.is_number() || v.is_null()) s.late_means[k] = v.is_null() ? NAN : v.get<double>();
+    if (j.contains("preparation") && j["preparation"].is_object()) {
+      const nlohmann::json& p = j["preparation"];
+      s.preparation = Summary::Preparation{number(p, "phi", 0.0), number(p, "z", 0.0), number(p, "z_nr", 0.0),
+                                           number(p, "rattler_fraction", 0.0)};
+    }
+    if (j.contains("vortex") && j["vortex"].is_object()) {
+      const nlohmann::json& v = j["vortex"];
+      Summary::Vortex x;
+      x.mean_cells_per_cycle = number(v, "mean_cells_per_cycle", 0.0);
+      x.mean_lifetime = number(v, "mean_lifetime", 0.0);
+      x.max_lifetime = v.value("max_lifetime", 0LL);
+      if (v.contains("persistence"))
+        for (const auto& l : v["persistence"]["lags"])
+          if (l.value("lag", 0) == 1) {
+            x.c_nonaffine_lag1 = number(l, "c_nonaffine", NAN);
+            x.c_vorticity_lag1 = number(l, "c_vorticity", NAN);
+          }
+      s.vortex = x;
+    }
+    if (j.contains("window") && j["window"].is_object()) {
+      const nlohmann::json& w = j["window"];
+      s.window = Summary::Window{w.value("first_cycle", 0LL), w.value("steady", false)};
+    }
+    s.wall_clock_s = number(j, "wall_clock_s", 0.0);
+    return s;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
 
 Input resolve_input(const std::string& arg) {
   Input in;
