@@ -179,6 +179,646 @@ struct FitRow {
   int n = 0;
 };
 
+// The sweep as the report reads it: its table, and its finished runs with
+// their cycles.csv and scene.json.
+struct Sweep {
+  fs::path dir, out;
+  int width = 900, height = 640;
+  ojson table;
+  std::vector<std::string> keys;
+  std::vector<Run> runs;  // the finished ones
+  int unfinished = 0;
+};
+
+// What the report collects on its way: the figures, the fits and the
+// sections of report.md, in the order they are written.
+struct Report {
+  std::vector<Figure> figures;
+  std::vector<VortexFigure> vortex_figs;
+  std::vector<RegimeFigure> regime_figs;
+  std::vector<FitRow> fits;
+  std::string md_tables, bl_md, regime_md, loop_md, vortex_md;
+};
+
+Sweep read_sweep(const ReportOptions& o) {
+  Sweep sw;
+  sw.dir = o.dir;
+  if (!fs::exists(sw.dir / "table.json"))
+    throw std::invalid_argument("'" + sw.dir.string() + "' has no table.json: make it with `ratchet sweep SWEEP --out " +
+                                sw.dir.string() + "` (or `--collect`)");
+  sw.out = o.out.empty() ? sw.dir / "report" : fs::path(o.out);
+  fs::create_directories(sw.out);
+  if (std::sscanf(o.size.c_str(), "%dx%d", &sw.width, &sw.height) != 2 || sw.width < 200 || sw.height < 150 ||
+      sw.width > 8192 || sw.height > 8192)
+    throw std::invalid_argument("--size '" + o.size + "': expected WxH, e.g. 900x640 (200..8192)");
+  sw.table = ojson::parse(slurp(sw.dir / "table.json"));
+  for (const auto& k : sw.table["keys"]) sw.keys.push_back(k.get<std::string>());
+  for (const auto& row : sw.table["runs"]) {
+    if (row.value("status", "") != "finished") {
+      ++sw.unfinished;
+      continue;
+    }
+    Run r;
+    r.row = row;
+    r.dir = sw.dir / row["dir"].get<std::string>();
+    r.cycles = run_dir::read_columns_lenient((r.dir / run_dir::kCycles).string());
+    r.scene = run_dir::read_scene(r.dir.string());
+    r.p0 = r.scene.loading.p0;
+    r.delta_sigma = r.scene.loading.delta_sigma;
+    r.mu = r.scene.contact.mu;
+    r.kt = r.scene.contact.kt_over_kn;
+    if (o.window == "steady") use_steady_window(r, r.scene.analysis);
+    sw.runs.push_back(std::move(r));
+  }
+  if (sw.runs.empty()) throw std::invalid_argument("no finished runs in '" + sw.dir.string() + "' yet");
+  return sw;
+}
+
+double axis_value(const Run& r, const std::string& key) {
+  return key == "loading.delta_sigma" ? r.delta_sigma
+         : key == "loading.p0"        ? r.p0
+         : key == "contact.mu"        ? r.mu
+                                      : r.kt;
+}
+
+// The swept numeric axes with at least two values among the finished runs.
+std::vector<Axis> swept_axes(const std::vector<Run>& runs) {
+  const std::vector<Axis> known = {{"loading.delta_sigma", "delta_sigma", "delta sigma / P0"},
+                                   {"loading.p0", "p0", "P0 / k_n"},
+                                   {"contact.mu", "mu", "mu"},
+                                   {"contact.kt_over_kn", "kt_over_kn", "k_t / k_n"}};
+  std::vector<Axis> axes;
+  for (const auto& a : known) {
+    std::set<double> v;
+    for (const auto& r : runs) v.insert(axis_value(r, a.key));
+    if (v.size() >= 2) axes.push_back(a);
+  }
+  return axes;
+}
+
+// A run's curve: the tangential law, the run's values of the swept axes but
+// `except`, and any other key the run sets (t0, dt checks: their own curve);
+// not the sample's seed and packing.
+std::string curve_name(const Run& r, const std::vector<Axis>& axes, const std::vector<std::string>& keys,
+                       const std::string& except) {
+  std::string c = r.row.value("tangential", "");
+  for (const auto& other : axes)
+    if (other.key != except) c += ", " + other.short_name + "=" + fmt(axis_value(r, other.key));
+  for (const auto& k : keys) {
+    if (k == except || kSampleKeys.count(k) || k == "contact.tangential") continue;
+    if (std::any_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == k; })) continue;
+    if (r.row.contains(k) && !r.row[k].is_null()) c += ", " + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
+  }
+  return c;
+}
+
+using Curves = std::map<std::string, std::vector<const Run*>>;
+
+// The curves along axis ax; those with a single value of x are left out
+// (they are only in the tables of their axis).
+Curves curves_along(const Sweep& sw, const std::vector<Axis>& axes, const Axis& ax) {
+  Curves curves;
+  for (const auto& r : sw.runs) curves[curve_name(r, axes, sw.keys, ax.key)].push_back(&r);
+  for (auto it = curves.begin(); it != curves.end();) {
+    std::set<double> xs;
+    for (const Run* r : it->second) xs.insert(axis_value(*r, ax.key));
+    it = xs.size() < 2 ? curves.erase(it) : std::next(it);
+  }
+  return curves;
+}
+
+// A curve's point at one x: means over its samples.
+struct Point {
+  double x;
+  MeanError rate, m_r, zeta, a_h, b_l, b_u, sliding;
+  std::string regimes, window;
+};
+using Points = std::map<std::string, std::vector<Point>>;
+
+Point point_of(double x, const std::vector<const Run*>& g) {
+  Point p;
+  p.x = x;
+  auto col = [&](const char* c) {
+    std::vector<double> v;
+    for (const Run* r : g) v.push_back(num(r->row, c));
+    return mean_error(v);
+  };
+  p.rate = col("rate"), p.m_r = col("m_r"), p.zeta = col("zeta"), p.a_h = col("a_h");
+  p.b_l = col("b_l"), p.b_u = col("b_u"), p.sliding = col("sliding_mean");
+  std::map<std::string, int> reg;
+  for (const Run* r : g) reg[r->row.value("regime", "?")]++;
+  for (const auto& [n, k] : reg) p.regimes += (p.regimes.empty() ? "" : ", ") + n + " " + std::to_string(k);
+  // The windows' first cycles (min-max over the samples), their
+  // last, and how many were steady (docs/model.md §8.11).
+  int wlo = 1 << 30, whi = 0, last = 0, steady = 0, windows = 0;
+  for (const Run* r : g) {
+    if (!r->row.contains("window_first") || !r->row["window_first"].is_number()) continue;
+    const int w = r->row["window_first"].get<int>();
+    wlo = std::min(wlo, w), whi = std::max(whi, w), ++windows;
+    last = std::max(last, r->row.value("cycles", 0));
+    steady += r->row.value("window_steady", false);
+  }
+  if (windows > 0)
+    p.window = (wlo == whi ? std::to_string(wlo) : std::to_string(wlo) + "-" + std::to_string(whi)) + " .. " +
+               std::to_string(last) + " (" + std::to_string(steady) + "/" + std::to_string(windows) + " steady)";
+  return p;
+}
+
+Points points_along(const Curves& curves, const Axis& ax) {
+  Points pts;
+  for (const auto& [cname, rs] : curves) {
+    std::map<double, std::vector<const Run*>> byx;
+    for (const Run* r : rs) byx[axis_value(*r, ax.key)].push_back(r);
+    for (const auto& [x, g] : byx) pts[cname].push_back(point_of(x, g));
+  }
+  return pts;
+}
+
+std::string ensemble_table(const Axis& ax, const Points& pts) {
+  std::string md = "\n### Against " + ax.label + "\n\n| curve | " + ax.short_name +
+                   " | runs | regimes | window | dγ_P/dN | M_R / P0 | ζ | A_H | B_L | B_U | sliding |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [cname, ps] : pts)
+    for (const auto& p : ps)
+      md += "| " + cname + " | " + fmt(p.x) + " | " + std::to_string(p.rate.n) + " | " + p.regimes + " | " +
+            (p.window.empty() ? "–" : p.window) + " | " + pm(p.rate.mean, p.rate.error) + " | " +
+            pm(p.m_r.mean, p.m_r.error) + " | " + pm(p.zeta.mean, p.zeta.error) + " | " +
+            pm(p.a_h.mean, p.a_h.error) + " | " + pm(p.b_l.mean, p.b_l.error) + " | " +
+            pm(p.b_u.mean, p.b_u.error) + " | " + pm(p.sliding.mean, p.sliding.error) + " |\n";
+  return md;
+}
+
+// A quadratic c0 + c1 x + c2 x^2 through a curve's points (M_R and zeta
+// against delta sigma), weighted with more than three points; its line goes
+// to figure f.
+void fit_quadratic(FitRow& fr, Figure& f, const std::string& cname, int color, const std::vector<double>& xs,
+                   const std::vector<double>& ys, const std::vector<double>& sig) {
+  const PolyFit pf = fit_polynomial(xs, ys, 2, xs.size() > 3 ? sig : std::vector<double>{});
+  fr.model = "c0 + c1 x + c2 x^2";
+  fr.n = static_cast<int>(xs.size());
+  if (!pf.valid) {
+    fr.result = "no fit: " + pf.note;
+    return;
+  }
+  fr.result = pm(pf.coef[0], pf.error[0]) + ", " + pm(pf.coef[1], pf.error[1]) + ", " + pm(pf.coef[2], pf.error[2]);
+  if (xs.size() == 3) fr.result += " (3 points: exact, no error)";
+  FigSeries c;
+  c.name = "fit " + cname;
+  c.color = color;
+  c.thickness = 1.0f;
+  const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
+  for (int k = 0; k <= 50; ++k) c.x.push_back(lo + (hi - lo) * k / 50.0), c.y.push_back(pf.eval(c.x.back()));
+  f.series.push_back(c);
+}
+
+// A power law a x^b through a curve's points, k-theta for M_R against P0
+// (whose line is not drawn: it is not a power law of P0 alone); log axes.
+void fit_power(FitRow& fr, Figure& f, const Quantity& q, const Axis& ax, const std::string& cname, int color,
+               const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& sig,
+               const Run& first_run) {
+  f.log_xy = true;
+  const bool k_theta = q.column == std::string("m_r") && ax.key == "loading.p0";
+  PowerLawFit pf;
+  if (k_theta) {
+    // theta needs each point's delta sigma: the curve holds it fixed.
+    const std::vector<double> dss(xs.size(), first_run.delta_sigma);
+    pf = fit_k_theta(xs, dss, ys, sig);
+    fr.model = "k-theta: M_R/k_n = k (theta/k_n)^n";
+  } else {
+    pf = fit_power_law(xs, ys, sig);
+    fr.model = "power law a x^b";
+  }
+  fr.n = pf.n;
+  if (!pf.valid) {
+    fr.result = "no power law: " + pf.note;
+    f.notes.push_back(cname + ": " + pf.note);
+    return;
+  }
+  fr.result = "b = " + pm(pf.exponent, pf.exponent_error) + ", a = " + fmt(pf.prefactor);
+  fr.range = fmt(pf.x_min) + " .. " + fmt(pf.x_max);
+  if (pf.n == 2) fr.result += pf.exponent_error > 0 ? " (2 points, errors from the seeds)" : " (2 points: no error)";
+  if (!k_theta) {
+    FigSeries c;
+    c.name = "fit " + cname;
+    c.color = color;
+    c.thickness = 1.0f;
+    for (int k = 0; k <= 50; ++k) {
+      const double x = pf.x_min * std::pow(pf.x_max / pf.x_min, k / 50.0);
+      c.x.push_back(x), c.y.push_back(pf.eval(x));
+    }
+    f.series.push_back(c);
+  }
+  f.notes.push_back(cname + ": exponent " + pm(pf.exponent, pf.exponent_error, 2));
+}
+
+// One curve's fit of quantity q along ax: a power law for rates and A_H
+// (also k-theta for M_R(P0)), quadratics for M_R and zeta against delta
+// sigma; the row has no model when q has no fit along ax.
+FitRow fit_curve(Figure& f, const Quantity& q, const Axis& ax, const std::string& cname, int color,
+                 const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& es,
+                 const Run& first_run) {
+  FitRow fr;
+  fr.quantity = q.column;
+  fr.x = ax.key;
+  fr.curve = cname;
+  fr.paper = paper_value(q.column, ax.key);
+  // Weighted only when every point has an error from >= 2 seeds.
+  std::vector<double> sig = es;
+  for (double e : es)
+    if (!(e > 0)) sig.clear();
+  const bool poly = (q.column == std::string("m_r") || q.column == std::string("zeta")) &&
+                    ax.key == "loading.delta_sigma";
+  if (poly) fit_quadratic(fr, f, cname, color, xs, ys, sig);
+  else if (q.column != std::string("zeta")) fit_power(fr, f, q, ax, cname, color, xs, ys, sig, first_run);
+  return fr;
+}
+
+// The paper's law for q along ax, in grey (dashed in the SVG), over the x
+// range of our points; empty where the paper gives none.
+FigSeries paper_series(const Quantity& q, const Axis& ax, const Points& pts, MeanError Point::*field) {
+  FigSeries ps;
+  const PaperLaw law = paper_law(q.column, ax.key);
+  std::vector<double> ax_x, ax_y;
+  for (const auto& [cname, cps] : pts)
+    for (const auto& p : cps)
+      if (std::isfinite((p.*field).mean)) ax_x.push_back(p.x), ax_y.push_back((p.*field).mean);
+  if (law.kind == PaperLaw::none || ax_x.size() < 2) return ps;
+  ps.name = law.label;
+  ps.color = 4;
+  ps.thickness = 2.0f;
+  ps.dashed = true;
+  const double lo = *std::min_element(ax_x.begin(), ax_x.end()), hi = *std::max_element(ax_x.begin(), ax_x.end());
+  if (law.kind == PaperLaw::polynomial) {
+    for (int k = 0; k <= 50; ++k) {
+      const double x = lo + (hi - lo) * k / 50.0;
+      ps.x.push_back(x), ps.y.push_back(law.coef[0] + law.coef[1] * x + law.coef[2] * x * x);
+    }
+  } else {
+    double lx = 0, ly = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < ax_x.size(); ++k)
+      if (ax_x[k] > 0 && ax_y[k] > 0) lx += std::log(ax_x[k]), ly += std::log(ax_y[k]), ++n;
+    if (n >= 2 && lo > 0) {
+      lx /= n, ly /= n;
+      for (int k = 0; k <= 50; ++k) {
+        const double x = lo * std::pow(hi / lo, k / 50.0);
+        ps.x.push_back(x), ps.y.push_back(std::exp(ly + law.exponent * (std::log(x) - lx)));
+      }
+    }
+  }
+  return ps;
+}
+
+// Quantity q (field of the points) against ax: its figure, every curve's
+// points, fit and the paper's law; the fits go to rep.fits.
+void add_quantity_figure(Report& rep, const Quantity& q, MeanError Point::*field, const Axis& ax,
+                         const Curves& curves, const Points& pts) {
+  Figure f;
+  f.file = std::string(q.file) + "_vs_" + ax.short_name + ".png";
+  f.title = std::string(q.label) + " against " + ax.label + " (mean ± s.e. over seeds)";
+  f.xlabel = ax.label;
+  f.ylabel = q.label;
+  f.y_include_zero = q.column == std::string("rate");
+  int color = 0;
+  for (const auto& [cname, ps] : pts) {
+    FigSeries s;
+    s.name = cname;
+    s.color = color;
+    s.markers = true;
+    std::vector<double> xs, ys, es;
+    for (const auto& p : ps) {
+      const MeanError& m = p.*field;
+      s.x.push_back(p.x);
+      s.y.push_back(m.mean);
+      s.err.push_back(m.error);
+      xs.push_back(p.x), ys.push_back(m.mean), es.push_back(m.error);
+    }
+    const FitRow fr = fit_curve(f, q, ax, cname, color, xs, ys, es, *curves.at(cname).front());
+    if (!fr.model.empty()) rep.fits.push_back(fr);
+    f.series.push_back(s);
+    ++color;
+  }
+  if (FigSeries ps = paper_series(q, ax, pts, field); !ps.x.empty()) f.series.push_back(ps);
+  rep.figures.push_back(f);
+}
+
+// Everything against one swept axis: its ensemble table, and the figures
+// and fits of the rate, M_R, zeta (and A_H against delta sigma).
+void add_axis(Report& rep, const Sweep& sw, const std::vector<Axis>& axes, const Axis& ax) {
+  const Curves curves = curves_along(sw, axes, ax);
+  const Points pts = points_along(curves, ax);
+  rep.md_tables += ensemble_table(ax, pts);
+  add_quantity_figure(rep, kRate, &Point::rate, ax, curves, pts);
+  add_quantity_figure(rep, kMR, &Point::m_r, ax, curves, pts);
+  add_quantity_figure(rep, kZeta, &Point::zeta, ax, curves, pts);
+  if (ax.key == "loading.delta_sigma") add_quantity_figure(rep, kAH, &Point::a_h, ax, curves, pts);
+}
+
+// B_L, B_U over all ratcheting runs, by tangential law.
+std::string bl_bu_table(const std::vector<Run>& runs) {
+  std::string md =
+      "\n### B_L, B_U (late means, ratcheting runs)\n\n| tangential | runs | B_L | B_U | B_U > B_L in |\n|---|---|---|---|---|\n";
+  for (const char* law : {"classic", "objective"}) {
+    std::vector<double> bl, bu;
+    int bigger = 0;
+    for (const auto& r : runs)
+      if (r.row.value("tangential", "") == law && r.row.value("regime", "") == "ratcheting") {
+        bl.push_back(num(r.row, "b_l")), bu.push_back(num(r.row, "b_u"));
+        bigger += bu.back() > bl.back();
+      }
+    if (bl.empty()) continue;
+    const MeanError a = mean_error(bl), b = mean_error(bu);
+    md += std::string("| ") + law + " | " + std::to_string(a.n) + " | " + pm(a.mean, a.error) + " | " +
+          pm(b.mean, b.error) + " | " + std::to_string(bigger) + " of " + std::to_string(a.n) + " |\n";
+  }
+  md += "| paper | | 0.04543 | 0.05554 | (B_U > B_L) |\n";
+  return md;
+}
+
+// The regime map over (delta_sigma, mu): its table and its figure.
+void add_regime_map(Report& rep, const std::vector<Run>& runs) {
+  std::vector<RegimePoint> rp;
+  for (const auto& r : runs) rp.push_back({r.delta_sigma, r.mu, r.row.value("regime", "?"), num(r.row, "rate")});
+  const RegimeMap m = regime_map(rp);
+  std::string& md = rep.regime_md;
+  md = "\n### Regimes over (Δσ, μ)\n\n| μ \\ Δσ |";
+  for (double d : m.delta_sigma) md += " " + fmt(d) + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < m.delta_sigma.size(); ++i) md += "---|";
+  md += "\n";
+  for (std::size_t j = 0; j < m.mu.size(); ++j) {
+    md += "| " + fmt(m.mu[j]) + " |";
+    for (std::size_t i = 0; i < m.delta_sigma.size(); ++i) {
+      const RegimeCell& c = m.at(i, j);
+      md += " " + c.majority + " (" + std::to_string(c.shakedown) + "/" + std::to_string(c.ratcheting) + "/" +
+            std::to_string(c.collapse) + "/" + std::to_string(c.relaxing) + "/" + std::to_string(c.undetermined) +
+            ") |";
+    }
+    md += "\n";
+  }
+  md += "\nRuns: shakedown/ratcheting/collapse/relaxing (gamma_P falling)/undetermined (fewer than 4 cycles); "
+        "the rule is docs/model.md#regime.\n";
+  rep.regime_figs.push_back({"regime_map.png", "Regime by majority over runs (delta sigma, mu)", m});
+}
+
+// The run shown in the single-run figures: --run, else the first finished.
+const Run& shown_run(const std::vector<Run>& runs, int run) {
+  if (run < 0) return runs.front();
+  const Run* shown = nullptr;
+  for (const auto& r : runs)
+    if (r.row["run"].get<int>() == run) shown = &r;
+  if (!shown) throw std::invalid_argument("--run " + std::to_string(run) + " is not a finished run of the table");
+  return *shown;
+}
+
+// gamma_P against N, every run, a colour per condition.
+void add_gamma_p_figure(Report& rep, const Sweep& sw, const std::vector<Axis>& axes) {
+  Figure f;
+  f.file = "gamma_p.png";
+  f.title = "permanent strain gamma_P against cycle N (every finished run)";
+  f.xlabel = "cycle N";
+  f.ylabel = "gamma_P";
+  f.y_include_zero = true;
+  std::map<std::string, int> color_of;
+  for (const auto& r : sw.runs) {
+    const std::string c = curve_name(r, axes, sw.keys, "");
+    const bool first = !color_of.count(c);
+    if (first) color_of[c] = static_cast<int>(color_of.size());
+    FigSeries s;
+    s.name = first ? c : "";
+    s.color = color_of[c];
+    s.markers = true;
+    s.x = r.cycles.count("cycle") ? r.cycles.at("cycle") : std::vector<double>{};
+    s.y = r.cycles.count("gamma_p") ? r.cycles.at("gamma_p") : std::vector<double>{};
+    f.series.push_back(s);
+  }
+  if (color_of.size() > 8) f.notes.push_back("(colours repeat after 8 conditions)");
+  rep.figures.push_back(f);
+}
+
+// The shown run's last cycle from its series.csv: the measured q (wall
+// stresses, P0), gamma, t / T0 within the cycle and the sliding fraction.
+struct LastCycle {
+  std::size_t n_cycles = 0;
+  double gamma0 = 0.0, gamma_r = 0.0;
+  std::vector<double> q, g, t, sliding;
+};
+LastCycle last_cycle(const Run& shown) {
+  LastCycle lc;
+  const Columns series = run_dir::read_columns_lenient((shown.dir / run_dir::kSeries).string());
+  const auto& cyc = shown.cycles;
+  const std::size_t nc = cyc.count("cycle") ? cyc.at("cycle").size() : 0;
+  if (nc < 1 || !series.count("t")) return lc;
+  lc.n_cycles = nc;
+  const double t_end = cyc.at("t")[nc - 1], t_begin = nc >= 2 ? cyc.at("t")[nc - 2] : 0.0;
+  lc.gamma0 = nc >= 2 ? cyc.at("gamma_p")[nc - 2] : 0.0, lc.gamma_r = cyc.at("gamma_r")[nc - 1];
+  const double P0 = shown.p0 * shown.scene.contact.k_n;
+  const auto& t = series.at("t");
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= t_begin - 1e-12 * t_end && t[k] <= t_end * (1 + 1e-12)) {
+      lc.q.push_back((series.at("sigma2_wall")[k] - series.at("sigma1_wall")[k]) / P0);
+      lc.g.push_back(series.at("gamma")[k]);
+      lc.t.push_back((t[k] - t_begin) / (t_end - t_begin));
+      lc.sliding.push_back(series.at("sliding")[k]);
+    }
+  return lc;
+}
+
+// The limit loop, scaled (q* against gamma*), with the joint fit's branches
+// and the paper's B_L, B_U drawn with our M_R.
+Figure loop_figure(const Run& shown, const LastCycle& lc, const LoopFit& lf) {
+  const std::string name = shown.row["dir"].get<std::string>();
+  Figure f;
+  f.file = "loop.png";
+  f.title = "limit loop of " + name + " (cycle " + fmt(shown.cycles.at("cycle")[lc.n_cycles - 1]) +
+            "), scaled: q* against gamma*";
+  f.xlabel = "gamma* = gamma0 + gamma_R/2 - gamma";
+  f.ylabel = "q* = delta sigma/2 - q";
+  FigSeries d;
+  d.name = "simulation (wall stresses)";
+  d.markers = true;
+  d.line = false;
+  const double half = 0.5 * shown.delta_sigma;
+  for (std::size_t k = 0; k < lc.q.size(); ++k)
+    d.x.push_back(lc.gamma0 + 0.5 * lc.gamma_r - lc.g[k]), d.y.push_back(half - lc.q[k]);
+  f.series.push_back(d);
+  if (!lf.valid) return f;
+  for (int branch = 0; branch < 2; ++branch) {
+    FigSeries c;
+    c.name = branch == 0 ? "fit, loading (B_L)" : "fit, unloading (B_U)";
+    c.color = 1 + branch;
+    for (int k = 0; k <= 60; ++k) {
+      const double qs = -half + 2 * half * k / 60.0, u = half * half - qs * qs;
+      c.x.push_back(qs / lf.m_r + (branch == 0 ? lf.b_l : -lf.b_u) * u);
+      c.y.push_back(qs);
+    }
+    f.series.push_back(c);
+  }
+  {  // The paper's B_L, B_U with our M_R: the shape its Fig. 8 fits.
+    FigSeries c;
+    c.name = "paper B_L = 0.04543, B_U = 0.05554 (our M_R)";
+    c.color = 4;
+    c.dashed = true;
+    for (int branch = 0; branch < 2; ++branch)
+      for (int k = 0; k <= 60; ++k) {
+        const double qs = branch == 0 ? -half + 2 * half * k / 60.0 : half - 2 * half * k / 60.0;
+        const double u = half * half - qs * qs;
+        c.x.push_back(qs / lf.m_r + (branch == 0 ? 0.04543 : -0.05554) * u);
+        c.y.push_back(qs);
+      }
+    f.series.push_back(c);
+  }
+  f.notes.push_back("M_R = " + pm(lf.m_r, lf.m_r_error) + " P0");
+  f.notes.push_back("B_L = " + pm(lf.b_l, lf.b_l_error) + ", B_U = " + pm(lf.b_u, lf.b_u_error));
+  return f;
+}
+
+std::string loop_text(const Run& shown, const LastCycle& lc, const LoopFit& lf) {
+  if (!lf.valid) return "";
+  return "\nLimit loop of " + shown.row["dir"].get<std::string>() + " (last cycle), joint fit with M_R free: M_R = " +
+         pm(lf.m_r, lf.m_r_error) + " P0, B_L = " + pm(lf.b_l, lf.b_l_error) + ", B_U = " +
+         pm(lf.b_u, lf.b_u_error) + "; fitted loop area (B_L+B_U)Δσ³/6 = " + fmt(lf.a_h_model) +
+         " against the measured A_H = " + fmt(shown.cycles.at("a_h")[lc.n_cycles - 1]) + ".\n";
+}
+
+Figure sliding_figure(const Run& shown, const LastCycle& lc) {
+  Figure s;
+  s.file = "sliding.png";
+  s.title = "fraction of sliding contacts over the last cycle of " + shown.row["dir"].get<std::string>();
+  s.xlabel = "t / T0 within the cycle";
+  s.ylabel = "sliding fraction";
+  s.y_include_zero = true;
+  FigSeries ss;
+  ss.x = lc.t, ss.y = lc.sliding;
+  ss.name = "|f_t| = mu f_n";
+  s.series.push_back(ss);
+  return s;
+}
+
+// The limit loop of the shown run's last cycle with the joint fit, and its
+// sliding fraction over that cycle.
+void add_limit_loop(Report& rep, const Run& shown) {
+  const LastCycle lc = last_cycle(shown);
+  if (lc.n_cycles == 0) return;
+  const LoopFit lf = fit_limit_loop(lc.q, lc.g, shown.delta_sigma, lc.gamma0, lc.gamma_r);
+  rep.figures.push_back(loop_figure(shown, lc, lf));
+  rep.loop_md = loop_text(shown, lc, lf);
+  rep.figures.push_back(sliding_figure(shown, lc));
+}
+
+// The vortex cells of the shown run's checkpoint, with the ids of the run's
+// own tracking when its cells file of that cycle found the same cells (a
+// run made with other vortex parameters keeps its own file; the picture is
+// then untracked).
+void add_vortex_picture(Report& rep, const Run& shown) {
+  const Simulation sim = load_checkpoint_input((shown.dir / run_dir::kCheckpoint).string());
+  Snapshot s = sim.snapshot(false);
+  if (s.dx.size() != s.x.size() || s.x.empty()) return;
+  VortexFigure v;
+  v.cells = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, {}, s.rattler);
+  char name[64];
+  std::snprintf(name, sizeof name, "fields/cells_%06d.csv", s.cycle);
+  std::ifstream cf(shown.dir / name);
+  std::string line;
+  std::getline(cf, line);
+  std::vector<std::string> rows;
+  while (std::getline(cf, line))
+    if (!line.empty()) rows.push_back(line);
+  bool same = rows.size() == v.cells.cells.size();
+  for (std::size_t k = 0; same && k < rows.size(); ++k) {
+    double cx = 0, cy = 0;
+    int id = 0, sense = 0;
+    same = std::sscanf(rows[k].c_str(), "%d,%d,%lf,%lf", &id, &sense, &cx, &cy) == 4 &&
+           std::abs(cx - v.cells.cells[k].cx) < 1e-9 && std::abs(cy - v.cells.cells[k].cy) < 1e-9;
+  }
+  for (std::size_t k = 0; same && k < rows.size(); ++k) v.cells.cells[k].id = std::atoi(rows[k].c_str());
+  v.title = "vortex cells of " + shown.row["dir"].get<std::string>() + ", cycle " + std::to_string(s.cycle) + ": " +
+            std::to_string(v.cells.cells.size()) + " cells (red: counter-clockwise, blue: clockwise)";
+  v.file = "vortex.png";
+  v.snapshot = std::move(s);
+  rep.vortex_figs.push_back(std::move(v));
+}
+
+// The vortex cells over the runs that tracked them (their table columns).
+std::string vortex_summary(const std::vector<Run>& runs) {
+  std::vector<double> cells, life, maxl;
+  for (const auto& r : runs)
+    if (r.row["vortex_mean_cells"].is_number()) {
+      cells.push_back(num(r.row, "vortex_mean_cells"));
+      life.push_back(num(r.row, "vortex_mean_lifetime"));
+      maxl.push_back(num(r.row, "vortex_max_lifetime"));
+    }
+  const MeanError a = mean_error(cells), b = mean_error(life);
+  return "\n### Vortex cells\n\nOver " + std::to_string(a.n) + " runs: " + pm(a.mean, a.error) +
+         " cells per cycle, mean lifetime " + pm(b.mean, b.error) + " cycles, longest " +
+         fmt(*std::max_element(maxl.begin(), maxl.end())) +
+         " cycles (lifetimes are bounded by the run length; the paper: hundreds of cycles).\n";
+}
+
+// The vortex picture and summary, for a shown run with a checkpoint.
+void add_vortex_cells(Report& rep, const Run& shown, const std::vector<Run>& runs) {
+  if (!fs::exists(shown.dir / run_dir::kCheckpoint)) return;
+  add_vortex_picture(rep, shown);
+  if (shown.row.contains("vortex_mean_cells") && shown.row["vortex_mean_cells"].is_number())
+    rep.vortex_md = vortex_summary(runs);
+}
+
+void write_fits_csv(const fs::path& out, const std::vector<FitRow>& fits) {
+  std::string csv = "quantity,x,curve,model,result,range,n,paper\n";
+  auto q = [](const std::string& s) { return "\"" + s + "\""; };
+  for (const auto& f : fits)
+    csv += f.quantity + "," + f.x + "," + q(f.curve) + "," + q(f.model) + "," + q(f.result) + "," + q(f.range) +
+           "," + std::to_string(f.n) + "," + q(f.paper) + "\n";
+  std::ofstream(out / "fits.csv") << csv;
+}
+
+// The figures' files: the SVG plots, and the PNGs where the renderer is built.
+struct Written {
+  std::vector<std::string> pngs;
+  std::size_t svgs = 0;
+  std::string note;  // for report.md when there are no PNGs
+};
+Written write_figures(const Sweep& sw, const Report& rep, bool no_figures) {
+  Written w;
+  if (no_figures) return w;
+  w.svgs = write_report_svgs(sw.out.string(), sw.width, sw.height, rep.figures).size();
+#ifdef RATCHET_HAVE_SNAPSHOT
+  w.pngs = render_report_figures(sw.out.string(), sw.width, sw.height, rep.figures, rep.vortex_figs, rep.regime_figs);
+#else
+  w.note = "\n(no PNG figures: this ratchet was built without the renderer, RATCHET_BUILD_GL=OFF; the plots "
+           "are in the .svg files)\n";
+#endif
+  return w;
+}
+
+void write_report_md(const ReportOptions& o, const Sweep& sw, const Report& rep, const Written& figs) {
+  std::set<int> seeds;
+  for (const auto& r : sw.runs) seeds.insert(r.row.value("seed", 0));
+  std::string md = "# Report: " + sw.table.value("sweep", std::string("sweep")) + "\n\nMade by `ratchet report " +
+                   sw.dir.string() + (o.window == "as_run" ? "" : " --window " + o.window) + "` from `table.json` (" +
+                   std::to_string(sw.runs.size()) + " finished runs, " + std::to_string(sw.unfinished) +
+                   " not finished). Disks: " + std::to_string(sw.runs.front().row.value("n_disks", 0)) + "; seeds:";
+  for (int s : seeds) md += " " + std::to_string(s);
+  md += o.window == "steady"
+            ? ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
+              "run over its steady window, found from its cycles.csv by the MSER rule (docs/model.md §8.11; "
+              "`window`: the first cycles over the samples .. the last, and how many levelled off before half "
+              "the run), compression-positive.\n"
+            : ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
+              "run over its own window (summary.json `window`, docs/model.md §8.11), compression-positive.\n";
+  md += "Each plot is also written as SVG (same name, `.svg`); the paper's law is drawn in grey beside ours "
+        "(its exponent through our mean where the paper gives no prefactor).\n";
+  md += rep.md_tables + rep.bl_md + rep.regime_md + rep.loop_md + rep.vortex_md;
+  md += "\n### Fits\n\n| quantity | against | curve | model | result | range | points | paper |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& f : rep.fits)
+    md += "| " + f.quantity + " | " + f.x + " | " + f.curve + " | " + f.model + " | " + f.result + " | " + f.range +
+          " | " + std::to_string(f.n) + " | " + f.paper + " |\n";
+  md += "\n### Figures\n\n";
+  for (const auto& w : figs.pngs) md += "![](" + fs::path(w).filename().string() + ")\n";
+  md += figs.note;
+  std::ofstream(sw.out / "report.md") << md;
+}
+
 }  // namespace
 
 CLI::App* add_report_command(CLI::App& app, ReportOptions& o) {
@@ -196,533 +836,25 @@ CLI::App* add_report_command(CLI::App& app, ReportOptions& o) {
   return c;
 }
 
+
 int run_report(const ReportOptions& o) {
   return with_exit_codes([&]() -> int {
-    const fs::path dir = o.dir;
-    if (!fs::exists(dir / "table.json"))
-      throw std::invalid_argument("'" + dir.string() + "' has no table.json: make it with `ratchet sweep SWEEP --out " +
-                                  dir.string() + "` (or `--collect`)");
-    const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
-    fs::create_directories(out);
-    int W = 900, H = 640;
-    if (std::sscanf(o.size.c_str(), "%dx%d", &W, &H) != 2 || W < 200 || H < 150 || W > 8192 || H > 8192)
-      throw std::invalid_argument("--size '" + o.size + "': expected WxH, e.g. 900x640 (200..8192)");
-    const ojson table = ojson::parse(slurp(dir / "table.json"));
-    std::vector<std::string> keys;
-    for (const auto& k : table["keys"]) keys.push_back(k.get<std::string>());
-
-    std::vector<Run> runs;
-    int unfinished = 0;
-    for (const auto& row : table["runs"]) {
-      if (row.value("status", "") != "finished") {
-        ++unfinished;
-        continue;
-      }
-      Run r;
-      r.row = row;
-      r.dir = dir / row["dir"].get<std::string>();
-      r.cycles = run_dir::read_columns_lenient((r.dir / run_dir::kCycles).string());
-      r.scene = run_dir::read_scene(r.dir.string());
-      r.p0 = r.scene.loading.p0;
-      r.delta_sigma = r.scene.loading.delta_sigma;
-      r.mu = r.scene.contact.mu;
-      r.kt = r.scene.contact.kt_over_kn;
-      if (o.window == "steady") use_steady_window(r, r.scene.analysis);
-      runs.push_back(std::move(r));
-    }
-    if (runs.empty()) throw std::invalid_argument("no finished runs in '" + dir.string() + "' yet");
-
-    // Swept numeric axes with at least two values among the finished runs.
-    const std::vector<Axis> known = {{"loading.delta_sigma", "delta_sigma", "delta sigma / P0"},
-                                     {"loading.p0", "p0", "P0 / k_n"},
-                                     {"contact.mu", "mu", "mu"},
-                                     {"contact.kt_over_kn", "kt_over_kn", "k_t / k_n"}};
-    auto xval = [](const Run& r, const std::string& key) {
-      return key == "loading.delta_sigma" ? r.delta_sigma
-             : key == "loading.p0"        ? r.p0
-             : key == "contact.mu"        ? r.mu
-                                          : r.kt;
-    };
-    std::vector<Axis> axes;
-    for (const auto& a : known) {
-      std::set<double> v;
-      for (const auto& r : runs) v.insert(xval(r, a.key));
-      if (v.size() >= 2) axes.push_back(a);
-    }
-
-    std::vector<Figure> figures;
-    std::vector<FitRow> fits;
-    std::string md_tables;
-    std::set<int> seeds;
-    for (const auto& r : runs) seeds.insert(r.row.value("seed", 0));
-
-    for (const auto& ax : axes) {
-      // Curves: the other swept keys (not the sample's seed and packing).
-      // A curve: the tangential law, the scene's values of the other swept
-      // axes, and any other key the run sets (t0, dt checks: their own curve).
-      // Curves with a single value of x are only in the tables of their axis.
-      std::map<std::string, std::vector<const Run*>> curves;
-      for (const auto& r : runs) {
-        std::string c = r.row.value("tangential", "");
-        for (const auto& other : axes)
-          if (other.key != ax.key) c += ", " + other.short_name + "=" + fmt(xval(r, other.key));
-        for (const auto& k : keys) {
-          if (k == ax.key || kSampleKeys.count(k) || k == "contact.tangential") continue;
-          if (std::any_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == k; })) continue;
-          if (r.row.contains(k) && !r.row[k].is_null())
-            c += ", " + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
-        }
-        curves[c].push_back(&r);
-      }
-      for (auto it = curves.begin(); it != curves.end();) {
-        std::set<double> xs;
-        for (const Run* r : it->second) xs.insert(xval(*r, ax.key));
-        it = xs.size() < 2 ? curves.erase(it) : std::next(it);
-      }
-      struct Point {
-        double x;
-        MeanError rate, m_r, zeta, a_h, b_l, b_u, sliding;
-        std::string regimes, window;
-      };
-      std::map<std::string, std::vector<Point>> pts;
-      for (const auto& [cname, rs] : curves) {
-        std::map<double, std::vector<const Run*>> byx;
-        for (const Run* r : rs) byx[xval(*r, ax.key)].push_back(r);
-        for (const auto& [x, g] : byx) {
-          Point p;
-          p.x = x;
-          auto col = [&](const char* c) {
-            std::vector<double> v;
-            for (const Run* r : g) v.push_back(num(r->row, c));
-            return mean_error(v);
-          };
-          p.rate = col("rate"), p.m_r = col("m_r"), p.zeta = col("zeta"), p.a_h = col("a_h");
-          p.b_l = col("b_l"), p.b_u = col("b_u"), p.sliding = col("sliding_mean");
-          std::map<std::string, int> reg;
-          for (const Run* r : g) reg[r->row.value("regime", "?")]++;
-          for (const auto& [n, k] : reg) p.regimes += (p.regimes.empty() ? "" : ", ") + n + " " + std::to_string(k);
-          // The windows' first cycles (min-max over the samples), their
-          // last, and how many were steady (docs/model.md §8.11).
-          int wlo = 1 << 30, whi = 0, last = 0, steady = 0, windows = 0;
-          for (const Run* r : g) {
-            if (!r->row.contains("window_first") || !r->row["window_first"].is_number()) continue;
-            const int w = r->row["window_first"].get<int>();
-            wlo = std::min(wlo, w), whi = std::max(whi, w), ++windows;
-            last = std::max(last, r->row.value("cycles", 0));
-            steady += r->row.value("window_steady", false);
-          }
-          if (windows > 0)
-            p.window = (wlo == whi ? std::to_string(wlo) : std::to_string(wlo) + "-" + std::to_string(whi)) + " .. " +
-                       std::to_string(last) + " (" + std::to_string(steady) + "/" + std::to_string(windows) + " steady)";
-          pts[cname].push_back(p);
-        }
-      }
-      // Ensemble table.
-      md_tables += "\n### Against " + ax.label + "\n\n| curve | " + ax.short_name +
-                   " | runs | regimes | window | dγ_P/dN | M_R / P0 | ζ | A_H | B_L | B_U | sliding |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-      for (const auto& [cname, ps] : pts)
-        for (const auto& p : ps)
-          md_tables += "| " + cname + " | " + fmt(p.x) + " | " + std::to_string(p.rate.n) + " | " + p.regimes + " | " +
-                       (p.window.empty() ? "–" : p.window) + " | " +
-                       pm(p.rate.mean, p.rate.error) + " | " + pm(p.m_r.mean, p.m_r.error) + " | " +
-                       pm(p.zeta.mean, p.zeta.error) + " | " + pm(p.a_h.mean, p.a_h.error) + " | " +
-                       pm(p.b_l.mean, p.b_l.error) + " | " + pm(p.b_u.mean, p.b_u.error) + " | " +
-                       pm(p.sliding.mean, p.sliding.error) + " |\n";
-
-      auto figure = [&](const Quantity& q, auto get) {
-        Figure f;
-        f.file = std::string(q.file) + "_vs_" + ax.short_name + ".png";
-        f.title = std::string(q.label) + " against " + ax.label + " (mean ± s.e. over seeds)";
-        f.xlabel = ax.label;
-        f.ylabel = q.label;
-        f.y_include_zero = q.column == std::string("rate");
-        int color = 0;
-        for (const auto& [cname, ps] : pts) {
-          FigSeries s;
-          s.name = cname;
-          s.color = color;
-          s.markers = true;
-          std::vector<double> xs, ys, es;
-          for (const auto& p : ps) {
-            const MeanError& m = get(p);
-            s.x.push_back(p.x);
-            s.y.push_back(m.mean);
-            s.err.push_back(m.error);
-            xs.push_back(p.x), ys.push_back(m.mean), es.push_back(m.error);
-          }
-          // Fits: a power law for rates and A_H (also k-theta for M_R(P0)),
-          // quadratics for M_R and zeta against delta sigma.
-          FitRow fr;
-          fr.quantity = q.column;
-          fr.x = ax.key;
-          fr.curve = cname;
-          fr.paper = paper_value(q.column, ax.key);
-          // Weighted only when every point has an error from >= 2 seeds.
-          std::vector<double> sig = es;
-          for (double e : es)
-            if (!(e > 0)) sig.clear();
-          const bool poly = (q.column == std::string("m_r") || q.column == std::string("zeta")) &&
-                            ax.key == "loading.delta_sigma";
-          if (poly) {
-            const PolyFit pf = fit_polynomial(xs, ys, 2, xs.size() > 3 ? sig : std::vector<double>{});
-            fr.model = "c0 + c1 x + c2 x^2";
-            fr.n = static_cast<int>(xs.size());
-            if (pf.valid) {
-              fr.result = pm(pf.coef[0], pf.error[0]) + ", " + pm(pf.coef[1], pf.error[1]) + ", " +
-                          pm(pf.coef[2], pf.error[2]);
-              if (xs.size() == 3) fr.result += " (3 points: exact, no error)";
-              FigSeries c;
-              c.name = "fit " + cname;
-              c.color = color;
-              c.thickness = 1.0f;
-              const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
-              for (int k = 0; k <= 50; ++k) c.x.push_back(lo + (hi - lo) * k / 50.0), c.y.push_back(pf.eval(c.x.back()));
-              f.series.push_back(c);
-            } else {
-              fr.result = "no fit: " + pf.note;
-            }
-          } else if (q.column != std::string("zeta")) {
-            f.log_xy = true;
-            PowerLawFit pf;
-            if (q.column == std::string("m_r") && ax.key == "loading.p0") {
-              std::vector<double> dss;
-              for (const auto& p : ps) (void)p, dss.push_back(NAN);
-              // theta needs each point's delta sigma: the curve holds it fixed.
-              const double ds = curves[cname].front()->delta_sigma;
-              std::fill(dss.begin(), dss.end(), ds);
-              pf = fit_k_theta(xs, dss, ys, sig);
-              fr.model = "k-theta: M_R/k_n = k (theta/k_n)^n";
-            } else if (q.column == std::string("m_r") && ax.key == "contact.kt_over_kn") {
-              pf = fit_power_law(xs, ys, sig);
-              fr.model = "power law a x^b";
-            } else {
-              pf = fit_power_law(xs, ys, sig);
-              fr.model = "power law a x^b";
-            }
-            fr.n = pf.n;
-            if (pf.valid) {
-              fr.result = "b = " + pm(pf.exponent, pf.exponent_error) + ", a = " + fmt(pf.prefactor);
-              fr.range = fmt(pf.x_min) + " .. " + fmt(pf.x_max);
-              if (pf.n == 2) fr.result += pf.exponent_error > 0 ? " (2 points, errors from the seeds)" : " (2 points: no error)";
-              if (!(q.column == std::string("m_r") && ax.key == "loading.p0")) {
-                FigSeries c;
-                c.name = "fit " + cname;
-                c.color = color;
-                c.thickness = 1.0f;
-                for (int k = 0; k <= 50; ++k) {
-                  const double x = pf.x_min * std::pow(pf.x_max / pf.x_min, k / 50.0);
-                  c.x.push_back(x), c.y.push_back(pf.eval(x));
-                }
-                f.series.push_back(c);
-              }
-              f.notes.push_back(cname + ": exponent " + pm(pf.exponent, pf.exponent_error, 2));
-            } else {
-              fr.result = "no power law: " + pf.note;
-              f.notes.push_back(cname + ": " + pf.note);
-            }
-          }
-          if (!fr.model.empty()) fits.push_back(fr);
-          f.series.push_back(s);
-          ++color;
-        }
-        // The paper's law, in grey, dashed in the SVG, over our x range.
-        const PaperLaw law = paper_law(q.column, ax.key);
-        std::vector<double> ax_x, ax_y;
-        for (const auto& [cname, ps] : pts)
-          for (const auto& p : ps)
-            if (std::isfinite(get(p).mean)) ax_x.push_back(p.x), ax_y.push_back(get(p).mean);
-        if (law.kind != PaperLaw::none && ax_x.size() >= 2) {
-          FigSeries ps;
-          ps.name = law.label;
-          ps.color = 4;
-          ps.thickness = 2.0f;
-          ps.dashed = true;
-          const double lo = *std::min_element(ax_x.begin(), ax_x.end()), hi = *std::max_element(ax_x.begin(), ax_x.end());
-          if (law.kind == PaperLaw::polynomial) {
-            for (int k = 0; k <= 50; ++k) {
-              const double x = lo + (hi - lo) * k / 50.0;
-              ps.x.push_back(x), ps.y.push_back(law.coef[0] + law.coef[1] * x + law.coef[2] * x * x);
-            }
-          } else {
-            double lx = 0, ly = 0;
-            int n = 0;
-            for (std::size_t k = 0; k < ax_x.size(); ++k)
-              if (ax_x[k] > 0 && ax_y[k] > 0) lx += std::log(ax_x[k]), ly += std::log(ax_y[k]), ++n;
-            if (n >= 2 && lo > 0) {
-              lx /= n, ly /= n;
-              for (int k = 0; k <= 50; ++k) {
-                const double x = lo * std::pow(hi / lo, k / 50.0);
-                ps.x.push_back(x), ps.y.push_back(std::exp(ly + law.exponent * (std::log(x) - lx)));
-              }
-            }
-          }
-          if (!ps.x.empty()) f.series.push_back(ps);
-        }
-        figures.push_back(f);
-      };
-      figure(kRate, [](const Point& p) -> const MeanError& { return p.rate; });
-      figure(kMR, [](const Point& p) -> const MeanError& { return p.m_r; });
-      figure(kZeta, [](const Point& p) -> const MeanError& { return p.zeta; });
-      if (ax.key == "loading.delta_sigma") figure(kAH, [](const Point& p) -> const MeanError& { return p.a_h; });
-    }
-
-    // B_L, B_U over all ratcheting runs, by tangential law.
-    std::string bl_md = "\n### B_L, B_U (late means, ratcheting runs)\n\n| tangential | runs | B_L | B_U | B_U > B_L in |\n|---|---|---|---|---|\n";
-    for (const char* law : {"classic", "objective"}) {
-      std::vector<double> bl, bu;
-      int bigger = 0;
-      for (const auto& r : runs)
-        if (r.row.value("tangential", "") == law && r.row.value("regime", "") == "ratcheting") {
-          bl.push_back(num(r.row, "b_l")), bu.push_back(num(r.row, "b_u"));
-          bigger += bu.back() > bl.back();
-        }
-      if (bl.empty()) continue;
-      const MeanError a = mean_error(bl), b = mean_error(bu);
-      bl_md += std::string("| ") + law + " | " + std::to_string(a.n) + " | " + pm(a.mean, a.error) + " | " +
-               pm(b.mean, b.error) + " | " + std::to_string(bigger) + " of " + std::to_string(a.n) + " |\n";
-    }
-    bl_md += "| paper | | 0.04543 | 0.05554 | (B_U > B_L) |\n";
-
-    // Regime map over (delta_sigma, mu).
-    std::vector<RegimeFigure> regime_figs;
-    std::string regime_md;
-    {
-      std::vector<RegimePoint> rp;
-      for (const auto& r : runs) rp.push_back({r.delta_sigma, r.mu, r.row.value("regime", "?"), num(r.row, "rate")});
-      const RegimeMap m = regime_map(rp);
-      regime_md = "\n### Regimes over (Δσ, μ)\n\n| μ \\ Δσ |";
-      for (double d : m.delta_sigma) regime_md += " " + fmt(d) + " |";
-      regime_md += "\n|---|";
-      for (std::size_t i = 0; i < m.delta_sigma.size(); ++i) regime_md += "---|";
-      regime_md += "\n";
-      for (std::size_t j = 0; j < m.mu.size(); ++j) {
-        regime_md += "| " + fmt(m.mu[j]) + " |";
-        for (std::size_t i = 0; i < m.delta_sigma.size(); ++i) {
-          const RegimeCell& c = m.at(i, j);
-          regime_md += " " + c.majority + " (" + std::to_string(c.shakedown) + "/" + std::to_string(c.ratcheting) +
-                       "/" + std::to_string(c.collapse) + "/" + std::to_string(c.relaxing) + "/" +
-                       std::to_string(c.undetermined) + ") |";
-        }
-        regime_md += "\n";
-      }
-      regime_md += "\nRuns: shakedown/ratcheting/collapse/relaxing (gamma_P falling)/undetermined (fewer than 4 cycles); "
-                   "the rule is docs/model.md#regime.\n";
-      regime_figs.push_back({"regime_map.png", "Regime by majority over runs (delta sigma, mu)", m});
-    }
-
-    // The run shown in the single-run figures.
-    const Run* rep = &runs.front();
-    if (o.run >= 0) {
-      rep = nullptr;
-      for (const auto& r : runs)
-        if (r.row["run"].get<int>() == o.run) rep = &r;
-      if (!rep) throw std::invalid_argument("--run " + std::to_string(o.run) + " is not a finished run of the table");
-    }
-    const std::string rep_name = rep->row["dir"].get<std::string>();
-    {  // gamma_P against N, every run
-      Figure f;
-      f.file = "gamma_p.png";
-      f.title = "permanent strain gamma_P against cycle N (every finished run)";
-      f.xlabel = "cycle N";
-      f.ylabel = "gamma_P";
-      f.y_include_zero = true;
-      std::map<std::string, int> color_of;
-      for (const auto& r : runs) {
-        std::string c = r.row.value("tangential", "");
-        for (const auto& a : axes) c += ", " + a.short_name + "=" + fmt(xval(r, a.key));
-        for (const auto& k : keys) {
-          if (kSampleKeys.count(k) || k == "contact.tangential") continue;
-          if (std::any_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == k; })) continue;
-          if (r.row.contains(k) && !r.row[k].is_null()) c += ", " + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
-        }
-        const bool first = !color_of.count(c);
-        if (first) color_of[c] = static_cast<int>(color_of.size());
-        FigSeries s;
-        s.name = first ? c : "";
-        s.color = color_of[c];
-        s.markers = true;
-        s.x = r.cycles.count("cycle") ? r.cycles.at("cycle") : std::vector<double>{};
-        s.y = r.cycles.count("gamma_p") ? r.cycles.at("gamma_p") : std::vector<double>{};
-        f.series.push_back(s);
-      }
-      if (color_of.size() > 8) f.notes.push_back("(colours repeat after 8 conditions)");
-      figures.push_back(f);
-    }
-    std::string loop_md;
-    {  // limit loop of the representative run with the joint fit
-      const Columns series = run_dir::read_columns_lenient((rep->dir / run_dir::kSeries).string());
-      const auto& cyc = rep->cycles;
-      const std::size_t nc = cyc.count("cycle") ? cyc.at("cycle").size() : 0;
-      if (nc >= 1 && series.count("t")) {
-        const double t_end = cyc.at("t")[nc - 1], t_begin = nc >= 2 ? cyc.at("t")[nc - 2] : 0.0;
-        const double gamma0 = nc >= 2 ? cyc.at("gamma_p")[nc - 2] : 0.0, gamma_r = cyc.at("gamma_r")[nc - 1];
-        const double P0 = rep->p0 * rep->scene.contact.k_n;
-        std::vector<double> q, g, tt, sl;
-        const auto& t = series.at("t");
-        for (std::size_t k = 0; k < t.size(); ++k)
-          if (t[k] >= t_begin - 1e-12 * t_end && t[k] <= t_end * (1 + 1e-12)) {
-            q.push_back((series.at("sigma2_wall")[k] - series.at("sigma1_wall")[k]) / P0);
-            g.push_back(series.at("gamma")[k]);
-            tt.push_back((t[k] - t_begin) / (t_end - t_begin));
-            sl.push_back(series.at("sliding")[k]);
-          }
-        const LoopFit lf = fit_limit_loop(q, g, rep->delta_sigma, gamma0, gamma_r);
-        Figure f;
-        f.file = "loop.png";
-        f.title = "limit loop of " + rep_name + " (cycle " + fmt(cyc.at("cycle")[nc - 1]) + "), scaled: q* against gamma*";
-        f.xlabel = "gamma* = gamma0 + gamma_R/2 - gamma";
-        f.ylabel = "q* = delta sigma/2 - q";
-        FigSeries d;
-        d.name = "simulation (wall stresses)";
-        d.markers = true;
-        d.line = false;
-        const double half = 0.5 * rep->delta_sigma;
-        for (std::size_t k = 0; k < q.size(); ++k) d.x.push_back(gamma0 + 0.5 * gamma_r - g[k]), d.y.push_back(half - q[k]);
-        f.series.push_back(d);
-        if (lf.valid) {
-          for (int branch = 0; branch < 2; ++branch) {
-            FigSeries c;
-            c.name = branch == 0 ? "fit, loading (B_L)" : "fit, unloading (B_U)";
-            c.color = 1 + branch;
-            for (int k = 0; k <= 60; ++k) {
-              const double qs = -half + 2 * half * k / 60.0, u = half * half - qs * qs;
-              c.x.push_back(qs / lf.m_r + (branch == 0 ? lf.b_l : -lf.b_u) * u);
-              c.y.push_back(qs);
-            }
-            f.series.push_back(c);
-          }
-          {  // The paper's B_L, B_U with our M_R: the shape its Fig. 8 fits.
-            FigSeries c;
-            c.name = "paper B_L = 0.04543, B_U = 0.05554 (our M_R)";
-            c.color = 4;
-            c.dashed = true;
-            for (int branch = 0; branch < 2; ++branch)
-              for (int k = 0; k <= 60; ++k) {
-                const double qs = branch == 0 ? -half + 2 * half * k / 60.0 : half - 2 * half * k / 60.0;
-                const double u = half * half - qs * qs;
-                c.x.push_back(qs / lf.m_r + (branch == 0 ? 0.04543 : -0.05554) * u);
-                c.y.push_back(qs);
-              }
-            f.series.push_back(c);
-          }
-          f.notes.push_back("M_R = " + pm(lf.m_r, lf.m_r_error) + " P0");
-          f.notes.push_back("B_L = " + pm(lf.b_l, lf.b_l_error) + ", B_U = " + pm(lf.b_u, lf.b_u_error));
-          loop_md = "\nLimit loop of " + rep_name + " (last cycle), joint fit with M_R free: M_R = " +
-                    pm(lf.m_r, lf.m_r_error) + " P0, B_L = " + pm(lf.b_l, lf.b_l_error) + ", B_U = " +
-                    pm(lf.b_u, lf.b_u_error) + "; fitted loop area (B_L+B_U)Δσ³/6 = " + fmt(lf.a_h_model) +
-                    " against the measured A_H = " + fmt(cyc.at("a_h")[nc - 1]) + ".\n";
-        }
-        figures.push_back(f);
-        Figure s;
-        s.file = "sliding.png";
-        s.title = "fraction of sliding contacts over the last cycle of " + rep_name;
-        s.xlabel = "t / T0 within the cycle";
-        s.ylabel = "sliding fraction";
-        s.y_include_zero = true;
-        FigSeries ss;
-        ss.x = tt, ss.y = sl;
-        ss.name = "|f_t| = mu f_n";
-        s.series.push_back(ss);
-        figures.push_back(s);
-      }
-    }
-    std::vector<VortexFigure> vortex_figs;
-    std::string vortex_md;
-    if (fs::exists(rep->dir / run_dir::kCheckpoint)) {
-      const Simulation sim = load_checkpoint_input((rep->dir / run_dir::kCheckpoint).string());
-      Snapshot s = sim.snapshot(false);
-      if (s.dx.size() == s.x.size() && !s.x.empty()) {
-        VortexFigure v;
-        v.cells = find_vortex_cells(s.x, s.y, s.dx, s.dy, s.box_w, s.box_h, {}, s.rattler);
-        // The ids of the run's tracking, from its cells file of this cycle.
-        char name[64];
-        std::snprintf(name, sizeof name, "fields/cells_%06d.csv", s.cycle);
-        std::ifstream cf(rep->dir / name);
-        std::string line;
-        std::getline(cf, line);
-        // Only when the run found the same cells (a run made with other
-        // vortex parameters keeps its own file; the picture is then untracked).
-        std::vector<std::string> rows;
-        while (std::getline(cf, line))
-          if (!line.empty()) rows.push_back(line);
-        bool same = rows.size() == v.cells.cells.size();
-        for (std::size_t k = 0; same && k < rows.size(); ++k) {
-          double cx = 0, cy = 0;
-          int id = 0, sense = 0;
-          same = std::sscanf(rows[k].c_str(), "%d,%d,%lf,%lf", &id, &sense, &cx, &cy) == 4 &&
-                 std::abs(cx - v.cells.cells[k].cx) < 1e-9 && std::abs(cy - v.cells.cells[k].cy) < 1e-9;
-        }
-        for (std::size_t k = 0; same && k < rows.size(); ++k) v.cells.cells[k].id = std::atoi(rows[k].c_str());
-        v.title = "vortex cells of " + rep_name + ", cycle " + std::to_string(s.cycle) + ": " +
-                  std::to_string(v.cells.cells.size()) + " cells (red: counter-clockwise, blue: clockwise)";
-        v.file = "vortex.png";
-        v.snapshot = std::move(s);
-        vortex_figs.push_back(std::move(v));
-      }
-      if (rep->row.contains("vortex_mean_cells") && rep->row["vortex_mean_cells"].is_number()) {
-        std::vector<double> cells, life, maxl;
-        for (const auto& r : runs)
-          if (r.row["vortex_mean_cells"].is_number()) {
-            cells.push_back(num(r.row, "vortex_mean_cells"));
-            life.push_back(num(r.row, "vortex_mean_lifetime"));
-            maxl.push_back(num(r.row, "vortex_max_lifetime"));
-          }
-        const MeanError a = mean_error(cells), b = mean_error(life);
-        vortex_md = "\n### Vortex cells\n\nOver " + std::to_string(a.n) + " runs: " + pm(a.mean, a.error) +
-                    " cells per cycle, mean lifetime " + pm(b.mean, b.error) + " cycles, longest " +
-                    fmt(*std::max_element(maxl.begin(), maxl.end())) +
-                    " cycles (lifetimes are bounded by the run length; the paper: hundreds of cycles).\n";
-      }
-    }
-
-    // fits.csv and report.md
-    {
-      std::string csv = "quantity,x,curve,model,result,range,n,paper\n";
-      auto q = [](const std::string& s) { return "\"" + s + "\""; };
-      for (const auto& f : fits)
-        csv += f.quantity + "," + f.x + "," + q(f.curve) + "," + q(f.model) + "," + q(f.result) + "," + q(f.range) +
-               "," + std::to_string(f.n) + "," + q(f.paper) + "\n";
-      std::ofstream(out / "fits.csv") << csv;
-    }
-    std::vector<std::string> written;
-    std::string fig_note;
-    std::size_t svgs = 0;
-    if (!o.no_figures) {
-      svgs = write_report_svgs(out.string(), W, H, figures).size();
-#ifdef RATCHET_HAVE_SNAPSHOT
-      written = render_report_figures(out.string(), W, H, figures, vortex_figs, regime_figs);
-#else
-      fig_note = "\n(no PNG figures: this ratchet was built without the renderer, RATCHET_BUILD_GL=OFF; the plots "
-                 "are in the .svg files)\n";
-#endif
-    }
-    std::string md = "# Report: " + table.value("sweep", std::string("sweep")) + "\n\nMade by `ratchet report " +
-                     dir.string() + (o.window == "as_run" ? "" : " --window " + o.window) + "` from `table.json` (" + std::to_string(runs.size()) + " finished runs, " +
-                     std::to_string(unfinished) + " not finished). Disks: " + std::to_string(runs.front().row.value("n_disks", 0)) +
-                     "; seeds:";
-    for (int s : seeds) md += " " + std::to_string(s);
-    md += o.window == "steady"
-              ? ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
-                "run over its steady window, found from its cycles.csv by the MSER rule (docs/model.md §8.11; "
-                "`window`: the first cycles over the samples .. the last, and how many levelled off before half "
-                "the run), compression-positive.\n"
-              : ". Means ± standard errors over the seeds of each condition; rates are the fitted dγ_P/dN of each "
-                "run over its own window (summary.json `window`, docs/model.md §8.11), compression-positive.\n";
-    md += "Each plot is also written as SVG (same name, `.svg`); the paper's law is drawn in grey beside ours "
-          "(its exponent through our mean where the paper gives no prefactor).\n";
-    md += md_tables + bl_md + regime_md + loop_md + vortex_md;
-    md += "\n### Fits\n\n| quantity | against | curve | model | result | range | points | paper |\n|---|---|---|---|---|---|---|---|\n";
-    for (const auto& f : fits)
-      md += "| " + f.quantity + " | " + f.x + " | " + f.curve + " | " + f.model + " | " + f.result + " | " + f.range +
-            " | " + std::to_string(f.n) + " | " + f.paper + " |\n";
-    md += "\n### Figures\n\n";
-    for (const auto& w : written) md += "![](" + fs::path(w).filename().string() + ")\n";
-    md += fig_note;
-    std::ofstream(out / "report.md") << md;
+    const Sweep sw = read_sweep(o);
+    const std::vector<Axis> axes = swept_axes(sw.runs);
+    Report rep;
+    for (const auto& ax : axes) add_axis(rep, sw, axes, ax);
+    rep.bl_md = bl_bu_table(sw.runs);
+    add_regime_map(rep, sw.runs);
+    const Run& shown = shown_run(sw.runs, o.run);
+    add_gamma_p_figure(rep, sw, axes);
+    add_limit_loop(rep, shown);
+    add_vortex_cells(rep, shown, sw.runs);
+    write_fits_csv(sw.out, rep.fits);
+    const Written figs = write_figures(sw, rep, o.no_figures);
+    write_report_md(o, sw, rep, figs);
     if (!o.quiet)
       std::fprintf(stderr, "report: %s/report.md, fits.csv, %zu figure(s) and %zu SVG plot(s) from %zu finished runs\n",
-                   out.c_str(), written.size(), svgs, runs.size());
+                   sw.out.c_str(), figs.pngs.size(), figs.svgs, sw.runs.size());
     return 0;
   });
 }
