@@ -165,18 +165,271 @@ int drive(Simulation& sim, RunOutput& out, int target, bool quiet, const RunHook
   return status;
 }
 
-}  // namespace
-
-
 // The --threads help of run and resume (figures: docs/performance.md, "Threads").
 constexpr const char* kThreadsHelp =
     "threads for the engine (default 1; results identical for any count; 2 run 1.4-1.9x faster with 4000 "
     "disks or more on two free cores, about as fast as 1 with 1000, and slower on a loaded machine; waiting "
     "threads spin, then sleep, as OMP_WAIT_POLICY says: docs/performance.md#threads)";
 
+// What the command line sets, for every subcommand.
+struct Options {
+  std::string scene_arg, out_dir, packing_out, bench_packing, branch_dir, compare_arg, schema_out;
+  std::vector<std::string> sets;
+  int cycles = -1, threads = 0, vtk_every = -1, bench_steps = 2000, bench_repeats = 3, bench_warmup = -1;
+  bool quiet = false, force = false;
+  int snapshot_every = 0;
+  std::string snapshot_view = "dashboard", snapshot_size = "1024x1024";
+  SweepOptions sweep;
+  ReportOptions report;
+  VortexCmdOptions vortex;
+#ifdef RATCHET_HAVE_SNAPSHOT
+  SnapshotOptions snapshot;
+#endif
+};
+
+struct Commands {
+  CLI::App *run, *resume, *prepare, *bench, *check, *schema, *sweep, *report, *vortex;
+  CLI::App* snapshot = nullptr;  // built with the renderer only
+};
+
+void add_frame_options(CLI::App* c, Options& o) {
+  c->add_option("--snapshot-every", o.snapshot_every, "write DIR/frames/<view>_NNNNNN.png every K cycles (OSMesa)")
+      ->check(kCount);
+  c->add_option("--snapshot-view", o.snapshot_view, "frames: one of the snapshot views (default dashboard)");
+  c->add_option("--snapshot-size", o.snapshot_size, "frames: WxH in pixels (default 1024x1024)");
+}
+
+CLI::App* add_run_command(CLI::App& app, Options& o) {
+  auto* run = app.add_subcommand("run", "prepare a sample and load it cyclically");
+  run->add_option("scene", o.scene_arg, "scene file or shipped scene name (ratcheting, shakedown, collapse, two_disks)")
+      ->required();
+  run->add_option("--cycles", o.cycles, "loading cycles (overrides loading.cycles)")->check(kCount);
+  run->add_option("--out", o.out_dir, "output directory (default out/<scene name>)");
+  run->add_option("--set", o.sets, "override a scene key: section.key=value")->take_all();
+  run->add_option("--threads", o.threads, kThreadsHelp)->check(kThreads);
+  run->add_option("--vtk-every", o.vtk_every, "write VTK files every K cycles")->check(kCount);
+  run->add_flag("--quiet", o.quiet, "no progress display");
+  run->add_flag("--force", o.force, "overwrite an existing run in the output directory");
+  run->add_option("--compare", o.compare_arg,
+                  "KEY=VALUE: run the scene twice from one prepared sample, A as it is and B with this key "
+                  "changed, into DIR/A, DIR/B and the table DIR/compare.csv (docs/outputs.md#compare)");
+  add_frame_options(run, o);
+  return run;
+}
+
+CLI::App* add_resume_command(CLI::App& app, Options& o) {
+  auto* resume = app.add_subcommand("resume", "continue a run from its last checkpoint, bit-exactly");
+  resume->add_option("dir", o.out_dir, "the run's output directory")->required();
+  resume->add_option("--cycles", o.cycles, "more cycles to run (default: up to loading.cycles)")
+      ->check(kCount);
+  resume->add_option("--threads", o.threads, kThreadsHelp)->check(kThreads);
+  resume->add_option("--branch", o.branch_dir,
+                     "continue a copy of the run in this new directory under the --set changes (the tangential "
+                     "law, mu, delta sigma, ...: docs/model.md#branch); the run itself is left as it is");
+  resume->add_option("--set", o.sets, "with --branch: a key the branch changes, section.key=value")->take_all();
+  resume->add_flag("--quiet", o.quiet, "no progress display");
+  add_frame_options(resume, o);
+  return resume;
+}
+
+CLI::App* add_prepare_command(CLI::App& app, Options& o) {
+  auto* prepare = app.add_subcommand("prepare", "compress a sample to rest at P0 and save it (packing or checkpoint)");
+  prepare->add_option("scene", o.scene_arg, "scene file or shipped scene name")->required();
+  prepare->add_option("--set", o.sets, "override a scene key")->take_all();
+  prepare->add_option("--out", o.packing_out,
+                      "file to write: FILE.xyr, the positions and radii (x y r text); any other name, a checkpoint of "
+                      "the prepared sample, which a scene starts from exactly as prepared with particles.packing = "
+                      "FILE and prep.start = \"as_prepared\"")
+      ->required();
+  prepare->add_flag("--quiet", o.quiet, "no progress display");
+  return prepare;
+}
+
+CLI::App* add_bench_command(CLI::App& app, Options& o) {
+  auto* bench = app.add_subcommand("bench", "time the engine: particle-steps per second");
+  bench->add_option("scene", o.scene_arg, "scene file or shipped scene name")->required();
+  bench->add_option("--packing", o.bench_packing, "x y r packing to time (e.g. from bench/lammps/run.sh)");
+  bench->add_option("--set", o.sets, "override a scene key")->take_all();
+  bench->add_option("--steps", o.bench_steps, "steps per repeat")->check(kPositiveCount);
+  bench->add_option("--repeats", o.bench_repeats, "repeats (the median is reported)")->check(kPositiveCount);
+  bench->add_option("--threads", o.threads, "threads")->check(kThreads);
+  bench->add_option("--warmup", o.bench_warmup,
+                    "untimed steps before the first repeat (default: min(steps, 200)); e.g. to let a packing "
+                    "from elsewhere settle before it is timed")
+      ->check(kCount);
+  return bench;
+}
+
+CLI::App* add_check_command(CLI::App& app, Options& o) {
+  auto* check = app.add_subcommand("check", "read and validate a scene without running it, and print it with "
+                                               "every default filled in (the sample and the time step's bound are "
+                                               "checked only by run)");
+  check->add_option("scene", o.scene_arg, "scene file or shipped scene name")->required();
+  check->add_option("--set", o.sets, "override a scene key: section.key=value")->take_all();
+  return check;
+}
+
+CLI::App* add_schema_command(CLI::App& app, Options& o) {
+  auto* schema = app.add_subcommand("schema", "print the JSON Schema of scene files: every key with its type, "
+                                                "default and range (the table the parser reads)");
+  schema->add_option("--out", o.schema_out, "write it to this file instead of standard output");
+  return schema;
+}
+
+// Every subcommand, in the order of the help.
+Commands add_commands(CLI::App& app, Options& o) {
+  Commands c;
+  c.run = add_run_command(app, o);
+  c.resume = add_resume_command(app, o);
+  c.prepare = add_prepare_command(app, o);
+  c.bench = add_bench_command(app, o);
+  c.check = add_check_command(app, o);
+  c.schema = add_schema_command(app, o);
+  c.sweep = add_sweep_command(app, o.sweep);
+  c.report = add_report_command(app, o.report);
+  c.vortex = add_vortex_command(app, o.vortex);
+#ifdef RATCHET_HAVE_SNAPSHOT
+  c.snapshot = add_snapshot_command(app, o.snapshot);
+#endif
+  return c;
+}
+
+// The frames of --snapshot-every for run and resume.
+class Frames {
+ public:
+  explicit Frames(const Options& o) : o_(o) {}
+#ifdef RATCHET_HAVE_SNAPSHOT
+  // The renderer is made before anything runs: no OSMesa, a bad view or
+  // size fail now, not after the preparation.
+  void make(const Scene& scene) {
+    if (o_.snapshot_every > 0)
+      frames_ = std::make_unique<RunFrames>(RunFramesOptions{o_.snapshot_every, o_.snapshot_view, o_.snapshot_size},
+                                            scene);
+  }
+  RunHooks hooks(const std::string& dir, bool fresh, double t, bool q) {
+    RunHooks h;
+    if (!frames_) return h;
+    frames_->begin(dir, fresh, t);
+    if (!q)
+      std::fprintf(stderr, "frames: every %d cycle(s), %s (%dx%d)\n", o_.snapshot_every, frames_->pattern().c_str(),
+                   frames_->width(), frames_->height());
+    h.sample = [this](const SeriesSample& s) {
+      if (frames_) frames_->sample(s);
+    };
+    h.cycle = [this](const Simulation& sim) {
+      if (!frames_) return;
+      try {
+        frames_->cycle_end(sim);
+      } catch (const std::exception& e) {  // the run goes on; its frames stop
+        std::fprintf(stderr, "\nerror: frame of cycle %d: %s; no more frames are written\n", sim.cycle(), e.what());
+        frames_.reset();
+      }
+    };
+    return h;
+  }
+  int done(int status) const {
+    if (frames_ && !o_.quiet)
+      std::fprintf(stderr, "%d frame(s) in %s, %.2f s each\n", frames_->written(), frames_->pattern().c_str(),
+                   frames_->written() ? frames_->seconds() / frames_->written() : 0.0);
+    return status;
+  }
+
+ private:
+  std::unique_ptr<RunFrames> frames_;
+#else
+  void make(const Scene&) {
+    if (o_.snapshot_every > 0)
+      throw std::invalid_argument("--snapshot-every: this ratchet was built without the renderer "
+                                  "(RATCHET_BUILD_GL=OFF); use a build with it, or --vtk-every");
+  }
+  RunHooks hooks(const std::string&, bool, double, bool) { return RunHooks{}; }
+  int done(int status) const { return status; }
+
+ private:
+#endif
+  const Options& o_;
+};
+
+int check_command(const Options& o) {
+  std::fputs(scene_to_json(scene_from_args(o.scene_arg, o.sets)).c_str(), stdout);
+  return 0;
+}
+
+int schema_command(const Options& o) {
+  if (o.schema_out.empty()) {
+    std::fputs(scene_schema().c_str(), stdout);
+  } else {
+    write_file_durably(o.schema_out, scene_schema(), "schema");
+  }
+  return 0;
+}
+
+// The scene of `ratchet run`: the file or name with --set, --cycles,
+// --threads and --vtk-every applied.
+Scene run_scene(const Options& o) {
+  Scene scene = scene_from_args(o.scene_arg, o.sets);
+  if (o.cycles >= 0) scene.loading.cycles = o.cycles;
+  if (o.threads > 0) scene.integration.threads = o.threads;
+  if (o.vtk_every >= 0) scene.output.vtk_every = o.vtk_every;
+  validate(scene);
+  return scene;
+}
+
+void print_run_start(const Scene& scene, const Simulation& sim) {
+  std::fprintf(stderr, "%s: %d disks, %s, %s tangential law, dt = %.4g s (%.3g of the bound), t_s = %.4g s, "
+             "%lld steps per cycle\n", scene.name.c_str(), scene.particles.count,
+             to_string(scene.integration.integrator), to_string(scene.contact.tangential), sim.scales().dt,
+             sim.scales().dt / sim.scales().dt_bound, sim.scales().t_s, sim.scales().steps_per_cycle);
+}
+
+// The preparation of a run. false: interrupted (nothing to resume). A
+// failure, as one later in the run, leaves a summary.json that says what
+// happened.
+bool prepare_run(Simulation& sim, RunOutput& out, const Options& o) {
+  Progress progress(o.quiet);
+  try {
+    sim.prepare([&](double t) {
+      progress.prep(t);
+      return !g_interrupted.load();
+    });
+  } catch (const RunError& e) {
+    progress.done();
+    out.summary(sim, 0.0, g_interrupted ? std::string("interrupted in preparation")
+                                        : std::string("failed in preparation: ") + e.what());
+    if (g_interrupted) {
+      if (!o.quiet) std::fprintf(stderr, "interrupted in preparation: nothing to resume; results in %s\n",
+                                 o.out_dir.c_str());
+      return false;
+    }
+    throw;
+  }
+  progress.done();
+  out.prepared(sim);
+  return true;
+}
+
+int run_command(Options& o, Frames& frames) {
+  const Scene scene = run_scene(o);
+  if (o.out_dir.empty()) o.out_dir = "out/" + scene.name;
+  if (!o.compare_arg.empty()) {
+    if (o.snapshot_every > 0)
+      throw std::invalid_argument("--snapshot-every with --compare: frames are written for single runs; render "
+                                  "the pair with `ratchet snapshot SCENE --compare KEY=VALUE`");
+    return run_compare(scene, {o.compare_arg, o.out_dir, o.force, o.quiet},
+                       [&](Simulation& sim, RunOutput& out, int n) { return drive(sim, out, n, o.quiet); });
+  }
+  frames.make(scene);
+  Simulation sim(scene);
+  RunOutput out = RunOutput::create(o.out_dir, sim, o.force);
+  const RunHooks hooks = frames.hooks(o.out_dir, true, 0.0, o.quiet);
+  if (!o.quiet) print_run_start(scene, sim);
+  if (!prepare_run(sim, out, o)) return 130;
+  return frames.done(drive(sim, out, scene.loading.cycles, o.quiet, hooks));
+}
+
 // resume --branch: the run directory copied whole to `to` through a
 // temporary name, so that a failed copy leaves no half branch. Returns `to`.
-static std::string start_branch(const std::string& from, const std::string& to) {
+std::string start_branch(const std::string& from, const std::string& to) {
   const fs::path tmp = fs::path(to).string() + ".branching";
   fs::remove_all(tmp);
   fs::copy(from, tmp, fs::copy_options::recursive);
@@ -185,293 +438,139 @@ static std::string start_branch(const std::string& from, const std::string& to) 
   return to;
 }
 
+// resume --branch: the change checked on the source's state before anything
+// is copied, then the copy. Returns the branch's directory.
+std::string check_and_copy_branch(const Options& o) {
+  if (o.sets.empty())
+    throw std::invalid_argument("--branch " + o.branch_dir + " needs the change it makes: --set KEY=VALUE (e.g. "
+                                "contact.tangential=objective)");
+  if (fs::exists(o.branch_dir))
+    throw std::invalid_argument("--branch '" + o.branch_dir + "' exists: a branch starts in a new directory");
+  Simulation probe = load_checkpoint_input(RunOutput::reopen(o.out_dir).checkpoint_path());
+  Scene changed = probe.scene();
+  for (const auto& a : o.sets) apply_override(changed, a);
+  probe.branch(changed);
+  return start_branch(o.out_dir, o.branch_dir);
+}
+
+// The branch's state and files: the run's rows up to its checkpoint, the
+// changed scene, branch.json, and at once a checkpoint, so that a resume of
+// the branch continues under its own scene.
+void begin_branch(Simulation& sim, RunOutput& out, const std::map<std::string, std::int64_t>& meta,
+                  const Options& o, const std::string& branch_from) {
+  Scene changed = sim.scene();
+  for (const auto& a : o.sets) apply_override(changed, a);
+  out.truncate_to(meta, changed.analysis.persistence_lags);
+  sim.branch(changed);
+  nlohmann::ordered_json b;
+  b["from"] = fs::absolute(branch_from).lexically_normal().string();
+  b["cycle"] = sim.cycle();
+  b["set"] = o.sets;
+  write_file_durably(o.out_dir + "/branch.json", b.dump(2) + "\n", "branch.json");
+  write_file_durably(o.out_dir + "/scene.json", scene_to_json(sim.scene()), "the branch's scene");
+  out.checkpoint(sim);
+}
+
+int resume_command(Options& o, Frames& frames) {
+  if (o.branch_dir.empty() && !o.sets.empty())
+    throw std::invalid_argument("resume --set changes the run: continue a copy under the change with "
+                                "`ratchet resume " + o.out_dir + " --branch NEWDIR --set KEY=VALUE`");
+  const std::string branch_from = o.out_dir;
+  if (!o.branch_dir.empty()) o.out_dir = check_and_copy_branch(o);
+  std::map<std::string, std::int64_t> meta;
+  RunOutput out = RunOutput::reopen(o.out_dir);
+  Simulation sim = load_checkpoint_input(out.checkpoint_path(), &meta);
+  if (!o.branch_dir.empty()) begin_branch(sim, out, meta, o, branch_from);
+  else out.truncate_to(meta, sim.scene().analysis.persistence_lags);
+  frames.make(sim.scene());
+  const RunHooks hooks = frames.hooks(o.out_dir, false, sim.time(), o.quiet);
+  if (o.threads > 0) sim.set_threads(o.threads);
+  const int target = o.cycles >= 0 ? sim.cycle() + o.cycles : sim.scene().loading.cycles;
+  if (!o.quiet) std::fprintf(stderr, "resuming %s at cycle %d, up to cycle %d\n", o.out_dir.c_str(), sim.cycle(), target);
+  return frames.done(drive(sim, out, target, o.quiet, hooks));
+}
+
+// What prepare prints of the prepared sample: a sentence on stderr, and the
+// same on stdout as one line of key=value, for scripts (docs/model.md#preparation).
+void print_prepared(const Options& o, const Scene& scene, const Simulation& sim, bool as_text, double seconds) {
+  const PackingState st = sim.prepared_state();
+  const double prep_mu = sim.scene().prep.mu >= 0 ? sim.scene().prep.mu : sim.scene().contact.mu;
+  std::fprintf(stderr,
+               "wrote %s (%s): %d disks at rest at P0 = %g k_n (prep.mu = %g), in %.1f s\n"
+               "  solid fraction %.4f (%.4f with the overlaps counted once), z %.3f, without rattlers z %.3f; "
+               "rattlers %d (%.1f %%); mean overlap %.3g mean radii\n",
+               o.packing_out.c_str(), as_text ? "positions and radii" : "checkpoint, as prepared",
+               scene.particles.count, scene.loading.p0, prep_mu, seconds, st.phi, st.phi_net, st.z, st.z_nr,
+               st.rattlers, 100.0 * st.rattler_fraction, st.overlap_mean);
+  std::printf("phi=%.6f phi_net=%.6f z=%.6f z_nr=%.6f rattler_fraction=%.6f overlap_mean=%.6g prep_mu=%g\n", st.phi,
+              st.phi_net, st.z, st.z_nr, st.rattler_fraction, st.overlap_mean, prep_mu);
+}
+
+int prepare_command(const Options& o) {
+  const Scene scene = scene_from_args(o.scene_arg, o.sets);
+  Simulation sim(scene);
+  Progress progress(o.quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.prepare([&](double t) {
+    progress.prep(t);
+    return !g_interrupted.load();
+  });
+  progress.done();
+  const bool as_text = fs::path(o.packing_out).extension() == ".xyr";
+  if (as_text) write_packing(o.packing_out, sim.snapshot(false));
+  else sim.save_checkpoint(o.packing_out);
+  print_prepared(o, scene, sim, as_text, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return 0;
+}
+
+int bench_command(const Options& o) {
+  Scene scene = scene_from_args(o.scene_arg, o.sets);
+  if (!o.bench_packing.empty()) {
+    scene.particles.packing = o.bench_packing;
+    scene.particles.count = static_cast<int>(read_packing(o.bench_packing).r.size());
+  }
+  if (o.threads > 0) scene.integration.threads = o.threads;
+  return run_bench(scene, o.bench_steps, o.bench_repeats,
+                   o.bench_warmup < 0 ? std::min(o.bench_steps, 200) : o.bench_warmup);
+}
+
+// The commands with their own exit codes (sweep, report, vortex, snapshot); -1: another.
+int run_own_command(const Commands& c, const Options& o) {
+  if (c.sweep->parsed()) return run_sweep(o.sweep);
+  if (c.report->parsed()) return run_report(o.report);
+  if (c.vortex->parsed()) return run_vortex_cmd(o.vortex);
+#ifdef RATCHET_HAVE_SNAPSHOT
+  if (c.snapshot->parsed()) return run_snapshot(o.snapshot);
+#endif
+  return -1;
+}
+
+int run_engine_command(const Commands& c, Options& o) {
+  Frames frames(o);
+  return with_exit_codes([&] {
+    if (c.check->parsed()) return check_command(o);
+    if (c.schema->parsed()) return schema_command(o);
+    if (c.run->parsed()) return run_command(o, frames);
+    if (c.resume->parsed()) return resume_command(o, frames);
+    if (c.prepare->parsed()) return prepare_command(o);
+    if (c.bench->parsed()) return bench_command(o);
+    return 0;
+  });
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Ratchet: granular ratcheting of a polydisperse disk packing under cyclic biaxial loading"};
   app.require_subcommand(1);
   app.set_version_flag("--version", RATCHET_VERSION);
-
-  std::string scene_arg, out_dir, packing_out, bench_packing, branch_dir, compare_arg;
-  std::vector<std::string> sets;
-  int cycles = -1, threads = 0, vtk_every = -1, bench_steps = 2000, bench_repeats = 3, bench_warmup = -1;
-  bool quiet = false, force = false;
-  int snapshot_every = 0;
-  std::string snapshot_view = "dashboard", snapshot_size = "1024x1024";
-  auto frame_options = [&](CLI::App* c) {
-    c->add_option("--snapshot-every", snapshot_every, "write DIR/frames/<view>_NNNNNN.png every K cycles (OSMesa)")
-        ->check(kCount);
-    c->add_option("--snapshot-view", snapshot_view, "frames: one of the snapshot views (default dashboard)");
-    c->add_option("--snapshot-size", snapshot_size, "frames: WxH in pixels (default 1024x1024)");
-  };
-
-  auto* run = app.add_subcommand("run", "prepare a sample and load it cyclically");
-  run->add_option("scene", scene_arg, "scene file or shipped scene name (ratcheting, shakedown, collapse, two_disks)")
-      ->required();
-  run->add_option("--cycles", cycles, "loading cycles (overrides loading.cycles)")->check(kCount);
-  run->add_option("--out", out_dir, "output directory (default out/<scene name>)");
-  run->add_option("--set", sets, "override a scene key: section.key=value")->take_all();
-  run->add_option("--threads", threads, kThreadsHelp)->check(kThreads);
-  run->add_option("--vtk-every", vtk_every, "write VTK files every K cycles")->check(kCount);
-  run->add_flag("--quiet", quiet, "no progress display");
-  run->add_flag("--force", force, "overwrite an existing run in the output directory");
-  run->add_option("--compare", compare_arg,
-                  "KEY=VALUE: run the scene twice from one prepared sample, A as it is and B with this key "
-                  "changed, into DIR/A, DIR/B and the table DIR/compare.csv (docs/outputs.md#compare)");
-  frame_options(run);
-
-  auto* resume = app.add_subcommand("resume", "continue a run from its last checkpoint, bit-exactly");
-  resume->add_option("dir", out_dir, "the run's output directory")->required();
-  resume->add_option("--cycles", cycles, "more cycles to run (default: up to loading.cycles)")
-      ->check(kCount);
-  resume->add_option("--threads", threads, kThreadsHelp)->check(kThreads);
-  resume->add_option("--branch", branch_dir,
-                     "continue a copy of the run in this new directory under the --set changes (the tangential "
-                     "law, mu, delta sigma, ...: docs/model.md#branch); the run itself is left as it is");
-  resume->add_option("--set", sets, "with --branch: a key the branch changes, section.key=value")->take_all();
-  resume->add_flag("--quiet", quiet, "no progress display");
-  frame_options(resume);
-
-  auto* prepare = app.add_subcommand("prepare", "compress a sample to rest at P0 and save it (packing or checkpoint)");
-  prepare->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
-  prepare->add_option("--set", sets, "override a scene key")->take_all();
-  prepare->add_option("--out", packing_out,
-                      "file to write: FILE.xyr, the positions and radii (x y r text); any other name, a checkpoint of "
-                      "the prepared sample, which a scene starts from exactly as prepared with particles.packing = "
-                      "FILE and prep.start = \"as_prepared\"")
-      ->required();
-  prepare->add_flag("--quiet", quiet, "no progress display");
-
-  auto* bench = app.add_subcommand("bench", "time the engine: particle-steps per second");
-  bench->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
-  bench->add_option("--packing", bench_packing, "x y r packing to time (e.g. from bench/lammps/run.sh)");
-  bench->add_option("--set", sets, "override a scene key")->take_all();
-  bench->add_option("--steps", bench_steps, "steps per repeat")->check(kPositiveCount);
-  bench->add_option("--repeats", bench_repeats, "repeats (the median is reported)")->check(kPositiveCount);
-  bench->add_option("--threads", threads, "threads")->check(kThreads);
-  bench->add_option("--warmup", bench_warmup,
-                    "untimed steps before the first repeat (default: min(steps, 200)); e.g. to let a packing "
-                    "from elsewhere settle before it is timed")
-      ->check(kCount);
-
-  auto* check = app.add_subcommand("check", "read and validate a scene without running it, and print it with "
-                                               "every default filled in (the sample and the time step's bound are "
-                                               "checked only by run)");
-  check->add_option("scene", scene_arg, "scene file or shipped scene name")->required();
-  check->add_option("--set", sets, "override a scene key: section.key=value")->take_all();
-
-  std::string schema_out;
-  auto* schema = app.add_subcommand("schema", "print the JSON Schema of scene files: every key with its type, "
-                                                "default and range (the table the parser reads)");
-  schema->add_option("--out", schema_out, "write it to this file instead of standard output");
-
-  SweepOptions sweep_opts;
-  CLI::App* sweep = add_sweep_command(app, sweep_opts);
-  ReportOptions report_opts;
-  CLI::App* report = add_report_command(app, report_opts);
-  VortexCmdOptions vortex_opts;
-  CLI::App* vortex = add_vortex_command(app, vortex_opts);
-
-#ifdef RATCHET_HAVE_SNAPSHOT
-  SnapshotOptions snap_opts;
-  CLI::App* snap = add_snapshot_command(app, snap_opts);
-#endif
-
+  Options o;
+  const Commands commands = add_commands(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return parse_error_exit(app, e);
   }
-  if (sweep->parsed()) return run_sweep(sweep_opts);
-  if (report->parsed()) return run_report(report_opts);
-  if (vortex->parsed()) return run_vortex_cmd(vortex_opts);
-#ifdef RATCHET_HAVE_SNAPSHOT
-  if (snap->parsed()) return run_snapshot(snap_opts);
-#endif
-
-#ifdef RATCHET_HAVE_SNAPSHOT
-  // The frames' renderer is made before anything runs: no OSMesa, a bad view
-  // or size fail now, not after the preparation.
-  std::unique_ptr<RunFrames> frames;
-  auto make_frames = [&](const Scene& scene) {
-    if (snapshot_every > 0) frames = std::make_unique<RunFrames>(RunFramesOptions{snapshot_every, snapshot_view,
-                                                                                  snapshot_size}, scene);
-  };
-  auto frame_hooks = [&](const std::string& dir, bool fresh, double t, bool q) {
-    RunHooks h;
-    if (!frames) return h;
-    frames->begin(dir, fresh, t);
-    if (!q)
-      std::fprintf(stderr, "frames: every %d cycle(s), %s (%dx%d)\n", snapshot_every, frames->pattern().c_str(),
-                   frames->width(), frames->height());
-    h.sample = [&](const SeriesSample& s) {
-      if (frames) frames->sample(s);
-    };
-    h.cycle = [&](const Simulation& sim) {
-      if (!frames) return;
-      try {
-        frames->cycle_end(sim);
-      } catch (const std::exception& e) {  // the run goes on; its frames stop
-        std::fprintf(stderr, "\nerror: frame of cycle %d: %s; no more frames are written\n", sim.cycle(), e.what());
-        frames.reset();
-      }
-    };
-    return h;
-  };
-  auto frames_done = [&](int status) {
-    if (frames && !quiet)
-      std::fprintf(stderr, "%d frame(s) in %s, %.2f s each\n", frames->written(), frames->pattern().c_str(),
-                   frames->written() ? frames->seconds() / frames->written() : 0.0);
-    return status;
-  };
-#else
-  auto make_frames = [&](const Scene&) {
-    if (snapshot_every > 0)
-      throw std::invalid_argument("--snapshot-every: this ratchet was built without the renderer "
-                                  "(RATCHET_BUILD_GL=OFF); use a build with it, or --vtk-every");
-  };
-  auto frame_hooks = [](const std::string&, bool, double, bool) { return RunHooks{}; };
-  auto frames_done = [](int status) { return status; };
-#endif
-
-  return with_exit_codes([&] {
-    if (check->parsed()) {
-      std::fputs(scene_to_json(scene_from_args(scene_arg, sets)).c_str(), stdout);
-      return 0;
-    }
-    if (schema->parsed()) {
-      if (schema_out.empty()) {
-        std::fputs(scene_schema().c_str(), stdout);
-      } else {
-        write_file_durably(schema_out, scene_schema(), "schema");
-      }
-      return 0;
-    }
-    if (run->parsed()) {
-      Scene scene = scene_from_args(scene_arg, sets);
-      if (cycles >= 0) scene.loading.cycles = cycles;
-      if (threads > 0) scene.integration.threads = threads;
-      if (vtk_every >= 0) scene.output.vtk_every = vtk_every;
-      validate(scene);
-      if (out_dir.empty()) out_dir = "out/" + scene.name;
-      if (!compare_arg.empty()) {
-        if (snapshot_every > 0)
-          throw std::invalid_argument("--snapshot-every with --compare: frames are written for single runs; render "
-                                      "the pair with `ratchet snapshot SCENE --compare KEY=VALUE`");
-        return run_compare(scene, {compare_arg, out_dir, force, quiet},
-                           [&](Simulation& sim, RunOutput& out, int n) { return drive(sim, out, n, quiet); });
-      }
-      make_frames(scene);
-      Simulation sim(scene);
-      RunOutput out = RunOutput::create(out_dir, sim, force);
-      const RunHooks hooks = frame_hooks(out_dir, true, 0.0, quiet);
-      Progress progress(quiet);
-      if (!quiet)
-        std::fprintf(stderr, "%s: %d disks, %s, %s tangential law, dt = %.4g s (%.3g of the bound), t_s = %.4g s, "
-                   "%lld steps per cycle\n", scene.name.c_str(), scene.particles.count,
-                   to_string(scene.integration.integrator), to_string(scene.contact.tangential), sim.scales().dt,
-                   sim.scales().dt / sim.scales().dt_bound, sim.scales().t_s, sim.scales().steps_per_cycle);
-      try {
-        sim.prepare([&](double t) {
-          progress.prep(t);
-          return !g_interrupted.load();
-        });
-      } catch (const RunError& e) {
-        // As for a run that fails or is interrupted later: summary.json says what happened.
-        progress.done();
-        out.summary(sim, 0.0, g_interrupted ? std::string("interrupted in preparation")
-                                            : std::string("failed in preparation: ") + e.what());
-        if (g_interrupted) {
-          if (!quiet) std::fprintf(stderr, "interrupted in preparation: nothing to resume; results in %s\n",
-                                   out_dir.c_str());
-          return 130;
-        }
-        throw;
-      }
-      progress.done();
-      out.prepared(sim);
-      return frames_done(drive(sim, out, scene.loading.cycles, quiet, hooks));
-    }
-    if (resume->parsed()) {
-      if (branch_dir.empty() && !sets.empty())
-        throw std::invalid_argument("resume --set changes the run: continue a copy under the change with "
-                                    "`ratchet resume " + out_dir + " --branch NEWDIR --set KEY=VALUE`");
-      const std::string branch_from = out_dir;
-      if (!branch_dir.empty()) {
-        if (sets.empty())
-          throw std::invalid_argument("--branch " + branch_dir + " needs the change it makes: --set KEY=VALUE (e.g. "
-                                      "contact.tangential=objective)");
-        if (fs::exists(branch_dir))
-          throw std::invalid_argument("--branch '" + branch_dir + "' exists: a branch starts in a new directory");
-        // The change checked on the source's state before anything is copied.
-        Simulation probe = load_checkpoint_input(RunOutput::reopen(out_dir).checkpoint_path());
-        Scene changed = probe.scene();
-        for (const auto& a : sets) apply_override(changed, a);
-        probe.branch(changed);
-        out_dir = start_branch(out_dir, branch_dir);
-      }
-      std::map<std::string, std::int64_t> meta;
-      RunOutput out = RunOutput::reopen(out_dir);
-      Simulation sim = load_checkpoint_input(out.checkpoint_path(), &meta);
-      if (!branch_dir.empty()) {
-        Scene changed = sim.scene();
-        for (const auto& a : sets) apply_override(changed, a);
-        out.truncate_to(meta, changed.analysis.persistence_lags);
-        sim.branch(changed);
-        nlohmann::ordered_json b;
-        b["from"] = fs::absolute(branch_from).lexically_normal().string();
-        b["cycle"] = sim.cycle();
-        b["set"] = sets;
-        write_file_durably(out_dir + "/branch.json", b.dump(2) + "\n", "branch.json");
-        write_file_durably(out_dir + "/scene.json", scene_to_json(sim.scene()), "the branch's scene");
-        // At once, so that a resume of the branch continues under its own scene.
-        out.checkpoint(sim);
-      } else {
-        out.truncate_to(meta, sim.scene().analysis.persistence_lags);
-      }
-      make_frames(sim.scene());
-      const RunHooks hooks = frame_hooks(out_dir, false, sim.time(), quiet);
-      if (threads > 0) sim.set_threads(threads);
-      const int target = cycles >= 0 ? sim.cycle() + cycles : sim.scene().loading.cycles;
-      if (!quiet) std::fprintf(stderr, "resuming %s at cycle %d, up to cycle %d\n", out_dir.c_str(), sim.cycle(), target);
-      return frames_done(drive(sim, out, target, quiet, hooks));
-    }
-    if (prepare->parsed()) {
-      Scene scene = scene_from_args(scene_arg, sets);
-      Simulation sim(scene);
-      Progress progress(quiet);
-      const auto t0 = std::chrono::steady_clock::now();
-      sim.prepare([&](double t) {
-        progress.prep(t);
-        return !g_interrupted.load();
-      });
-      progress.done();
-      const bool as_text = fs::path(packing_out).extension() == ".xyr";
-      if (as_text) write_packing(packing_out, sim.snapshot(false));
-      else sim.save_checkpoint(packing_out);
-      const PackingState st = sim.prepared_state();
-      std::fprintf(stderr,
-                   "wrote %s (%s): %d disks at rest at P0 = %g k_n (prep.mu = %g), in %.1f s\n"
-                   "  solid fraction %.4f (%.4f with the overlaps counted once), z %.3f, without rattlers z %.3f; "
-                   "rattlers %d (%.1f %%); mean overlap %.3g mean radii\n",
-                   packing_out.c_str(), as_text ? "positions and radii" : "checkpoint, as prepared",
-                   scene.particles.count, scene.loading.p0, sim.scene().prep.mu >= 0 ? sim.scene().prep.mu : sim.scene().contact.mu,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), st.phi, st.phi_net, st.z,
-                   st.z_nr, st.rattlers, 100.0 * st.rattler_fraction, st.overlap_mean);
-      // The same on stdout, one line of key=value, for scripts (docs/model.md#preparation).
-      std::printf("phi=%.6f phi_net=%.6f z=%.6f z_nr=%.6f rattler_fraction=%.6f overlap_mean=%.6g prep_mu=%g\n",
-                  st.phi, st.phi_net, st.z,
-                  st.z_nr, st.rattler_fraction, st.overlap_mean,
-                  sim.scene().prep.mu >= 0 ? sim.scene().prep.mu : sim.scene().contact.mu);
-      return 0;
-    }
-    if (bench->parsed()) {
-      Scene scene = scene_from_args(scene_arg, sets);
-      if (!bench_packing.empty()) {
-        scene.particles.packing = bench_packing;
-        scene.particles.count = static_cast<int>(read_packing(bench_packing).r.size());
-      }
-      if (threads > 0) scene.integration.threads = threads;
-      return run_bench(scene, bench_steps, bench_repeats, bench_warmup < 0 ? std::min(bench_steps, 200) : bench_warmup);
-    }
-    return 0;
-  });
+  if (const int status = run_own_command(commands, o); status >= 0) return status;
+  return run_engine_command(commands, o);
 }
