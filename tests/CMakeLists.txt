@@ -2,7 +2,9 @@ include(GoogleTest)
 # The gtests by layer, a binary each: the engine (every tests/*.cpp not
 # listed below), the ratchet command driven as a user does (cli), and the
 # bits a scene gives (determinism: thread counts alike, the shipped scenes'
-# golden state hashes). Render and viewer tests: tests/images/, viewer/app/.
+# golden state hashes). The scripts below that drive the command (schema,
+# VTK read-back, errors) are cli too. Render and viewer tests: tests/images/
+# (label images), viewer/app/ (label viewer).
 set(RATCHET_CLI_TEST_SOURCES test_cli.cpp test_cli_input.cpp test_compare.cpp test_sweep.cpp test_vortex_cmd.cpp)
 set(RATCHET_DETERMINISM_TEST_SOURCES test_determinism.cpp test_state_hash.cpp)
 file(GLOB RATCHET_ENGINE_TEST_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -59,7 +61,7 @@ find_program(RATCHET_SYSTEM_PYTHON python3)
 # The scene's JSON Schema against the parser, the shipped scenes and sweeps.
 add_test(NAME scene_schema COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/scene_schema.py
                                    $<TARGET_FILE:ratchet> ${PROJECT_SOURCE_DIR})
-set_tests_properties(scene_schema PROPERTIES TIMEOUT 120 LABELS engine)
+set_tests_properties(scene_schema PROPERTIES TIMEOUT 120 LABELS cli)
 # cmake --install of a build without tests, the sources deleted, the prefix
 # moved, `ratchet run two_disks` from another directory (a few minutes: it builds).
 add_test(NAME install_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_tree.sh ${PROJECT_SOURCE_DIR}
@@ -68,7 +70,7 @@ set_tests_properties(install_tree PROPERTIES TIMEOUT 1500 LABELS install)
 # A run's VTK files (binary and ASCII), its .pvd, and summary.json's units, read back by VTK.
 add_test(NAME vtk_readback COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/vtk_readback.py
                                    $<TARGET_FILE:ratchet> ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
-set_tests_properties(vtk_readback PROPERTIES TIMEOUT 300 LABELS engine)
+set_tests_properties(vtk_readback PROPERTIES TIMEOUT 300 LABELS cli)
 # One bad input, one message and exit code across run, resume, check, snapshot, vortex and the viewer.
 if(TARGET ratchet-viewer)
   set(RATCHET_VIEWER_FOR_TESTS $<TARGET_FILE:ratchet-viewer>)
@@ -77,7 +79,7 @@ else()
 endif()
 add_test(NAME errors_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/errors_agree.sh $<TARGET_FILE:ratchet>
                                    ${RATCHET_VIEWER_FOR_TESTS} ${CMAKE_CURRENT_BINARY_DIR}/errors_agree)
-set_tests_properties(errors_agree PROPERTIES TIMEOUT 300 LABELS engine ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+set_tests_properties(errors_agree PROPERTIES TIMEOUT 300 LABELS cli ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
 # The Python package (python/, docs/python.md) under pytest, against the
 # ratchet program: the same files bit for bit, the CLI's messages, the arrays
 # against checkpoints, the GIL released, pictures pixel for pixel; and the

@@ -1,9 +1,10 @@
 // A run directory (`ratchet run SCENE --out DIR`): the names of its files,
 // the formats of the two it appends to row by row (series.csv, cycles.csv:
 // docs/outputs.md), the readers of those files, of its scene.json and of its
-// summary.json, and what a SCENE|CHECKPOINT|RUN_DIR argument names. The CLI's run, resume,
-// snapshot, report and vortex commands and the viewer go through it; the
-// writing itself (durably, cut back on resume) is headless/run_output.cpp's.
+// summary.json, and what a SCENE|CHECKPOINT|RUN_DIR argument names. The
+// CLI's run, resume, snapshot, sweep, report and vortex commands and the
+// viewer go through it; the writing itself (durably, cut back on resume) is
+// headless/run_output.cpp's.
 #pragma once
 
 #include <limits>
