@@ -63,7 +63,7 @@ add_test(NAME scene_schema COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOUR
                                    $<TARGET_FILE:ratchet> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scene_schema PROPERTIES TIMEOUT 120 LABELS cli)
 # The reproduction scripts (scripts/vortex_lifetimes.py, window_halves.py,
-# branch_windows.py) on run directories with known contents.
+# branch_windows.py, stiffness_table.py) on run directories with known contents.
 add_test(NAME analysis_scripts COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis_scripts.py
                                        ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/analysis_scripts)
 set_tests_properties(analysis_scripts PROPERTIES TIMEOUT 120 LABELS docs)

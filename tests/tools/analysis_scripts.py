@@ -3,7 +3,8 @@
 contents: scripts/vortex_lifetimes.py (averages over cycles FROM..TO, cells
 ended or alive at TO) scripts/window_halves.py (the MSER cut of a step,
 the quarters' fitted rates of a straight gamma_P) and scripts/branch_windows.py
-(a branch's rate against its source's over the same window).
+(a branch's rate against its source's over the same window) and
+scripts/stiffness_table.py (the tangent-stiffness ratio of a run's overlap).
 
     tests/tools/analysis_scripts.py REPO_ROOT WORK_DIR
 """
@@ -122,5 +123,23 @@ ratio = list(csv.DictReader(ratios.strip().splitlines()))
 check("the branch's rate over its source's", len(ratio) == 1 and abs(float(ratio[0]["ratio"]) - 1 / 3) < 1e-3)
 r = script("branch_windows.py", "--window", "11", "30", src)
 check("a window beyond the run is refused, naming the fix", r.returncode != 0 and "ratchet resume" in r.stderr)
+
+# A collected stiffness sweep: one finished run at mean overlap 0.04 R (tangent
+# stiffness k_n sqrt(0.04 - 0.0004) = 0.19900 k_n), one not finished.
+sw = os.path.join(WORK, "stiff")
+write_csv(os.path.join(sw, "table.csv"),
+          ["run", "dir", "particles.seed", "loading.p0", "contact.kt_over_kn", "loading.delta_sigma", "status",
+           "regime", "m_r", "zeta", "sliding_mean"],
+          [(0, "runs/0000", 1, 6e-4, 0.066, 0.05, "finished", "shakedown", 104.5, 0.32, 0.01),
+           (1, "runs/0001", 1, 6e-4, 0.066, 0.1, "running", "", "", "", "")])
+write_csv(os.path.join(sw, "runs", "0000", "cycles.csv"), ["cycle", "overlap_mean"], [(1, 0.05), (2, 0.04)])
+r = script("stiffness_table.py", sw)
+rows = list(csv.DictReader(r.stdout.splitlines()))
+check("stiffness_table lists the finished run only", r.returncode == 0 and len(rows) == 1)
+if rows:
+    check("r from the last cycle's overlap", abs(float(rows[0]["r"]) - 0.066 / 0.19900) < 2e-3
+          and rows[0]["m_r"] == "104.5" and rows[0]["zeta"] == "0.32")
+r = script("stiffness_table.py", os.path.join(WORK, "no_sweep"))
+check("a directory without table.csv is refused, naming the fix", r.returncode != 0 and "--collect" in r.stderr)
 
 sys.exit(1 if failures else 0)
