@@ -16,11 +16,9 @@ namespace ratchet {
 struct Clock {
   double dt = 0.0;    // s
   double time = 0.0;  // s
-  bool counted = false;
+  bool counted = false;  // summed until the loading starts counting
   std::int64_t count = 0;  // counted: the steps since time 0
 
-  // Summed from the current time on.
-  void sum() { counted = false; }
   // Counted from step n on (time itself is left as it is: a checkpoint
   // restores it as saved, and the next tick gives (n + 1) dt).
   void count_from(std::int64_t n) {
