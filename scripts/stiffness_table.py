@@ -44,4 +44,10 @@ def main(dirs):
 if __name__ == "__main__":
     if len(sys.argv) < 2:
         sys.exit(__doc__)
+    if sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        sys.exit(0)
+    if any(a.startswith("-") for a in sys.argv[1:]):
+        sys.exit(f"error: unknown option {[a for a in sys.argv[1:] if a.startswith('-')][0]}: "
+                 "the arguments are sweep output directories (scripts/stiffness_table.py --help)")
     main(sys.argv[1:])

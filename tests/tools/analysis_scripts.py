@@ -141,5 +141,8 @@ if rows:
           and rows[0]["m_r"] == "104.5" and rows[0]["zeta"] == "0.32")
 r = script("stiffness_table.py", os.path.join(WORK, "no_sweep"))
 check("a directory without table.csv is refused, naming the fix", r.returncode != 0 and "--collect" in r.stderr)
+r = script("stiffness_table.py", "--window", sw)
+check("an option is refused as an option, not read as a directory",
+      r.returncode != 0 and "unknown option --window" in r.stderr and "table.csv" not in r.stderr)
 
 sys.exit(1 if failures else 0)
