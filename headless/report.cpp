@@ -495,6 +495,7 @@ void add_quantity_figure(Report& rep, const Quantity& q, MeanError Point::*field
     }
     const FitRow fr = fit_curve(f, q, ax, cname, color, xs, ys, es, *curves.at(cname).front());
     if (!fr.model.empty()) rep.fits.push_back(fr);
+    s.line = fr.model.empty();  // with a fit, the points stand alone beside its line, in the same colour
     f.series.push_back(s);
     ++color;
   }

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,17 @@ struct FigureRange {
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
 };
 FigureRange data_range(const Figure& fig);
+
+// Where the legend goes: the top-left pixel of the w x h box, at the corner
+// of the plot area [x0, x1] x [y0, y1] (pixels, y down) that hides the
+// fewest points, a data point (markers) counting as ten samples of a line;
+// ties keep the earlier of top right, top left, bottom right, bottom left.
+// to_px maps a point of the figure to pixels.
+struct PixelPoint {
+  double x = 0.0, y = 0.0;
+};
+PixelPoint legend_place(const Figure& fig, double x0, double y0, double x1, double y1, double w, double h,
+                        const std::function<PixelPoint(double, double)>& to_px);
 
 // The plot figures as SVG (report_svg.cpp): no renderer needed. Returns the files written.
 std::string figure_svg(const Figure& fig, int width, int height);

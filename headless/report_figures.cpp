@@ -26,18 +26,33 @@ ImU32 palette(int k) {
   return c[((k % 8) + 8) % 8];
 }
 
-void legend(ImDrawList* dl, const pl::Frame& f, const std::vector<std::pair<std::string, ImU32>>& lines) {
+// A legend line per series (its colour; 0: a note without a sample), drawn
+// as a line or, for points alone, as their marker.
+struct LegendLine {
+  std::string text;
+  ImU32 color = 0;
+  bool line = true;
+};
+
+void legend(ImDrawList* dl, const pl::Frame& f, const Figure& fig, const std::vector<LegendLine>& lines) {
   if (lines.empty()) return;
   float w = 0;
-  for (const auto& [t, c] : lines) w = std::max(w, ImGui::CalcTextSize(t.c_str()).x);
+  for (const auto& l : lines) w = std::max(w, ImGui::CalcTextSize(l.text.c_str()).x);
   const float lh = ImGui::GetTextLineHeight() + 2;
-  const ImVec2 p0(f.x1 - w - 30, f.y0 + 6);
-  dl->AddRectFilled(ImVec2(p0.x - 4, p0.y - 3), ImVec2(f.x1 - 4, p0.y + lh * static_cast<float>(lines.size()) + 2),
-                    IM_COL32(255, 255, 255, 225));
+  const float bw = w + 30, bh = lh * static_cast<float>(lines.size()) + 5;
+  const PixelPoint at = legend_place(fig, f.x0, f.y0, f.x1, f.y1, bw, bh, [&](double x, double y) {
+    const ImVec2 p = f.to_screen(x, y);
+    return PixelPoint{p.x, p.y};
+  });
+  const ImVec2 p0(static_cast<float>(at.x) + 4, static_cast<float>(at.y) + 3);
+  dl->AddRectFilled(ImVec2(p0.x - 4, p0.y - 3), ImVec2(p0.x - 4 + bw, p0.y - 3 + bh), IM_COL32(255, 255, 255, 225));
   for (std::size_t k = 0; k < lines.size(); ++k) {
     const float y = p0.y + lh * static_cast<float>(k);
-    if (lines[k].second != 0) dl->AddLine(ImVec2(p0.x, y + lh * 0.5f), ImVec2(p0.x + 16, y + lh * 0.5f), lines[k].second, 2.5f);
-    dl->AddText(ImVec2(p0.x + 22, y), IM_COL32(30, 30, 30, 255), lines[k].first.c_str());
+    const LegendLine& l = lines[k];
+    const float ym = y + lh * 0.5f;
+    if (l.color != 0 && l.line) dl->AddLine(ImVec2(p0.x, ym), ImVec2(p0.x + 16, ym), l.color, 2.5f);
+    else if (l.color != 0) dl->AddRectFilled(ImVec2(p0.x + 6, ym - 2), ImVec2(p0.x + 10, ym + 2), l.color);
+    dl->AddText(ImVec2(p0.x + 22, y), IM_COL32(30, 30, 30, 255), l.text.c_str());
   }
 }
 
@@ -88,11 +103,11 @@ void draw_figure(const Figure& fig_in, float W, float H, RenderedImage& img) {
       dl->AddLine(ImVec2(b.x - 3, b.y), ImVec2(b.x + 3, b.y), palette(s.color), 1.2f);
     }
   dl->PopClipRect();
-  std::vector<std::pair<std::string, ImU32>> lines;
+  std::vector<LegendLine> lines;
   for (const auto& s : fig.series)
-    if (!s.name.empty()) lines.emplace_back(s.name, palette(s.color));
-  for (const auto& n : fig.notes) lines.emplace_back(n, 0);
-  legend(dl, f, lines);
+    if (!s.name.empty()) lines.push_back({s.name, palette(s.color), s.line});
+  for (const auto& n : fig.notes) lines.push_back({n, 0, true});
+  legend(dl, f, fig, lines);
 }
 
 // Left: the disks with the per-cycle displacement arrows (affine part

@@ -103,6 +103,26 @@ FigureRange data_range(const Figure& fig) {
   return r;
 }
 
+PixelPoint legend_place(const Figure& fig, double x0, double y0, double x1, double y1, double w, double h,
+                        const std::function<PixelPoint(double, double)>& to_px) {
+  const double m = 6;  // margin from the frame
+  const PixelPoint corners[] = {{x1 - m - w, y0 + m}, {x0 + m, y0 + m}, {x1 - m - w, y1 - m - h}, {x0 + m, y1 - m - h}};
+  int best = 0;
+  double best_hidden = INFINITY;
+  for (int c = 0; c < 4; ++c) {
+    double hidden = 0;
+    for (const auto& s : fig.series)
+      for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
+        if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+        const PixelPoint p = to_px(s.x[k], s.y[k]);
+        if (p.x >= corners[c].x && p.x <= corners[c].x + w && p.y >= corners[c].y && p.y <= corners[c].y + h)
+          hidden += s.markers ? 10.0 : 1.0;
+      }
+    if (hidden < best_hidden) best_hidden = hidden, best = c;
+  }
+  return corners[best];
+}
+
 std::string figure_svg(const Figure& fig_in, int W, int H) {
   const bool log = fig_in.log_xy && all_positive(fig_in);
   Figure fig = log ? log_axes(fig_in) : fig_in;
@@ -173,15 +193,21 @@ std::string figure_svg(const Figure& fig_in, int W, int H) {
   if (!lines.empty()) {
     std::size_t w = 0;
     for (const auto& l : lines) w = std::max(w, l.first.size());
-    const double lw = 30 + 6.6 * static_cast<double>(w), lx = x1 - lw - 6, ly = y0 + 6;
-    o << "<rect x=\"" << lx - 4 << "\" y=\"" << ly - 3 << "\" width=\"" << lw + 4 << "\" height=\""
-      << 16 * lines.size() + 6 << "\" fill=\"white\" fill-opacity=\"0.88\"/>\n";
+    const double lw = 30 + 6.6 * static_cast<double>(w), lh = 16.0 * static_cast<double>(lines.size()) + 6;
+    const PixelPoint at = legend_place(fig, x0, y0, x1, y1, lw + 4, lh, [&](double x, double y) {
+      return PixelPoint{X(x), Y(y)};
+    });
+    const double lx = at.x + 4, ly = at.y + 3;
+    o << "<rect x=\"" << lx - 4 << "\" y=\"" << ly - 3 << "\" width=\"" << lw + 4 << "\" height=\"" << lh
+      << "\" fill=\"white\" fill-opacity=\"0.88\"/>\n";
     for (std::size_t k = 0; k < lines.size(); ++k) {
       const double y = ly + 16 * static_cast<double>(k) + 8;
-      if (const FigSeries* s = lines[k].second)
+      if (const FigSeries* s = lines[k].second; s && s->line)
         o << "<line x1=\"" << lx << "\" y1=\"" << y << "\" x2=\"" << lx + 16 << "\" y2=\"" << y << "\" stroke=\""
           << colour(s->color) << "\" stroke-width=\"2.5\"" << (s->dashed ? " stroke-dasharray=\"5 3\"" : "")
           << "/>\n";
+      else if (s)
+        o << "<circle cx=\"" << lx + 8 << "\" cy=\"" << y << "\" r=\"3\" fill=\"" << colour(s->color) << "\"/>\n";
       o << "<text x=\"" << lx + 22 << "\" y=\"" << y + 4 << "\">" << escape(lines[k].first) << "</text>\n";
     }
   }

@@ -98,6 +98,25 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
     EXPECT_NE(text.find("</svg>"), std::string::npos) << svg;
     EXPECT_EQ(std::count(text.begin(), text.end(), '<'), std::count(text.begin(), text.end(), '>')) << svg;
   }
+  // The legend hides no data point: it takes the plot's emptiest corner (the
+  // rising A_H and rate plots have their last point in the top right).
+  for (const char* svg : {"rate_vs_delta_sigma.svg", "m_r_vs_delta_sigma.svg", "a_h_vs_delta_sigma.svg"}) {
+    const std::string text = slurp(d / "o" / "report" / svg);
+    const std::size_t box = text.find("fill-opacity=\"0.88\"");
+    ASSERT_NE(box, std::string::npos) << svg;
+    double bx, by, bw, bh;
+    ASSERT_EQ(4, std::sscanf(text.c_str() + text.rfind("<rect", box), "<rect x=\"%lf\" y=\"%lf\" width=\"%lf\" height=\"%lf\"",
+                             &bx, &by, &bw, &bh))
+        << svg;
+    int points = 0;
+    for (std::size_t at = text.find("<circle "); at < box; at = text.find("<circle ", at + 1)) {
+      double cx, cy;
+      ASSERT_EQ(2, std::sscanf(text.c_str() + at, "<circle cx=\"%lf\" cy=\"%lf\"", &cx, &cy));
+      ++points;
+      EXPECT_FALSE(cx >= bx && cx <= bx + bw && cy >= by && cy <= by + bh) << svg << ": a point under the legend";
+    }
+    EXPECT_GE(points, 2) << svg;
+  }
   // (A_H is positive, so its power law and the paper's slope are drawn;
   // the paper's M_R law whatever ours is.)
   const std::string a_h = slurp(d / "o" / "report" / "a_h_vs_delta_sigma.svg");

@@ -188,7 +188,7 @@ Frame draw_plot(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const Axes& axes, const st
     for (std::size_t k = 0; k < n; ++k)
       if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) pts.push_back(f.to_screen(s.x[k], s.y[k]));
     const std::vector<ImVec2> d = decimate(pts, s.monotonic_x);
-    if (d.size() >= 2) polyline_chunked(dl, d, s.color, s.thickness);
+    if (d.size() >= 2 && s.thickness > 0) polyline_chunked(dl, d, s.color, s.thickness);  // 0: markers alone
     if (s.markers || d.size() == 1)
       for (const ImVec2& q : d) dl->AddRectFilled(ImVec2(q.x - 2, q.y - 2), ImVec2(q.x + 2, q.y + 2), s.color);
   }

@@ -32,7 +32,7 @@ struct Frame {
 struct Series {
   std::vector<double> x, y;
   ImU32 color = IM_COL32(30, 90, 180, 255);
-  float thickness = 1.5f;
+  float thickness = 1.5f;      // 0: no line, the markers alone
   bool markers = false;        // small squares at the points (few points, e.g. per cycle)
   bool monotonic_x = false;    // x never decreases: decimate by pixel column (min and max)
   std::string name;            // for the hover readout
