@@ -67,6 +67,10 @@ set_tests_properties(scene_schema PROPERTIES TIMEOUT 120 LABELS cli)
 add_test(NAME analysis_scripts COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis_scripts.py
                                        ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/analysis_scripts)
 set_tests_properties(analysis_scripts PROPERTIES TIMEOUT 120 LABELS docs)
+# scripts/branch_sweep.sh on a tiny sweep (tests/tools/branch_sweep.sh).
+add_test(NAME branch_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/branch_sweep.sh $<TARGET_FILE:ratchet>
+                                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/branch_sweep)
+set_tests_properties(branch_sweep PROPERTIES TIMEOUT 300 LABELS cli)
 # cmake --install of a build without tests, the sources deleted, the prefix
 # moved, `ratchet run two_disks` from another directory (a few minutes: it builds).
 add_test(NAME install_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_tree.sh ${PROJECT_SOURCE_DIR}
