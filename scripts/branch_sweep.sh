@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Branch every run of a sweep at one cycle and take the run and its branch on
 # together: two laws (or two values of mu, delta sigma, ...) compared on the
-# same late states (docs/model.md §7.6, docs/reproduction.md "The two
-# tangential laws on one state").
+# same late states (docs/model.md §7.6; docs/reproduction.md, "At the
+# captions' conditions", the tangential laws on one state).
 #
 #   scripts/branch_sweep.sh --at N --to M --set KEY=VALUE [--set ...] [--runs 0001,0006] [--jobs J]
 #                           [--suffix _objective] SWEEP_OUT BRANCH_OUT
