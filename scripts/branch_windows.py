@@ -4,15 +4,20 @@ For each run directory: its tangential law (scene.json), where it branched
 from (branch.json, docs/model.md §7.6), and over each window A..B of cycles
 the least-squares rate dgamma_P/dN with the slope's standard error, and the
 means of M_R, zeta, the sliding fraction (sliding_mean), the mean overlap
-(overlap_mean) and the friction work per cycle, from its cycles.csv. Then,
-for each branch whose source is also listed, the ratio of the branch's rate
-to its source's over the same window.
+(overlap_mean), the friction work per cycle and the change of the elastic
+energy per cycle (d_elastic; negative: stored energy released), from its
+cycles.csv. Then, for each branch whose source is also listed, the ratio of
+the branch's rate to its source's over the same window.
 
-    scripts/branch_windows.py --window 301 350 --window 351 400 RUN_DIR [RUN_DIR ...]
+    scripts/branch_windows.py --window 301 350 --window 351 400 [--plot DIR] RUN_DIR [RUN_DIR ...]
 
 Prints CSV (run, tangential, branched_from, cycle_of_branch, first, last,
-cycles, rate, rate_se, m_r, zeta, sliding_mean, overlap_mean, friction),
-then a blank line and the ratios (branch, source, first, last, ratio).
+cycles, rate, rate_se, m_r, zeta, sliding_mean, overlap_mean, friction,
+d_elastic), then a blank line and the ratios (branch, source, first, last,
+ratio). --plot DIR also draws DIR/branches.png and .svg: for each branch and
+its source, the permanent strain gained since the branch's cycle, and the
+per-cycle increment |dgamma_P| (log scale, 5-cycle running mean), the
+source solid and the branch dashed in one colour.
 """
 import argparse
 import csv
@@ -47,14 +52,52 @@ def windows_of(run, windows):
                         m_r=col("m_r")[m].mean(), zeta=col("zeta")[m].mean(),
                         sliding_mean=col("sliding_mean")[m].mean(),
                         overlap_mean=col("overlap_mean")[m].mean() if "overlap_mean" in rows[0] else float("nan"),
-                        friction=col("friction")[m].mean()))
+                        friction=col("friction")[m].mean(),
+                        d_elastic=col("d_elastic")[m].mean() if "d_elastic" in rows[0] else float("nan")))
     return out
+
+
+def plot(pairs, out_dir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    os.makedirs(out_dir, exist_ok=True)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, (src, br) in enumerate(pairs):
+        at = int(json.load(open(os.path.join(br, "branch.json")))["cycle"])
+        colour = f"C{k % 10}"
+        for run, style in ((src, "-"), (br, "--")):
+            rows = list(csv.DictReader(open(os.path.join(run, "cycles.csv"))))
+            n = np.array([int(r["cycle"]) for r in rows])
+            g = np.array([float(r["gamma_p"]) for r in rows])
+            m = n >= at
+            base = g[n == at][0] if (n == at).any() else g[m][0]
+            sc = json.load(open(os.path.join(run, "scene.json")))
+            law = sc.get("contact", {}).get("tangential", "classic")
+            ld = sc.get("loading", {})
+            name = (f"P0 {ld.get('p0', float('nan')):g}, Δσ {ld.get('delta_sigma', float('nan')):g}, "
+                    f"seed {sc.get('particles', {}).get('seed', '?')}: {law}")
+            ax1.plot(n[m] - at, g[m] - base, style, color=colour, label=name, lw=1.3)
+            inc = np.abs(np.diff(g[m]))
+            if len(inc) >= 5:
+                smooth = np.convolve(inc, np.ones(5) / 5, mode="valid")
+                ax2.semilogy(np.arange(len(smooth)) + 3, np.maximum(smooth, 1e-12), style, color=colour, lw=1.3)
+    ax1.set_xlabel("cycles since the branch")
+    ax1.set_ylabel("gamma_P gained since the branch")
+    ax1.legend(fontsize=7, ncol=2)
+    ax2.set_xlabel("cycles since the branch")
+    ax2.set_ylabel("|d gamma_P| per cycle (5-cycle mean)")
+    fig.suptitle("source (solid) and branch (dashed) from the same state")
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out_dir, f"branches.{ext}"), dpi=110)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--window", nargs=2, type=int, action="append", required=True, metavar=("FIRST", "LAST"))
+    ap.add_argument("--plot", metavar="DIR", help="also draw DIR/branches.png and .svg")
     a = ap.parse_args()
     res = [w for r in a.runs for w in windows_of(r, a.window)]
     keys = list(res[0].keys())
@@ -64,12 +107,19 @@ def main():
     print()
     print("branch,source,first,last,ratio")
     real = {os.path.realpath(w["run"]): w["run"] for w in res}
+    pairs = []
     for w in res:
         src = real.get(os.path.realpath(w["branched_from"])) if w["branched_from"] else None
         if src is None:
             continue
+        if (src, w["run"]) not in pairs:
+            pairs.append((src, w["run"]))
         s = next(v for v in res if v["run"] == src and v["first"] == w["first"] and v["last"] == w["last"])
         print(f"{w['run']},{src},{w['first']},{w['last']},{w['rate'] / s['rate']:.3g}")
+    if a.plot:
+        if not pairs:
+            sys.exit("error: --plot needs a branch and its source among the runs (branch.json names the source)")
+        plot(pairs, a.plot)
 
 
 if __name__ == "__main__":

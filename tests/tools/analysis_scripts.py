@@ -121,6 +121,11 @@ if len(rows) == 2:
     check("the branch's means over the window", float(rows[1]["sliding_mean"]) == 0.06 and float(rows[1]["m_r"]) == 310)
 ratio = list(csv.DictReader(ratios.strip().splitlines()))
 check("the branch's rate over its source's", len(ratio) == 1 and abs(float(ratio[0]["ratio"]) - 1 / 3) < 1e-3)
+r = script("branch_windows.py", "--window", "11", "20", "--plot", os.path.join(WORK, "plot"), src, br)
+check("--plot draws the pair", r.returncode == 0 and all(
+    os.path.getsize(os.path.join(WORK, "plot", f"branches.{e}")) > 2000 for e in ("png", "svg")))
+r = script("branch_windows.py", "--window", "11", "20", "--plot", os.path.join(WORK, "plot2"), src)
+check("--plot without a pair is refused, naming why", r.returncode != 0 and "branch.json" in r.stderr)
 r = script("branch_windows.py", "--window", "11", "30", src)
 check("a window beyond the run is refused, naming the fix", r.returncode != 0 and "ratchet resume" in r.stderr)
 
