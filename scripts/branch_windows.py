@@ -15,9 +15,9 @@ Prints CSV (run, tangential, branched_from, cycle_of_branch, first, last,
 cycles, rate, rate_se, m_r, zeta, sliding_mean, overlap_mean, friction,
 d_elastic), then a blank line and the ratios (branch, source, first, last,
 ratio). --plot DIR also draws DIR/branches.png and .svg: for each branch and
-its source, the permanent strain gained since the branch's cycle, and the
-per-cycle increment |dgamma_P| (log scale, 5-cycle running mean), the
-source solid and the branch dashed in one colour.
+its source, the per-cycle increment |dgamma_P| from the branch's cycle on
+(log scale, a 5-cycle running mean), the source solid and the branch dashed
+in one colour.
 """
 import argparse
 import csv
@@ -62,7 +62,7 @@ def plot(pairs, out_dir):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     os.makedirs(out_dir, exist_ok=True)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, ax = plt.subplots(figsize=(11, 4.6))
     for k, (src, br) in enumerate(pairs):
         at = int(json.load(open(os.path.join(br, "branch.json")))["cycle"])
         colour = f"C{k % 10}"
@@ -71,23 +71,20 @@ def plot(pairs, out_dir):
             n = np.array([int(r["cycle"]) for r in rows])
             g = np.array([float(r["gamma_p"]) for r in rows])
             m = n >= at
-            base = g[n == at][0] if (n == at).any() else g[m][0]
             sc = json.load(open(os.path.join(run, "scene.json")))
             law = sc.get("contact", {}).get("tangential", "classic")
             ld = sc.get("loading", {})
             name = (f"P0 {ld.get('p0', float('nan')):g}, Δσ {ld.get('delta_sigma', float('nan')):g}, "
                     f"seed {sc.get('particles', {}).get('seed', '?')}: {law}")
-            ax1.plot(n[m] - at, g[m] - base, style, color=colour, label=name, lw=1.3)
             inc = np.abs(np.diff(g[m]))
             if len(inc) >= 5:
                 smooth = np.convolve(inc, np.ones(5) / 5, mode="valid")
-                ax2.semilogy(np.arange(len(smooth)) + 3, np.maximum(smooth, 1e-12), style, color=colour, lw=1.3)
-    ax1.set_xlabel("cycles since the branch")
-    ax1.set_ylabel("gamma_P gained since the branch")
-    ax1.legend(fontsize=7, ncol=2)
-    ax2.set_xlabel("cycles since the branch")
-    ax2.set_ylabel("|d gamma_P| per cycle (5-cycle mean)")
-    fig.suptitle("source (solid) and branch (dashed) from the same state")
+                ax.semilogy(np.arange(len(smooth)) + 3, np.maximum(smooth, 1e-12), style, color=colour, lw=1.3,
+                            label=name)
+    ax.set_xlabel("cycles since the branch")
+    ax.set_ylabel("|d gamma_P| per cycle (5-cycle mean)")
+    ax.set_title("source (solid) and branch (dashed) from the same state")
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(out_dir, f"branches.{ext}"), dpi=110)
