@@ -267,7 +267,15 @@ std::string curve_name(const Run& r, const std::vector<Axis>& axes, const std::v
   for (const auto& k : keys) {
     if (k == except || kSampleKeys.count(k) || k == "contact.tangential") continue;
     if (std::any_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.key == k; })) continue;
-    if (r.row.contains(k) && !r.row[k].is_null()) c += ", " + k.substr(k.find('.') + 1) + "=" + value_text(r.row[k]);
+    if (!r.row.contains(k) || r.row[k].is_null()) continue;
+    // The key's last part names it unless another key or an axis has the
+    // same last part (prep.mu beside contact.mu): then the whole key.
+    const std::string tail = k.substr(k.find('.') + 1);
+    const bool clash = std::any_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.short_name == tail; }) ||
+                       std::any_of(keys.begin(), keys.end(), [&](const std::string& o) {
+                         return o != k && o.substr(o.find('.') + 1) == tail;
+                       });
+    c += ", " + (clash ? k : tail) + "=" + value_text(r.row[k]);
   }
   return c;
 }
@@ -513,6 +521,30 @@ void add_axis(Report& rep, const Sweep& sw, const std::vector<Axis>& axes, const
   add_quantity_figure(rep, kMR, &Point::m_r, ax, curves, pts);
   add_quantity_figure(rep, kZeta, &Point::zeta, ax, curves, pts);
   if (ax.key == "loading.delta_sigma") add_quantity_figure(rep, kAH, &Point::a_h, ax, curves, pts);
+}
+
+// Every condition of the sweep (its runs grouped by everything but the
+// sample), when some are on no axis's table: a sweep's `list` that changes
+// one setting at a time has points that make no curve.
+void add_conditions_table(Report& rep, const Sweep& sw, const std::vector<Axis>& axes) {
+  std::set<const Run*> covered;
+  for (const auto& ax : axes)
+    for (const auto& [cname, rs] : curves_along(sw, axes, ax)) covered.insert(rs.begin(), rs.end());
+  if (covered.size() == sw.runs.size()) return;
+  std::map<std::string, std::vector<const Run*>> groups;
+  for (const auto& r : sw.runs) groups[curve_name(r, axes, sw.keys, "")].push_back(&r);
+  std::string md = "\n### Every condition\n\nSome conditions lie on no axis below (one setting changed at a time): "
+                   "all of them, each over its samples.\n\n| condition | runs | regimes | window | dγ_P/dN | M_R / P0 | ζ "
+                   "| A_H | B_L | B_U | sliding |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, g] : groups) {
+    const Point p = point_of(NAN, g);
+    md += "| " + name + " | " + std::to_string(p.rate.n) + " | " + p.regimes + " | " +
+          (p.window.empty() ? "–" : p.window) + " | " + pm(p.rate.mean, p.rate.error) + " | " +
+          pm(p.m_r.mean, p.m_r.error) + " | " + pm(p.zeta.mean, p.zeta.error) + " | " + pm(p.a_h.mean, p.a_h.error) +
+          " | " + pm(p.b_l.mean, p.b_l.error) + " | " + pm(p.b_u.mean, p.b_u.error) + " | " +
+          pm(p.sliding.mean, p.sliding.error) + " |\n";
+  }
+  rep.md_tables = md + rep.md_tables;
 }
 
 // B_L, B_U over all ratcheting runs, by tangential law.
@@ -844,6 +876,7 @@ int run_report(const ReportOptions& o) {
     const std::vector<Axis> axes = swept_axes(sw.runs);
     Report rep;
     for (const auto& ax : axes) add_axis(rep, sw, axes, ax);
+    add_conditions_table(rep, sw, axes);
     rep.bl_md = bl_bu_table(sw.runs);
     add_regime_map(rep, sw.runs);
     const Run& shown = shown_run(sw.runs, o.run);

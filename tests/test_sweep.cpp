@@ -81,6 +81,7 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
   const std::string md = slurp(d / "o" / "report" / "report.md");
   EXPECT_NE(md.find("| objective | 0.3 | 1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("### Fits"), std::string::npos);
+  EXPECT_EQ(md.find("### Every condition"), std::string::npos) << "a full grid: every run is on an axis";
   EXPECT_GE(lines(slurp(d / "o" / "report" / "fits.csv")), 9);  // header + rate, m_r, zeta, a_h for 2 curves
   if (out.find(" 0 figure(s)") == std::string::npos) {
     for (const char* png : {"gamma_p.png", "loop.png", "a_h_vs_delta_sigma.png", "rate_vs_delta_sigma.png",
@@ -281,6 +282,25 @@ TEST(Sweep, FreshSamplesArePreparedPerRunAtTheirOwnConditions) {
   EXPECT_NE(t["runs"][0]["prep_phi"], t["runs"][1]["prep_phi"]);
   EXPECT_GT(t["runs"][0]["prep_phi"].get<double>(), t["runs"][2]["prep_phi"].get<double>());
   EXPECT_GT(t["runs"][1]["prep_phi"].get<double>(), t["runs"][3]["prep_phi"].get<double>());
+}
+
+TEST(Sweep, ReportListsConditionsThatMakeNoCurve) {
+  // One setting changed at a time: mu and prep.mu make no curve with two
+  // points of one axis, so they would be in no table but for "Every condition".
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << tiny_sweep(2, R"({"particles.seed": [1, 2]}, "list": [{}, {"contact.mu": 0.3}, {"prep.mu": 0.0}])");
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string() + " --jobs 2", &out)) << out;
+  ASSERT_EQ(0, run("report " + (d / "o").string() + " --no-figures", &out)) << out;
+  const std::string md = slurp(d / "o" / "report" / "report.md");
+  const std::size_t at = md.find("### Every condition");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::string table = md.substr(at, md.find("\n###", at + 1) - at);
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n') - 6, 3) << table;  // heading, text, header: three conditions
+  // The preparation's mu is named by its whole key beside the loading's.
+  EXPECT_NE(table.find("| classic, mu=0.2, prep.mu=0 | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| classic, mu=0.3 | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| classic, mu=0.2 | 2 |"), std::string::npos) << table;
 }
 
 TEST(Sweep, BundleAxisSetsKeysTogether) {
