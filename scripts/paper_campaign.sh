@@ -19,7 +19,10 @@ both_laws() {
     ${4:+--runs "$4"} --jobs "$JOBS" "$ROOT/out/$1" "$ROOT/out/$1_branches"
 }
 sweep paper_rate_vs_ds
-both_laws paper_rate_vs_ds 60 160
+# One pair per delta sigma (three at 0.1) branched at cycle 60; the other
+# runs, continued to 160 under the classic law first, branched there.
+both_laws paper_rate_vs_ds 60 160 0000,0001,0002,0003,0004,0006,0011
+both_laws paper_rate_vs_ds 160 210 0005,0007,0008,0009,0010,0012,0013,0014,0015,0016,0017,0018,0019
 sweep paper_vortex_lifetime
 both_laws paper_vortex_lifetime 300 500
 sweep paper_stiffness_tangent
