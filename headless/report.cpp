@@ -515,6 +515,7 @@ void add_quantity_figure(Report& rep, const Quantity& q, MeanError Point::*field
 // and fits of the rate, M_R, zeta (and A_H against delta sigma).
 void add_axis(Report& rep, const Sweep& sw, const std::vector<Axis>& axes, const Axis& ax) {
   const Curves curves = curves_along(sw, axes, ax);
+  if (curves.empty()) return;  // no two points of one curve on this axis: the "Every condition" table has its runs
   const Points pts = points_along(curves, ax);
   rep.md_tables += ensemble_table(ax, pts);
   add_quantity_figure(rep, kRate, &Point::rate, ax, curves, pts);

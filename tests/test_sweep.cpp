@@ -285,10 +285,11 @@ TEST(Sweep, FreshSamplesArePreparedPerRunAtTheirOwnConditions) {
 }
 
 TEST(Sweep, ReportListsConditionsThatMakeNoCurve) {
-  // One setting changed at a time: mu and prep.mu make no curve with two
-  // points of one axis, so they would be in no table but for "Every condition".
+  // One setting changed at a time: the two values of mu come with two
+  // preparations, so no curve has two points of one axis, and the runs would
+  // be in no table but for "Every condition".
   const fs::path d = tmpdir();
-  std::ofstream(d / "s.json") << tiny_sweep(2, R"({"particles.seed": [1, 2]}, "list": [{}, {"contact.mu": 0.3}, {"prep.mu": 0.0}])");
+  std::ofstream(d / "s.json") << tiny_sweep(2, R"({"particles.seed": [1, 2]}, "list": [{}, {"contact.mu": 0.3, "prep.mu": 0.2}, {"prep.mu": 0.0}])");
   std::string out;
   ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string() + " --jobs 2", &out)) << out;
   ASSERT_EQ(0, run("report " + (d / "o").string() + " --no-figures", &out)) << out;
@@ -299,8 +300,11 @@ TEST(Sweep, ReportListsConditionsThatMakeNoCurve) {
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n') - 6, 3) << table;  // heading, text, header: three conditions
   // The preparation's mu is named by its whole key beside the loading's.
   EXPECT_NE(table.find("| classic, mu=0.2, prep.mu=0 | 2 |"), std::string::npos) << table;
-  EXPECT_NE(table.find("| classic, mu=0.3 | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| classic, mu=0.3, prep.mu=0.2 | 2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| classic, mu=0.2 | 2 |"), std::string::npos) << table;
+  // mu has two values but no curve along it: no empty table or figure for it.
+  EXPECT_EQ(md.find("### Against mu"), std::string::npos) << md;
+  EXPECT_EQ(md.find("m_r_vs_mu"), std::string::npos) << md;
 }
 
 TEST(Sweep, BundleAxisSetsKeysTogether) {
