@@ -342,17 +342,21 @@ Points points_along(const Curves& curves, const Axis& ax) {
   return pts;
 }
 
+// A point's cells of the ensemble tables, from its run count to its sliding
+// fraction, and the end of the row.
+std::string point_cells(const Point& p) {
+  return " | " + std::to_string(p.rate.n) + " | " + p.regimes + " | " + (p.window.empty() ? "–" : p.window) + " | " +
+         pm(p.rate.mean, p.rate.error) + " | " + pm(p.m_r.mean, p.m_r.error) + " | " + pm(p.zeta.mean, p.zeta.error) +
+         " | " + pm(p.a_h.mean, p.a_h.error) + " | " + pm(p.b_l.mean, p.b_l.error) + " | " +
+         pm(p.b_u.mean, p.b_u.error) + " | " + pm(p.sliding.mean, p.sliding.error) + " |\n";
+}
+
 std::string ensemble_table(const Axis& ax, const Points& pts) {
   std::string md = "\n### Against " + ax.label + "\n\n| curve | " + ax.short_name +
                    " | runs | regimes | window | dγ_P/dN | M_R / P0 | ζ | A_H | B_L | B_U | sliding |\n"
                    "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [cname, ps] : pts)
-    for (const auto& p : ps)
-      md += "| " + cname + " | " + fmt(p.x) + " | " + std::to_string(p.rate.n) + " | " + p.regimes + " | " +
-            (p.window.empty() ? "–" : p.window) + " | " + pm(p.rate.mean, p.rate.error) + " | " +
-            pm(p.m_r.mean, p.m_r.error) + " | " + pm(p.zeta.mean, p.zeta.error) + " | " +
-            pm(p.a_h.mean, p.a_h.error) + " | " + pm(p.b_l.mean, p.b_l.error) + " | " +
-            pm(p.b_u.mean, p.b_u.error) + " | " + pm(p.sliding.mean, p.sliding.error) + " |\n";
+    for (const auto& p : ps) md += "| " + cname + " | " + fmt(p.x) + point_cells(p);
   return md;
 }
 
@@ -513,8 +517,10 @@ void add_quantity_figure(Report& rep, const Quantity& q, MeanError Point::*field
 
 // Everything against one swept axis: its ensemble table, and the figures
 // and fits of the rate, M_R, zeta (and A_H against delta sigma).
-void add_axis(Report& rep, const Sweep& sw, const std::vector<Axis>& axes, const Axis& ax) {
+void add_axis(Report& rep, const Sweep& sw, const std::vector<Axis>& axes, const Axis& ax,
+              std::set<const Run*>& on_a_curve) {
   const Curves curves = curves_along(sw, axes, ax);
+  for (const auto& [cname, rs] : curves) on_a_curve.insert(rs.begin(), rs.end());
   if (curves.empty()) return;  // no two points of one curve on this axis: the "Every condition" table has its runs
   const Points pts = points_along(curves, ax);
   rep.md_tables += ensemble_table(ax, pts);
@@ -527,24 +533,15 @@ void add_axis(Report& rep, const Sweep& sw, const std::vector<Axis>& axes, const
 // Every condition of the sweep (its runs grouped by everything but the
 // sample), when some are on no axis's table: a sweep's `list` that changes
 // one setting at a time has points that make no curve.
-void add_conditions_table(Report& rep, const Sweep& sw, const std::vector<Axis>& axes) {
-  std::set<const Run*> covered;
-  for (const auto& ax : axes)
-    for (const auto& [cname, rs] : curves_along(sw, axes, ax)) covered.insert(rs.begin(), rs.end());
-  if (covered.size() == sw.runs.size()) return;
+void add_conditions_table(Report& rep, const Sweep& sw, const std::vector<Axis>& axes,
+                          const std::set<const Run*>& on_a_curve) {
+  if (on_a_curve.size() == sw.runs.size()) return;
   std::map<std::string, std::vector<const Run*>> groups;
   for (const auto& r : sw.runs) groups[curve_name(r, axes, sw.keys, "")].push_back(&r);
   std::string md = "\n### Every condition\n\nSome conditions lie on no axis below (one setting changed at a time): "
                    "all of them, each over its samples.\n\n| condition | runs | regimes | window | dγ_P/dN | M_R / P0 | ζ "
                    "| A_H | B_L | B_U | sliding |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [name, g] : groups) {
-    const Point p = point_of(NAN, g);
-    md += "| " + name + " | " + std::to_string(p.rate.n) + " | " + p.regimes + " | " +
-          (p.window.empty() ? "–" : p.window) + " | " + pm(p.rate.mean, p.rate.error) + " | " +
-          pm(p.m_r.mean, p.m_r.error) + " | " + pm(p.zeta.mean, p.zeta.error) + " | " + pm(p.a_h.mean, p.a_h.error) +
-          " | " + pm(p.b_l.mean, p.b_l.error) + " | " + pm(p.b_u.mean, p.b_u.error) + " | " +
-          pm(p.sliding.mean, p.sliding.error) + " |\n";
-  }
+  for (const auto& [name, g] : groups) md += "| " + name + point_cells(point_of(NAN, g));
   rep.md_tables = md + rep.md_tables;
 }
 
@@ -876,8 +873,9 @@ int run_report(const ReportOptions& o) {
     const Sweep sw = read_sweep(o);
     const std::vector<Axis> axes = swept_axes(sw.runs);
     Report rep;
-    for (const auto& ax : axes) add_axis(rep, sw, axes, ax);
-    add_conditions_table(rep, sw, axes);
+    std::set<const Run*> on_a_curve;
+    for (const auto& ax : axes) add_axis(rep, sw, axes, ax, on_a_curve);
+    add_conditions_table(rep, sw, axes, on_a_curve);
     rep.bl_md = bl_bu_table(sw.runs);
     add_regime_map(rep, sw.runs);
     const Run& shown = shown_run(sw.runs, o.run);
