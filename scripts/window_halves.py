@@ -3,7 +3,8 @@
 SWEEP_DIR/runs/ (an independent numpy implementation of): the MSER cuts (docs/model.md §8.11) of M_R, the dissipation
 per cycle and the gamma_P increment, and M_R, the dissipation and the fitted
 rate over the two quarters of the second half (cycles n/2+1..3n/4 and
-3n/4+1..n). A steady run has cuts below n/2 and quarters that agree.
+3n/4+1..n), beside the run's conditions (delta_sigma, p0, mu, kt_over_kn,
+seed). A steady run has cuts below n/2 and quarters that agree.
 
     scripts/window_halves.py out/paper_rate_vs_ds
 """
@@ -27,7 +28,7 @@ def mser(y):
 
 
 def main(sweep):
-    print("run,delta_sigma,seed,cycles,cut_m_r,cut_dissipation,cut_increment,m_r_q3,m_r_q4,"
+    print("run,delta_sigma,p0,mu,kt_over_kn,seed,cycles,cut_m_r,cut_dissipation,cut_increment,m_r_q3,m_r_q4,"
           "dissipation_q3,dissipation_q4,rate_q3,rate_q4")
     for d in sorted(glob.glob(sweep + "/runs/[0-9][0-9][0-9][0-9]")):
         try:
@@ -44,7 +45,9 @@ def main(sweep):
         N = col("cycle")
         h, q = n // 2, n // 2 + n // 4
         slope = lambda a, b: np.polyfit(N[a:b], g[a:b], 1)[0]
-        print(f"{d[-4:]},{sc['loading']['delta_sigma']},{sc['particles']['seed']},{n},{mser(m)},{mser(dis)},"
+        ld, ct = sc["loading"], sc.get("contact", {})
+        print(f"{d[-4:]},{ld['delta_sigma']},{ld.get('p0', '')},{ct.get('mu', '')},{ct.get('kt_over_kn', '')},"
+              f"{sc['particles']['seed']},{n},{mser(m)},{mser(dis)},"
               f"{mser(inc)},{m[h:q].mean():.4g},{m[q:].mean():.4g},{dis[h:q].mean():.4g},{dis[q:].mean():.4g},"
               f"{slope(h, q):.3e},{slope(q, n):.3e}")
 

@@ -83,7 +83,8 @@ sweep = os.path.join(WORK, "sweep")
 d = os.path.join(sweep, "runs", "0000")
 os.makedirs(d, exist_ok=True)
 with open(os.path.join(d, "scene.json"), "w") as f:
-    json.dump({"loading": {"cycles": 40, "delta_sigma": 0.2}, "particles": {"seed": 3}}, f)
+    json.dump({"loading": {"cycles": 40, "delta_sigma": 0.2, "p0": 0.003}, "contact": {"mu": 0.4},
+               "particles": {"seed": 3}}, f)
 write_csv(os.path.join(d, "cycles.csv"), ["cycle", "gamma_p", "rate", "m_r", "friction", "viscous"],
           [(n, 2e-5 * n, 2e-5, 120.0 if n <= 10 else 100.0, 0.01, 0.002) for n in range(1, 41)])
 r = script("window_halves.py", sweep)
@@ -96,7 +97,9 @@ if rows:
           float(x["m_r_q3"]) == 100.0 and float(x["m_r_q4"]) == 100.0)
     check("both quarters' rates are the slope",
           abs(float(x["rate_q3"]) - 2e-5) < 1e-9 and abs(float(x["rate_q4"]) - 2e-5) < 1e-9)
-    check("seed and delta sigma from scene.json", x["seed"] == "3" and x["delta_sigma"] == "0.2")
+    check("the conditions from scene.json",
+          x["seed"] == "3" and x["delta_sigma"] == "0.2" and x["p0"] == "0.003" and x["mu"] == "0.4"
+          and x["kt_over_kn"] == "")
 
 # A run of 20 cycles at 3e-5 per cycle and its branch from cycle 10 under the
 # objective law at 1e-5 per cycle from there.
