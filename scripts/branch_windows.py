@@ -13,7 +13,7 @@ the branch's rate to its source's over the same window.
 
 Prints CSV (run, tangential, branched_from, cycle_of_branch, first, last,
 cycles, rate, rate_se, m_r, zeta, sliding_mean, overlap_mean, friction,
-d_elastic), then a blank line and the ratios (branch, source, first, last,
+d_elastic; a branch's source named as given when it is listed), then a blank line and the ratios (branch, source, first, last,
 ratio). --plot DIR also draws DIR/branches.png and .svg: for each branch and
 its source, the per-cycle increment |dgamma_P| from the branch's cycle on
 (log scale, a 5-cycle running mean), the source solid and the branch dashed
@@ -97,13 +97,19 @@ def main():
     ap.add_argument("--plot", metavar="DIR", help="also draw DIR/branches.png and .svg")
     a = ap.parse_args()
     res = [w for r in a.runs for w in windows_of(r, a.window)]
+    # A source among the listed runs is named as it was given (not by the
+    # absolute path branch.json holds), so that the table reads the same
+    # from any checkout.
+    real = {os.path.realpath(w["run"]): w["run"] for w in res}
+    for w in res:
+        if w["branched_from"]:
+            w["branched_from"] = real.get(os.path.realpath(w["branched_from"]), w["branched_from"])
     keys = list(res[0].keys())
     print(",".join(keys))
     for w in res:
         print(",".join(f"{w[k]:.4g}" if isinstance(w[k], float) else str(w[k]) for k in keys))
     print()
     print("branch,source,first,last,ratio")
-    real = {os.path.realpath(w["run"]): w["run"] for w in res}
     pairs = []
     for w in res:
         src = real.get(os.path.realpath(w["branched_from"])) if w["branched_from"] else None

@@ -114,7 +114,8 @@ with open(os.path.join(br, "scene.json"), "w") as f:
     json.dump({"contact": {"tangential": "objective"}}, f)
 with open(os.path.join(br, "branch.json"), "w") as f:
     json.dump({"from": os.path.abspath(src), "cycle": 10, "set": ["contact.tangential=objective"]}, f)
-r = script("branch_windows.py", "--window", "11", "20", src, br)
+# The source given relative to the working directory: branch.json holds it absolute.
+r = script("branch_windows.py", "--window", "11", "20", os.path.relpath(src), br)
 table, _, ratios = r.stdout.partition("\n\n")
 rows = list(csv.DictReader(table.splitlines()))
 check("branch_windows reads both runs", r.returncode == 0 and len(rows) == 2)
@@ -122,6 +123,8 @@ if len(rows) == 2:
     check("each run's law and rate", rows[0]["tangential"] == "classic" and rows[1]["tangential"] == "objective"
           and abs(float(rows[0]["rate"]) - 3e-5) < 1e-9 and abs(float(rows[1]["rate"]) - 1e-5) < 1e-9)
     check("the branch's means over the window", float(rows[1]["sliding_mean"]) == 0.06 and float(rows[1]["m_r"]) == 310)
+    check("the branch's source named as given, not by branch.json's absolute path",
+          rows[1]["branched_from"] == os.path.relpath(src) and rows[0]["branched_from"] == "")
 ratio = list(csv.DictReader(ratios.strip().splitlines()))
 check("the branch's rate over its source's", len(ratio) == 1 and abs(float(ratio[0]["ratio"]) - 1 / 3) < 1e-3)
 r = script("branch_windows.py", "--window", "11", "20", "--plot", os.path.join(WORK, "plot"), src, br)
