@@ -13,8 +13,8 @@ the branch's rate to its source's over the same window.
 
 Prints CSV (run, tangential, branched_from, cycle_of_branch, first, last,
 cycles, rate, rate_se, m_r, zeta, sliding_mean, overlap_mean, friction,
-d_elastic; a branch's source named as given when it is listed), then a blank line and the ratios (branch, source, first, last,
-ratio). --plot DIR also draws DIR/branches.png and .svg: for each branch and
+d_elastic; a branch's source named as given when it is listed), then a
+blank line and the ratios (branch, source, first, last, ratio). --plot DIR also draws DIR/branches.png and .svg: for each branch and
 its source, the per-cycle increment |dgamma_P| from the branch's cycle on
 (log scale, a 5-cycle running mean), the source solid and the branch dashed
 in one colour.
