@@ -62,7 +62,9 @@ def plot(pairs, out_dir):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     os.makedirs(out_dir, exist_ok=True)
-    fig, ax = plt.subplots(figsize=(11, 4.6))
+    # Left: the per-cycle increment (how fast); right: gamma_P gained since
+    # the branch (whether it adds up or wanders back and forth).
+    fig, (ax, cum) = plt.subplots(1, 2, figsize=(14, 4.6))
     for k, (src, br) in enumerate(pairs):
         at = int(json.load(open(os.path.join(br, "branch.json")))["cycle"])
         colour = f"C{k % 10}"
@@ -73,18 +75,24 @@ def plot(pairs, out_dir):
             m = n >= at
             sc = json.load(open(os.path.join(run, "scene.json")))
             law = sc.get("contact", {}).get("tangential", "classic")
-            ld = sc.get("loading", {})
+            ld, ct = sc.get("loading", {}), sc.get("contact", {})
             name = (f"P0 {ld.get('p0', float('nan')):g}, Δσ {ld.get('delta_sigma', float('nan')):g}, "
+                    f"μ {ct.get('mu', float('nan')):g}, k_t/k_n {ct.get('kt_over_kn', float('nan')):g}, "
                     f"seed {sc.get('particles', {}).get('seed', '?')}: {law}")
             inc = np.abs(np.diff(g[m]))
             if len(inc) >= 5:
                 smooth = np.convolve(inc, np.ones(5) / 5, mode="valid")
                 ax.semilogy(np.arange(len(smooth)) + 3, np.maximum(smooth, 1e-12), style, color=colour, lw=1.3,
                             label=name)
+            if m.any():
+                cum.plot(n[m] - at, g[m] - g[m][0], style, color=colour, lw=1.3)
     ax.set_xlabel("cycles since the branch")
     ax.set_ylabel("|d gamma_P| per cycle (5-cycle mean)")
     ax.set_title("source (solid) and branch (dashed) from the same state")
-    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    cum.set_xlabel("cycles since the branch")
+    cum.set_ylabel("gamma_P gained since the branch")
+    cum.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+    cum.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(out_dir, f"branches.{ext}"), dpi=110)
