@@ -1,10 +1,12 @@
 // The ratchet command line end to end: bit-exact resume, bad input, outputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "test_util.h"
 
@@ -184,21 +186,31 @@ TEST(Cli, BenchReportsTheStepsPhasesAndTheTeamsTimes) {
   // The phases per member: positive, and together the member's work.
   const std::size_t ph = out.find("ratchet phases repeat=1");
   ASSERT_NE(ph, std::string::npos) << out;
-  ASSERT_EQ(0, run("bench n400 --packing " + packing + " --steps 50 --repeats 1 --threads 1 --warmup 0", &out));
+  // Three repeats: a preemption that lands in one repeat's predictor phase
+  // can make it look longer than the forces; the median of three cannot.
+  ASSERT_EQ(0, run("bench n400 --packing " + packing + " --steps 50 --repeats 3 --threads 1 --warmup 0", &out));
   EXPECT_EQ(out.find("ratchet team"), std::string::npos) << out;
   // One thread: one member, whose phases make the whole step.
-  const std::size_t p1 = out.find("ratchet phases repeat=1 timed-steps=");
-  ASSERT_NE(p1, std::string::npos) << out;
-  double a = 0, b = 0, c = 0, step = 0;
-  ASSERT_EQ(5, std::sscanf(out.c_str() + p1,
-                           "ratchet phases repeat=1 timed-steps=%lld ticks/step predictor/forces/corrector: "
-                           "member0=%lf/%lf/%lf step=%lf",
-                           &steps, &a, &b, &c, &step))
-      << out.substr(p1);
-  EXPECT_GT(a, 0.0);
-  EXPECT_GT(b, a);  // the forces are most of a step
-  EXPECT_GT(c, 0.0);
-  EXPECT_NEAR(a + b + c, step, 2.0);  // printed rounded
+  std::vector<double> predictor, forces;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string tag = "ratchet phases repeat=" + std::to_string(k) + " timed-steps=";
+    const std::size_t p1 = out.find(tag);
+    ASSERT_NE(p1, std::string::npos) << out;
+    double a = 0, b = 0, c = 0, step = 0;
+    ASSERT_EQ(4, std::sscanf(out.c_str() + p1 + tag.size(),
+                             "%*lld ticks/step predictor/forces/corrector: member0=%lf/%lf/%lf step=%lf", &a, &b, &c,
+                             &step))
+        << out.substr(p1);
+    EXPECT_GT(a, 0.0);
+    EXPECT_GT(b, 0.0);
+    EXPECT_GT(c, 0.0);
+    EXPECT_NEAR(a + b + c, step, 2.0);  // printed rounded
+    predictor.push_back(a);
+    forces.push_back(b);
+  }
+  std::sort(predictor.begin(), predictor.end());
+  std::sort(forces.begin(), forces.end());
+  EXPECT_GT(forces[1], predictor[1]);  // the forces are most of a step
 }
 
 TEST(Cli, BenchWarmupIsValidatedAndReported) {
