@@ -28,6 +28,15 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// Process CPU time (all threads): on a shared machine it is the figure that
+// does not depend on what else runs (a run's cost, cpu-particle-steps/s);
+// wall time is what a user waits.
+double cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 [[noreturn]] void io_fail(const std::string& what, const std::string& path) {
   throw std::runtime_error("cannot " + what + " '" + path + "': " + std::strerror(errno) +
                            " (check that the directory exists and is writable and that the disk is not full)");
@@ -75,6 +84,7 @@ std::string format_duration(double s) {
 
 RunOutput::RunOutput(RunOutput&& o) noexcept
     : dir_(std::move(o.dir_)), series_(o.series_), cycles_(o.cycles_), wall_start_(o.wall_start_),
+      cpu_start_(o.cpu_start_),
       vortex_(std::move(o.vortex_)) {
   o.series_ = o.cycles_ = nullptr;
 }
@@ -100,6 +110,7 @@ RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool 
   RunOutput o;
   o.dir_ = dir;
   o.wall_start_ = now_s();
+  o.cpu_start_ = cpu_s();
   write_atomic(dir + "/scene.json", scene_to_json(sim.scene()));
   o.series_ = std::fopen((dir + "/series.csv").c_str(), "w");
   if (!o.series_) io_fail("write", dir + "/series.csv");
@@ -124,6 +135,7 @@ RunOutput RunOutput::reopen(const std::string& dir) {
   RunOutput o;
   o.dir_ = dir;
   o.wall_start_ = now_s();
+  o.cpu_start_ = cpu_s();
   return o;
 }
 
@@ -303,6 +315,7 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
   j["steps"] = sim.total_steps();
   j["contact_rebuilds"] = sim.contact_rebuilds();
   j["wall_clock_s"] = wall;
+  j["cpu_s"] = cpu_s() - cpu_start_;
   j["steps_per_s"] = steps_per_s;
   j["particle_steps_per_s"] = steps_per_s * sim.scene().particles.count;
   j["threads"] = sim.threads();
@@ -335,15 +348,6 @@ void RunOutput::summary(const Simulation& sim, double steps_per_s, const std::st
     if (fs::exists(fs::path(dir_) / f.get<std::string>())) present.push_back(f);
   j["files"] = present;
   write_atomic(dir_ + "/summary.json", j.dump(2) + "\n");
-}
-
-// Process CPU time (all threads): on a shared machine it is the figure that
-// does not depend on what else runs (cpu-particle-steps/s); wall time is what
-// a user waits.
-static double cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 int run_bench(const Scene& scene, int steps, int repeats, int warmup) {

@@ -40,6 +40,7 @@ class RunOutput {
   std::FILE* series_ = nullptr;
   std::FILE* cycles_ = nullptr;
   double wall_start_ = 0.0;
+  double cpu_start_ = 0.0;  // the process CPU time when wall_start_ was taken
   RunVortex vortex_;  // output.fields: vortex cells and their tracking
 };
 

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -398,7 +399,7 @@ const char* const kColumns[] = {"cycles", "regime", "rate", "rate_error", "gamma
                                 "a_h", "sliding_mean", "phi", "z", "z_nr", "rattlers", "prep_phi", "prep_z",
                                 "prep_z_nr", "prep_rattler_fraction", "vortex_mean_cells", "vortex_mean_lifetime",
                                 "vortex_max_lifetime", "c_nonaffine_lag1", "c_vorticity_lag1", "window_first",
-                                "window_steady", "wall_clock_s"};
+                                "window_steady", "wall_clock_s", "cpu_s"};
 
 // A number of the table: null for NaN (a NaN in the summary, or a value it lacks).
 ojson table_number(double v) { return std::isnan(v) ? ojson(nullptr) : ojson(v); }
@@ -432,6 +433,7 @@ void add_summary(ojson& row, const run_dir::Summary& s) {
     row["window_steady"] = s.window->steady;
   }
   row["wall_clock_s"] = table_number(s.wall_clock_s);
+  row["cpu_s"] = table_number(s.cpu_s);
 }
 
 std::string csv_value(const ojson& v) {
@@ -588,6 +590,7 @@ int execute(const Sweep& sw, const fs::path& out, const SweepOptions& o, const s
   sigaction(SIGTERM, &sa, nullptr);
   std::vector<Running> running;
   std::vector<double> durations;
+  double cpu = 0;  // user + system seconds of the runs this sweep waited for
   bool forwarded = false;
   const auto t_begin = std::chrono::steady_clock::now();
   auto last_print = t_begin - std::chrono::hours(1);
@@ -650,11 +653,15 @@ int execute(const Sweep& sw, const fs::path& out, const SweepOptions& o, const s
     bool changed = false;
     for (std::size_t k = 0; k < running.size();) {
       int status = 0;
-      const pid_t w = ::waitpid(running[k].pid, &status, WNOHANG);
+      rusage ru{};
+      const pid_t w = ::wait4(running[k].pid, &status, WNOHANG, &ru);
       if (w == 0) {
         ++k;
         continue;
       }
+      if (w > 0)
+        cpu += static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+               1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
       const Running r = running[k];
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
       changed = true;
@@ -692,10 +699,11 @@ int execute(const Sweep& sw, const fs::path& out, const SweepOptions& o, const s
   }
   if (tty) std::fprintf(stderr, "\n");
   if (!o.quiet)
-    std::fprintf(stderr, "sweep %s: %d of %zu runs finished, %d failed, in %s\n", sw.name.c_str(), done, which.size(),
-                 failed, format_duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin)
-                                             .count())
-                         .c_str());
+    std::fprintf(stderr, "sweep %s: %d of %zu runs finished, %d failed, in %s, %s of CPU in the runs it ran\n",
+                 sw.name.c_str(), done, which.size(), failed,
+                 format_duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count())
+                     .c_str(),
+                 format_duration(cpu).c_str());
   if (g_stop) return 130;
   return failed > 0 ? 3 : 0;
 }

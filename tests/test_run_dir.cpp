@@ -34,7 +34,7 @@ TEST(RunDir, ReadsTheSummaryKeysASweepReads) {
                "persistence": {"lags": [{"lag": 2, "c_nonaffine": 0.1, "c_vorticity": 0.2},
                                         {"lag": 1, "c_nonaffine": 0.7, "c_vorticity": null}]}},
     "window": {"first_cycle": 4, "steady": true},
-    "wall_clock_s": 1.75})");
+    "wall_clock_s": 1.75, "cpu_s": 3.25})");
   const run_dir::Summary s = run_dir::read_summary(d.string());
   EXPECT_EQ(s.status, "finished");
   ASSERT_TRUE(s.cycles.has_value());
@@ -62,6 +62,7 @@ TEST(RunDir, ReadsTheSummaryKeysASweepReads) {
   EXPECT_EQ(s.window->first_cycle, 4);
   EXPECT_TRUE(s.window->steady);
   EXPECT_EQ(s.wall_clock_s, 1.75);
+  EXPECT_EQ(s.cpu_s, 3.25);
 }
 
 TEST(RunDir, ASummaryWithoutTheOptionalGroupsReadsAsTheDefaults) {
@@ -76,6 +77,7 @@ TEST(RunDir, ASummaryWithoutTheOptionalGroupsReadsAsTheDefaults) {
   EXPECT_FALSE(s.vortex.has_value());
   EXPECT_FALSE(s.window.has_value());
   EXPECT_EQ(s.wall_clock_s, 0.0);
+  EXPECT_EQ(s.cpu_s, 0.0);
 }
 
 TEST(RunDir, AnUnreadableSummaryThrowsNamingTheFile) {

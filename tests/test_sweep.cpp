@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -53,6 +54,7 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
   ASSERT_EQ(t["runs"].size(), 4u);
   // First grid key slowest.
   const double ds[4] = {0.1, 0.1, 0.3, 0.3};
+  double cpu_sum = 0;
   const char* law[4] = {"classic", "objective", "classic", "objective"};
   for (int k = 0; k < 4; ++k) {
     const auto& r = t["runs"][k];
@@ -67,7 +69,30 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
     EXPECT_DOUBLE_EQ(s["scene"]["contact"]["mu"].get<double>(), 0.2);
     EXPECT_DOUBLE_EQ(s["scene"]["loading"]["delta_sigma"].get<double>(), ds[k]);
     EXPECT_TRUE(r["vortex_mean_cells"].is_number());
+    // What the run cost: its CPU time is positive, in seconds (no more than
+    // its threads, and the process's own, could spend in its wall time).
+    EXPECT_EQ(r["cpu_s"], s["cpu_s"]);
+    EXPECT_GT(s["cpu_s"].get<double>(), 0.0);
+    EXPECT_LE(s["cpu_s"].get<double>(),
+              s["wall_clock_s"].get<double>() * (s["threads"].get<double>() + 1) + 0.05);
+    cpu_sum += s["cpu_s"].get<double>();
   }
+  // The sweep's last line sums its runs' whole processes (preparation and
+  // start-up included), so at least what their summaries count.
+  const std::size_t cpu_at = out.find(" of CPU in the runs it ran");
+  ASSERT_NE(cpu_at, std::string::npos) << out;
+  const std::size_t from = out.rfind(", ", cpu_at);
+  ASSERT_NE(from, std::string::npos) << out;
+  // format_duration's "12s", "3m05s" or "1h02m"
+  double printed = 0, a = 0, b = 0;
+  char unit = 0;
+  const char* line = out.c_str() + from + 2;
+  ASSERT_EQ(2, std::sscanf(line, "%lf%c", &a, &unit)) << out;
+  if (unit == 's') printed = a;
+  else ASSERT_EQ(1, std::sscanf(std::strchr(line, unit) + 1, "%lf", &b)) << out;
+  if (unit == 'm') printed = 60 * a + b;
+  if (unit == 'h') printed = 3600 * a + 60 * b;
+  EXPECT_GE(printed + 1.0, cpu_sum) << out;  // it rounds to the second
   const std::string csv = slurp(d / "o" / "table.csv");
   EXPECT_EQ(lines(csv), 5);
   EXPECT_EQ(csv.rfind("run,dir,loading.delta_sigma,contact.tangential,", 0), 0u) << csv;

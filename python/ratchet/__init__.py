@@ -289,7 +289,7 @@ class Sweep:
     _SUMMARY_UNITS = {"run": "1", "dir": "path", "n_disks": "1", "tangential": "1", "seed": "1", "status": "1",
                       "cycles": "1", "regime": "1", "rate": "1/cycle", "rate_error": "1/cycle", "gamma_r": "1",
                       "vortex_mean_cells": "1", "vortex_mean_lifetime": "cycle", "vortex_max_lifetime": "cycle",
-                      "wall_clock_s": "s"}
+                      "wall_clock_s": "s", "cpu_s": "s"}
 
     def __init__(self, path, as_pandas=None):
         self.path = os.fspath(path)

@@ -77,6 +77,7 @@ struct Summary {
   };
   std::optional<Window> window;
   double wall_clock_s = 0.0;
+  double cpu_s = 0.0;  // 0 in summaries written before it was recorded
 };
 // The summary.json in run directory dir; throws std::invalid_argument
 // naming the file when it is missing or not such a summary.

@@ -198,6 +198,7 @@ Summary read_summary(const std::string& dir) {
       s.window = Summary::Window{w.value("first_cycle", 0LL), w.value("steady", false)};
     }
     s.wall_clock_s = number(j, "wall_clock_s", 0.0);
+    s.cpu_s = number(j, "cpu_s", 0.0);
     return s;
   } catch (const std::exception& e) {
     throw std::invalid_argument(path + ": " + e.what());
