@@ -446,7 +446,10 @@ std::string check_and_copy_branch(const Options& o) {
                                 "contact.tangential=objective)");
   if (fs::exists(o.branch_dir))
     throw std::invalid_argument("--branch '" + o.branch_dir + "' exists: a branch starts in a new directory");
-  Simulation probe = load_checkpoint_input(RunOutput::reopen(o.out_dir).checkpoint_path());
+  // The source stays locked until it is copied: a run another process is
+  // writing would be copied half-way between its rows and its checkpoint.
+  const RunOutput source = RunOutput::reopen(o.out_dir);
+  Simulation probe = load_checkpoint_input(source.checkpoint_path());
   Scene changed = probe.scene();
   for (const auto& a : o.sets) apply_override(changed, a);
   probe.branch(changed);

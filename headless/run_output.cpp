@@ -1,5 +1,10 @@
 #include "run_output.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <ctime>
 #include <cerrno>
@@ -44,6 +49,38 @@ double cpu_s() {
 
 void write_atomic(const std::string& path, const std::string& text) { write_file_durably(path, text, "file"); }
 
+// An exclusive flock on DIR/.lock, or the one a sweep took for this process
+// (RATCHET_LOCK_FD: an inherited descriptor of that same file). Throws
+// std::invalid_argument when another process holds it.
+int lock_run_dir(const std::string& dir) {
+  const std::string path = (fs::path(dir) / ".lock").string();
+  if (const char* e = std::getenv("RATCHET_LOCK_FD")) {
+    char* end = nullptr;
+    const long fd = std::strtol(e, &end, 10);
+    struct stat held {}, here {};
+    if (end != e && *end == '\0' && fd >= 0 && ::fstat(static_cast<int>(fd), &held) == 0 &&
+        ::stat(path.c_str(), &here) == 0 && held.st_dev == here.st_dev && held.st_ino == here.st_ino) {
+      const int dup = ::fcntl(static_cast<int>(fd), F_DUPFD_CLOEXEC, 0);
+      if (dup < 0) io_fail("hold the lock", path);
+      return dup;
+    }
+  }
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) io_fail("create the lock", path);
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd);
+    if (err != EWOULDBLOCK) {
+      errno = err;
+      io_fail("lock", path);
+    }
+    throw std::invalid_argument("'" + dir + "' is being written already: a `ratchet run`, `resume` or sweep (or a "
+                                "Simulation still open in this Python process) holds " + path +
+                                "; wait for it to end, or stop it (it checkpoints on SIGTERM) and resume the run then");
+  }
+  return fd;
+}
+
 // Fault injection for the crash tests (tests/faults/): RATCHET_TEST_KILL=row:N
 // SIGKILLs the process right after cycle N's row reached cycles.csv, before
 // its checkpoint; checkpoint:N right after that checkpoint is in place.
@@ -83,21 +120,24 @@ std::string format_duration(double s) {
 }
 
 RunOutput::RunOutput(RunOutput&& o) noexcept
-    : dir_(std::move(o.dir_)), series_(o.series_), cycles_(o.cycles_), wall_start_(o.wall_start_),
-      cpu_start_(o.cpu_start_),
-      vortex_(std::move(o.vortex_)) {
+    : dir_(std::move(o.dir_)), series_(o.series_), cycles_(o.cycles_), lock_fd_(o.lock_fd_), wall_start_(o.wall_start_),
+      cpu_start_(o.cpu_start_), vortex_(std::move(o.vortex_)) {
   o.series_ = o.cycles_ = nullptr;
+  o.lock_fd_ = -1;
 }
 
 RunOutput::~RunOutput() {
   if (series_) std::fclose(series_);
   if (cycles_) std::fclose(cycles_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool force) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create output directory '" + dir + "': " + ec.message());
+  RunOutput o;
+  o.lock_fd_ = lock_run_dir(dir);
   for (const char* f : {"checkpoint.bin", "cycles.csv", "series.csv", "summary.json", "vortex.csv", "vortex_lives.csv",
                         "persistence.csv"}) {
     if (!fs::exists(fs::path(dir) / f)) continue;
@@ -107,7 +147,6 @@ RunOutput RunOutput::create(const std::string& dir, const Simulation& sim, bool 
                                   "`, choose another --out, or pass --force to overwrite it");
     fs::remove(fs::path(dir) / f);
   }
-  RunOutput o;
   o.dir_ = dir;
   o.wall_start_ = now_s();
   o.cpu_start_ = cpu_s();
@@ -133,6 +172,7 @@ RunOutput RunOutput::reopen(const std::string& dir) {
                                 "`ratchet run SCENE --out " + dir + "`)");
   }
   RunOutput o;
+  o.lock_fd_ = lock_run_dir(dir);
   o.dir_ = dir;
   o.wall_start_ = now_s();
   o.cpu_start_ = cpu_s();

@@ -15,6 +15,11 @@ namespace ratchet {
 
 class RunOutput {
  public:
+  // Both lock DIR/.lock for as long as the output lives: a second process
+  // that would write the same run directory (a second `run`, `resume` or
+  // sweep) is refused with std::invalid_argument instead of interleaving its
+  // rows and checkpoints with this one's. A sweep locks a run before it starts
+  // its process and hands the lock down (RATCHET_LOCK_FD): the same lock.
   static RunOutput create(const std::string& dir, const Simulation& sim, bool force);
   static RunOutput reopen(const std::string& dir);
   RunOutput(RunOutput&&) noexcept;
@@ -39,6 +44,7 @@ class RunOutput {
   std::string dir_;
   std::FILE* series_ = nullptr;
   std::FILE* cycles_ = nullptr;
+  int lock_fd_ = -1;  // DIR/.lock, flock-ed
   double wall_start_ = 0.0;
   double cpu_start_ = 0.0;  // the process CPU time when wall_start_ was taken
   RunVortex vortex_;  // output.fields: vortex cells and their tracking

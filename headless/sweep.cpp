@@ -365,6 +365,19 @@ int try_lock(const fs::path& dir) {
 }
 
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log, int lock_fd) {
+  // The run finds the lock it inherits by this name rather than locking its
+  // directory a second time (RunOutput). Built before the fork: the child
+  // only execs.
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "RATCHET_LOCK_FD=", 16) != 0) env.emplace_back(*e);
+  env.push_back("RATCHET_LOCK_FD=" + std::to_string(lock_fd));
+  std::vector<char*> envp;
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
@@ -383,11 +396,8 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log, int lock_
     }
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, 0);
-    (void)lock_fd;  // stays open across exec: the lock lives as long as the run
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
+    // lock_fd stays open across exec: the lock lives as long as the run.
+    ::execve(argv[0], argv.data(), envp.data());
     std::fprintf(stderr, "cannot execute %s: %s\n", argv[0], std::strerror(errno));
     ::_exit(127);
   }

@@ -1,5 +1,8 @@
 // The ratchet command line end to end: bit-exact resume, bad input, outputs.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -53,6 +56,37 @@ TEST(Cli, ExistingRunIsNotOverwritten) {
   EXPECT_EQ(2, run("run " + scene.string() + " --quiet --cycles 1 --out " + tmp.string(), &out));
   EXPECT_NE(out.find("ratchet resume"), std::string::npos) << out;
   EXPECT_EQ(before, slurp(tmp / "cycles.csv"));
+}
+
+TEST(Cli, ARunDirectoryBeingWrittenIsRefusedAndLeftAlone) {
+  // Two processes writing one run directory would interleave their rows and
+  // checkpoints. This test holds the directory's lock as a running `ratchet
+  // run` or sweep would.
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_locked";
+  fs::remove_all(tmp);
+  const fs::path scene = scene_file(kTiny);
+  ASSERT_EQ(0, run("run " + scene.string() + " --quiet --cycles 2 --out " + tmp.string()));
+  const std::string rows = slurp(tmp / "cycles.csv"), checkpoint = slurp(tmp / "checkpoint.bin");
+  const int fd = ::open((tmp / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(0, ::flock(fd, LOCK_EX | LOCK_NB));
+  for (const std::string& args :
+       {"resume " + tmp.string() + " --quiet --cycles 1", "run " + scene.string() + " --quiet --force --out " + tmp.string(),
+        "resume " + tmp.string() + " --quiet --branch " + (tmp.string() + "_b") + " --set contact.mu=0.3"}) {
+    SCOPED_TRACE(args);
+    std::string out;
+    EXPECT_EQ(2, run(args, &out)) << out;
+    EXPECT_NE(out.find("is being written already"), std::string::npos) << out;
+    EXPECT_EQ(rows, slurp(tmp / "cycles.csv"));
+    EXPECT_EQ(checkpoint, slurp(tmp / "checkpoint.bin"));
+  }
+  EXPECT_FALSE(fs::exists(tmp.string() + "_b")) << "a branch copies its source only when it holds the source's lock";
+  ::close(fd);
+  ASSERT_EQ(0, run("resume " + tmp.string() + " --quiet --cycles 1"));
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n') + 1, [&] {
+    const std::string r = slurp(tmp / "cycles.csv");
+    return std::count(r.begin(), r.end(), '\n');
+  }());
 }
 
 TEST(Cli, BadScenesFailClearlyAndWriteNothing) {
@@ -198,7 +232,7 @@ TEST(Cli, BenchReportsTheStepsPhasesAndTheTeamsTimes) {
     ASSERT_NE(p1, std::string::npos) << out;
     double a = 0, b = 0, c = 0, step = 0;
     ASSERT_EQ(4, std::sscanf(out.c_str() + p1 + tag.size(),
-                             "%*lld ticks/step predictor/forces/corrector: member0=%lf/%lf/%lf step=%lf", &a, &b, &c,
+                             "%*[0-9] ticks/step predictor/forces/corrector: member0=%lf/%lf/%lf step=%lf", &a, &b, &c,
                              &step))
         << out.substr(p1);
     EXPECT_GT(a, 0.0);

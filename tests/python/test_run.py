@@ -74,15 +74,26 @@ def test_resume_continues_bit_exactly(tmp_path, cli, cli_run):
     s2 = ratchet.Simulation(tiny_scene(), out=d2)
     s2.prepare()
     s2.run(2)
+    # not while the Simulation that writes it lives: it could write on
+    busy = cli("resume", d2, "--quiet", check=False)
+    assert busy.returncode == 2 and "is being written already" in busy.stderr, busy.stderr
+    del s2
     cli("resume", d2, "--quiet")
     for f in ("cycles.csv", "series.csv"):
         assert same_bytes(d2 / f, cli_run / f), f
 
 
-def test_run_directory_refuses_to_overwrite(py_run):
-    d, _, _ = py_run
+def test_run_directory_refuses_to_overwrite(py_run, tmp_path):
+    d, _, _ = py_run  # its Simulation lives on in the fixture, and holds d
+    with pytest.raises(ratchet.InputError, match="is being written already"):
+        ratchet.Simulation(tiny_scene(), out=d, force=True)
+    done = tmp_path / "done"
+    sim = ratchet.Simulation(tiny_scene(loading__cycles=1), out=done)
+    sim.prepare()
+    sim.run()
+    del sim
     with pytest.raises(ratchet.InputError, match="holds a run already"):
-        ratchet.Simulation(tiny_scene(), out=d)
+        ratchet.Simulation(tiny_scene(), out=done)
 
 
 def test_step_before_prepare_and_bad_cycles():
