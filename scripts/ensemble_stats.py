@@ -56,13 +56,28 @@ def main():
     ap.add_argument("--out", default=".")
     ap.add_argument("--compare", nargs=2, metavar=("LABEL_A", "LABEL_B"))
     ap.add_argument("--partial", action="store_true", help="use runs still short of B (over A..last)")
-    ap.add_argument("--exponent", action="append", default=[], metavar="KEY",
-                    help="power-law exponent of each quantity against scene KEY (e.g. contact.mu), per packing")
+    ap.add_argument("--exponent", action="append", default=[], metavar="KEY[:LO:HI]",
+                    help="power-law exponent of each quantity against scene KEY (e.g. contact.mu), per packing; "
+                         "with :LO:HI over the key's values from LO to HI alone (e.g. contact.mu:0.05:0.2); "
+                         "repeat for several keys or ranges")
     ap.add_argument("sweeps", nargs="+", metavar="LABEL=SWEEP_DIR")
     a = ap.parse_args()
     lo, hi = a.window
     if lo < 1 or hi < lo + 1:
         sys.exit("error: --window A B needs 1 <= A < B (cycles, counted from 1)")
+    exponents = []  # (key, lo, hi, as given)
+    for spec in a.exponent:
+        parts = spec.split(":")
+        try:
+            if len(parts) == 1:
+                exponents.append((parts[0], -math.inf, math.inf, spec))
+            elif len(parts) == 3 and float(parts[1]) < float(parts[2]):
+                exponents.append((parts[0], float(parts[1]), float(parts[2]), spec))
+            else:
+                raise ValueError
+        except ValueError:
+            sys.exit(f"error: --exponent '{spec}': give KEY or KEY:LO:HI with numbers LO < HI "
+                     "(for example contact.mu:0.05:0.2)")
     runs, skipped = [], []
     for spec in a.sweeps:
         if "=" not in spec:
@@ -164,7 +179,7 @@ def main():
         md += ["", "Power-law exponents per packing (log-log least squares over the row's values, "
                "the other row parameters at their base), mean ± standard error over packings:", "",
                "| against | law | quantity | exponent | per packing | values of the key |", "|---|---|---|---|---|---|"]
-    for key in a.exponent:
+    for key, xlo, xhi, spec in exponents:
         base = {}
         for k in row_keys:
             vals = [json.dumps(r["flat"].get(k)) for r in runs]
@@ -176,7 +191,7 @@ def main():
                 xs_all = set()
                 for seed in sorted({r["seed"] for r in sel}):
                     pts = [(r["flat"][key], r[q]) for r in sel if r["law"] == law and r["seed"] == seed]
-                    pts = [(x, y) for x, y in pts if x > 0 and y > 0]
+                    pts = [(x, y) for x, y in pts if x > 0 and y > 0 and xlo <= x <= xhi]
                     if len({x for x, _ in pts}) < 2:
                         continue
                     xs_all |= {x for x, _ in pts}
@@ -184,7 +199,7 @@ def main():
                 if not per:
                     continue
                 m, se, _ = mean_se_sd(per)
-                md.append(f"| {key} | {law} | {q} | {m:.2f} ± {se:.2f} | " + " ".join(f"{p:.2f}" for p in per) +
+                md.append(f"| {spec} | {law} | {q} | {m:.2f} ± {se:.2f} | " + " ".join(f"{p:.2f}" for p in per) +
                           " | " + " ".join(f"{x:g}" for x in sorted(xs_all)) + " |")
     if skipped:
         md += ["", "Skipped (short of the window; --partial uses them): " + ", ".join(skipped)]
