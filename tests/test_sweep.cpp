@@ -332,6 +332,23 @@ TEST(Sweep, ReportListsConditionsThatMakeNoCurve) {
   EXPECT_EQ(md.find("m_r_vs_mu"), std::string::npos) << md;
 }
 
+TEST(Sweep, TheKtRowDrawsThePapersLawsBesideOurs) {
+  // Figs. 11 and 15: the rate's slope -0.3, M_R's -0.28 and the zeta = 0.35
+  // its Fig. 15 marks, in the figures; the power laws in the fits too.
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << tiny_sweep(2, R"({"contact.kt_over_kn": [0.1, 1.0]})");
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string() + " --jobs 2", &out)) << out;
+  ASSERT_EQ(0, run("report " + (d / "o").string(), &out)) << out;
+  const fs::path r = d / "o" / "report";
+  const std::string zeta = slurp(r / "zeta_vs_kt_over_kn.svg");
+  EXPECT_NE(zeta.find("paper: zeta = 0.35"), std::string::npos) << zeta;
+  EXPECT_NE(slurp(r / "m_r_vs_kt_over_kn.svg").find("paper: slope -0.28"), std::string::npos);
+  const std::string fits = slurp(r / "fits.csv");
+  EXPECT_NE(fits.find("exponent -0.3"), std::string::npos) << fits;
+  EXPECT_NE(fits.find("exponent -0.28"), std::string::npos) << fits;
+}
+
 TEST(Sweep, BundleAxisSetsKeysTogether) {
   const fs::path d = tmpdir();
   std::ofstream(d / "s.json") << R"({"base": {"particles": {"count": 60}},
