@@ -494,6 +494,7 @@ void add_quantity_figure(Report& rep, const Quantity& q, MeanError Point::*field
   f.xlabel = ax.label;
   f.ylabel = q.label;
   f.y_include_zero = q.column == std::string("rate");
+  f.log_x = q.column == std::string("zeta") && ax.key != "loading.delta_sigma";
   int color = 0;
   for (const auto& [cname, ps] : pts) {
     FigSeries s;

@@ -54,6 +54,10 @@ struct Figure {
   // Power laws: drawn on log10 axes when every value is positive (else
   // linear, with a note saying why).
   bool log_xy = false;
+  // x alone on a log10 axis (positive x): a quantity with no power law of its
+  // own against an axis the rate and M_R are drawn on log-log (zeta against
+  // P0, mu, k_t/k_n), so that its figure reads beside theirs.
+  bool log_x = false;
 };
 
 struct VortexFigure {
@@ -69,9 +73,10 @@ struct RegimeFigure {
 
 // Power-law figures are drawn on log10 axes: the figure with every value and
 // error-bar end transformed (a bar whose lower end is not positive is cut at
-// a hundredth of its value), when all_positive allows it.
-Figure log_axes(const Figure& fig);
-bool all_positive(const Figure& fig);
+// a hundredth of its value), when all_positive allows it; with y_too false
+// (Figure::log_x), x alone.
+Figure log_axes(const Figure& fig, bool y_too = true);
+bool all_positive(const Figure& fig, bool y_too = true);
 // The extent of the finite points and their error bars (lo > hi: none).
 struct FigureRange {
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;

@@ -58,7 +58,8 @@ void legend(ImDrawList* dl, const pl::Frame& f, const Figure& fig, const std::ve
 
 void draw_figure(const Figure& fig_in, float W, float H, RenderedImage& img) {
   const bool log = fig_in.log_xy && all_positive(fig_in);
-  Figure fig = log ? log_axes(fig_in) : fig_in;
+  const bool log_x = !log && fig_in.log_x && all_positive(fig_in, false);
+  Figure fig = log ? log_axes(fig_in) : log_x ? log_axes(fig_in, false) : fig_in;
   if (fig_in.log_xy && !log) fig.notes.push_back("linear axes: a value is not positive");
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   pl::Axes ax;

@@ -61,9 +61,14 @@ std::string num(double v) {
 
 // The figure on log10 axes: values and bar ends transformed; a bar whose
 // lower end is not positive is cut at a hundredth of its value.
-Figure log_axes(const Figure& fig) {
+Figure log_axes(const Figure& fig, bool y_too) {
   Figure g = fig;
   g.xlabel = "log10 " + fig.xlabel;
+  if (!y_too) {
+    for (auto& s : g.series)
+      for (double& x : s.x) x = std::log10(x);
+    return g;
+  }
   g.ylabel = "log10 " + fig.ylabel;
   g.y_include_zero = false;
   for (auto& s : g.series) {
@@ -83,10 +88,10 @@ Figure log_axes(const Figure& fig) {
   return g;
 }
 
-bool all_positive(const Figure& fig) {
+bool all_positive(const Figure& fig, bool y_too) {
   for (const auto& s : fig.series)
     for (std::size_t k = 0; k < s.x.size(); ++k)
-      if (std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && !(s.x[k] > 0 && s.y[k] > 0)) return false;
+      if (std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && !(s.x[k] > 0 && (!y_too || s.y[k] > 0))) return false;
   return true;
 }
 
@@ -125,7 +130,8 @@ PixelPoint legend_place(const Figure& fig, double x0, double y0, double x1, doub
 
 std::string figure_svg(const Figure& fig_in, int W, int H) {
   const bool log = fig_in.log_xy && all_positive(fig_in);
-  Figure fig = log ? log_axes(fig_in) : fig_in;
+  const bool log_x = !log && fig_in.log_x && all_positive(fig_in, false);
+  Figure fig = log ? log_axes(fig_in) : log_x ? log_axes(fig_in, false) : fig_in;
   if (fig_in.log_xy && !log) fig.notes.push_back("linear axes: a value is not positive");
   const double L = 70, R = 16, T = 40, B = 48;
   const double x0 = L, x1 = W - R, y0 = T, y1 = H - B;
@@ -152,15 +158,17 @@ std::string figure_svg(const Figure& fig_in, int W, int H) {
   auto X = [&](double v) { return x0 + (v - tx.lo) / (tx.hi - tx.lo) * (x1 - x0); };
   auto Y = [&](double v) { return y1 - (v - ty.lo) / (ty.hi - ty.lo) * (y1 - y0); };
   // On log axes the ticks are powers of ten where they fall on integers.
-  auto label = [&](double v) { return log && std::fabs(v - std::round(v)) < 1e-9 ? "1e" + num(v) : num(v); };
+  auto label = [&](double v, bool on_log) {
+    return on_log && std::fabs(v - std::round(v)) < 1e-9 ? "1e" + num(v) : num(v);
+  };
   for (double v : tx.at)
     o << "<line x1=\"" << X(v) << "\" y1=\"" << y0 << "\" x2=\"" << X(v) << "\" y2=\"" << y1
       << "\" stroke=\"#e1e1e1\"/><text x=\"" << X(v) << "\" y=\"" << y1 + 16 << "\" text-anchor=\"middle\">"
-      << label(v) << "</text>\n";
+      << label(v, log || log_x) << "</text>\n";
   for (double v : ty.at)
     o << "<line x1=\"" << x0 << "\" y1=\"" << Y(v) << "\" x2=\"" << x1 << "\" y2=\"" << Y(v)
       << "\" stroke=\"#e1e1e1\"/><text x=\"" << x0 - 6 << "\" y=\"" << Y(v) + 4 << "\" text-anchor=\"end\">"
-      << label(v) << "</text>\n";
+      << label(v, log) << "</text>\n";
   o << "<defs><clipPath id=\"data\"><rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << x1 - x0
     << "\" height=\"" << y1 - y0 << "\"/></clipPath></defs>\n<g clip-path=\"url(#data)\">\n";
   for (const auto& s : fig.series) {

@@ -30,7 +30,10 @@ sweep paper_rate_vs_p0
 both_laws paper_rate_vs_p0 100 150 0000,0001,0002,0003,0004,0005,0006,0007,0008,0009   # seeds 1 and 2
 sweep paper_rate_vs_mu
 both_laws paper_rate_vs_mu 100 150 0000,0001,0002,0003,0004,0005,0006,0007,0008,0009   # seeds 1 and 2
+sweep paper_rate_vs_mu_ds03
+both_laws paper_rate_vs_mu_ds03 100 150 0000,0001,0002,0003,0004,0005,0006,0007,0008,0009
 sweep paper_rate_vs_kt
+both_laws paper_rate_vs_kt 100 150 0000,0004,0008   # seed 1 at k_t/k_n = 0.0136, 0.136, 1
 sweep paper_resilient_vs_ds
 sweep paper_resilient_vs_n
 sweep paper_stiffness_small_ds

@@ -343,6 +343,9 @@ TEST(Sweep, TheKtRowDrawsThePapersLawsBesideOurs) {
   const fs::path r = d / "o" / "report";
   const std::string zeta = slurp(r / "zeta_vs_kt_over_kn.svg");
   EXPECT_NE(zeta.find("paper: zeta = 0.35"), std::string::npos) << zeta;
+  // On the log10 k_t/k_n axis the rate and M_R are drawn on, zeta itself linear.
+  EXPECT_NE(zeta.find(">log10 k_t / k_n<"), std::string::npos) << zeta;
+  EXPECT_EQ(zeta.find("log10 zeta"), std::string::npos) << zeta;
   EXPECT_NE(slurp(r / "m_r_vs_kt_over_kn.svg").find("paper: slope -0.28"), std::string::npos);
   const std::string fits = slurp(r / "fits.csv");
   EXPECT_NE(fits.find("exponent -0.3"), std::string::npos) << fits;
