@@ -28,6 +28,12 @@ import sys
 import numpy as np
 
 
+def fail(message):
+    """Bad input: the message on stderr and exit code 2, as `ratchet` does."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
 def windows_of(run, windows):
     rows = list(csv.DictReader(open(os.path.join(run, "cycles.csv"))))
     scene = json.load(open(os.path.join(run, "scene.json")))
@@ -42,8 +48,8 @@ def windows_of(run, windows):
         m = (n >= a) & (n <= b)
         k = int(m.sum())
         if k < b - a + 1:
-            sys.exit(f"error: {run} has {k} of the cycles {a}..{b}: continue it "
-                     f"(ratchet resume {run} --cycles {b - n.max()}) or choose another --window")
+            fail(f"error: {run} has {k} of the cycles {a}..{b}: continue it "
+                 f"(ratchet resume {run} --cycles {b - n.max()}) or choose another --window")
         x, y = n[m].astype(float), col("gamma_p")[m]
         p, cov = np.polyfit(x, y, 1, cov=True)
         out.append(dict(run=run, tangential=law, branched_from=branch.get("from", ""),
@@ -129,7 +135,7 @@ def main():
         print(f"{w['run']},{src},{w['first']},{w['last']},{w['rate'] / s['rate']:.3g}")
     if a.plot:
         if not pairs:
-            sys.exit("error: --plot needs a branch and its source among the runs (branch.json names the source)")
+            fail("error: --plot needs a branch and its source among the runs (branch.json names the source)")
         plot(pairs, a.plot)
 
 

@@ -11,10 +11,14 @@ Per group (a label given on the command line, times the tangential law):
 the mean over runs, its standard error, the standard deviation and every
 run's value. --compare LABEL_A LABEL_B adds, per law, the difference of the
 two groups' means with its standard error (Welch) and the seeds' paired
-differences where both groups ran the same seed.
+differences where both groups ran the same seed. --exponent KEY[:LO:HI]
+adds the power-law exponent of each quantity against a row's key: fitted
+per packing (mean +- standard error over packings) and, robust to one
+packing's burst, fitted to the median over packings at each value of the
+key (+- its bootstrap standard error, packings resampled, fixed seed).
 
 usage: scripts/ensemble_stats.py [--window A B] [--out DIR] [--compare A B]
-                                 LABEL=SWEEP_DIR [LABEL=SWEEP_DIR ...]
+                                 [--exponent KEY[:LO:HI]] LABEL=SWEEP_DIR [LABEL=SWEEP_DIR ...]
 writes DIR/ensemble_runs.csv, DIR/ensemble_groups.csv, DIR/ensemble.md and
 DIR/ensemble_gamma_p.png (gamma_P(N) of every run; the window shaded).
 A run with fewer than B cycles is skipped (listed); with --partial it is used
@@ -25,7 +29,14 @@ import csv
 import json
 import math
 import os
+import random
 import sys
+
+
+def fail(message):
+    """Bad input: the message on stderr and exit code 2, as `ratchet` does."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
 
 
 def read_cycles(path):
@@ -50,6 +61,37 @@ def mean_se_sd(v):
     return m, sd / math.sqrt(n), sd
 
 
+def median(v):
+    v = sorted(v)
+    n = len(v)
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+
+
+def medians_slope(packings):
+    """log-log slope of the median over packings at each value of the key."""
+    at = {}
+    for pts in packings:
+        for x, y in pts:
+            at.setdefault(x, []).append(y)
+    if len(at) < 2:
+        return float("nan")
+    xs = sorted(at)
+    return slope([math.log(x) for x in xs], [math.log(median(at[x])) for x in xs])
+
+
+def median_exponent(packings, resamples=1000):
+    """The medians' exponent and its bootstrap standard error over packings
+    (each resample draws as many packings as there are, with replacement;
+    a fixed generator seed keeps the figure reproducible)."""
+    m = medians_slope(packings)
+    if len(packings) < 2:
+        return m, float("nan")
+    rng = random.Random(0)
+    boot = [medians_slope([rng.choice(packings) for _ in packings]) for _ in range(resamples)]
+    boot = [b for b in boot if not math.isnan(b)]
+    return m, mean_se_sd(boot)[2] if len(boot) > 1 else float("nan")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--window", nargs=2, type=int, default=[10, 30], metavar=("A", "B"))
@@ -64,7 +106,7 @@ def main():
     a = ap.parse_args()
     lo, hi = a.window
     if lo < 1 or hi < lo + 1:
-        sys.exit("error: --window A B needs 1 <= A < B (cycles, counted from 1)")
+        fail("error: --window A B needs 1 <= A < B (cycles, counted from 1)")
     exponents = []  # (key, lo, hi, as given)
     for spec in a.exponent:
         parts = spec.split(":")
@@ -76,16 +118,16 @@ def main():
             else:
                 raise ValueError
         except ValueError:
-            sys.exit(f"error: --exponent '{spec}': give KEY or KEY:LO:HI with numbers LO < HI "
-                     "(for example contact.mu:0.05:0.2)")
+            fail(f"error: --exponent '{spec}': give KEY or KEY:LO:HI with numbers LO < HI "
+                 "(for example contact.mu:0.05:0.2)")
     runs, skipped = [], []
     for spec in a.sweeps:
         if "=" not in spec:
-            sys.exit(f"error: '{spec}': give LABEL=SWEEP_DIR (for example dt0.5=out/ensemble)")
+            fail(f"error: '{spec}': give LABEL=SWEEP_DIR (for example dt0.5=out/ensemble)")
         label, d = spec.split("=", 1)
         rdir = os.path.join(d, "runs")
         if not os.path.isdir(rdir):
-            sys.exit(f"error: {d} is not a sweep directory (no runs/): run `ratchet sweep` into it first")
+            fail(f"error: {d} is not a sweep directory (no runs/): run `ratchet sweep` into it first")
         for name in sorted(os.listdir(rdir)):
             cyc = os.path.join(rdir, name, "cycles.csv")
             if not os.path.isfile(cyc):
@@ -110,7 +152,7 @@ def main():
                 "gamma_p": [(r["cycle"], r["gamma_p"]) for r in rows],
             })
     if not runs:
-        sys.exit("error: no run has enough cycles in the window yet")
+        fail("error: no run has enough cycles in the window yet")
     os.makedirs(a.out, exist_ok=True)
     # Within a label, the scene keys that differ between runs (other than the
     # packing and the law) name the condition: a sweep of several conditions
@@ -177,8 +219,11 @@ def main():
     row_keys = ["loading.p0", "loading.delta_sigma", "contact.mu", "contact.kt_over_kn"]
     if a.exponent:
         md += ["", "Power-law exponents per packing (log-log least squares over the row's values, "
-               "the other row parameters at their base), mean ± standard error over packings:", "",
-               "| against | law | quantity | exponent | per packing | values of the key |", "|---|---|---|---|---|---|"]
+               "the other row parameters at their base), mean ± standard error over packings; beside it the "
+               "exponent of the per-value medians over packings, which one burst-ridden sample cannot swing, "
+               "± its bootstrap standard error (packings resampled):", "",
+               "| against | law | quantity | exponent | medians' exponent | per packing | values of the key |",
+               "|---|---|---|---|---|---|---|"]
     for key, xlo, xhi, spec in exponents:
         base = {}
         for k in row_keys:
@@ -199,7 +244,13 @@ def main():
                 if not per:
                     continue
                 m, se, _ = mean_se_sd(per)
-                md.append(f"| {spec} | {law} | {q} | {m:.2f} ± {se:.2f} | " + " ".join(f"{p:.2f}" for p in per) +
+                by_seed = {}
+                for r in sel:
+                    if r["law"] == law and r[q] > 0 and xlo <= r["flat"][key] <= xhi and r["flat"][key] > 0:
+                        by_seed.setdefault(r["seed"], []).append((r["flat"][key], r[q]))
+                med, med_se = median_exponent(list(by_seed.values()))
+                md.append(f"| {spec} | {law} | {q} | {m:.2f} ± {se:.2f} | {med:.2f} ± {med_se:.2f} | "
+                          + " ".join(f"{p:.2f}" for p in per) +
                           " | " + " ".join(f"{x:g}" for x in sorted(xs_all)) + " |")
     if skipped:
         md += ["", "Skipped (short of the window; --partial uses them): " + ", ".join(skipped)]

@@ -19,13 +19,19 @@ import os
 import sys
 
 
+def fail(message):
+    """Bad input: the message on stderr and exit code 2, as `ratchet` does."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
 def main(dirs):
     rows = []
     for d in dirs:
         table = os.path.join(d, "table.csv")
         if not os.path.exists(table):
-            sys.exit(f"error: {table} is missing: collect the sweep first "
-                     f"(ratchet sweep FILE --out {d} --collect)")
+            fail(f"error: {table} is missing: collect the sweep first "
+                 f"(ratchet sweep FILE --out {d} --collect)")
         for r in csv.DictReader(open(table)):
             if r["status"] != "finished":
                 continue
@@ -43,11 +49,11 @@ def main(dirs):
 
 if __name__ == "__main__":
     if len(sys.argv) < 2:
-        sys.exit(__doc__)
+        fail(__doc__)
     if sys.argv[1] in ("-h", "--help"):
         print(__doc__)
         sys.exit(0)
     if any(a.startswith("-") for a in sys.argv[1:]):
-        sys.exit(f"error: unknown option {[a for a in sys.argv[1:] if a.startswith('-')][0]}: "
-                 "the arguments are sweep output directories (scripts/stiffness_table.py --help)")
+        fail(f"error: unknown option {[a for a in sys.argv[1:] if a.startswith('-')][0]}: "
+             "the arguments are sweep output directories (scripts/stiffness_table.py --help)")
     main(sys.argv[1:])

@@ -25,6 +25,12 @@ import sys
 import numpy as np
 
 
+def fail(message):
+    """Bad input: the message on stderr and exit code 2, as `ratchet` does."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
 def read_rows(path):
     with open(path) as f:
         return list(csv.DictReader(f))
@@ -46,13 +52,13 @@ def main():
     for d in a.runs:
         for need in ("persistence.csv", "vortex_lives.csv"):
             if not os.path.exists(os.path.join(d, need)):
-                sys.exit(f"error: {d} has no {need}: run it with output.fields = true "
-                         "(and analysis.persistence_lags > 0)")
+                fail(f"error: {d} has no {need}: run it with output.fields = true "
+                     "(and analysis.persistence_lags > 0)")
         end = int(read_rows(os.path.join(d, "cycles.csv"))[-1]["cycle"])
         if a.last is not None:
             if a.last > end:
-                sys.exit(f"error: {d} has {end} cycles, fewer than --to {a.last}: run it further "
-                         f"(ratchet resume {d} --cycles {a.last - end}) or lower --to")
+                fail(f"error: {d} has {end} cycles, fewer than --to {a.last}: run it further "
+                     f"(ratchet resume {d} --cycles {a.last - end}) or lower --to")
             end = a.last
         rows = [r for r in read_rows(os.path.join(d, "persistence.csv"))
                 if a.first <= int(r["cycle"]) <= end]

@@ -41,6 +41,12 @@ import sys
 import numpy as np
 
 
+def fail(message):
+    """Bad input: the message on stderr and exit code 2, as `ratchet` does."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
 def load(path, keep_rattlers):
     with open(path) as f:
         names = f.readline().strip().split(",")
@@ -94,8 +100,8 @@ def main():
         files = sorted(glob.glob(os.path.join(run, "fields", "displacement_*.csv")))
         files = [f for f in files if int(f[-10:-4]) >= a.first]
         if len(files) < 2:
-            sys.exit(f"error: {run} has fewer than two fields/displacement_NNNNNN.csv from cycle {a.first} "
-                     "(run with output.fields=true)")
+            fail(f"error: {run} has fewer than two fields/displacement_NNNNNN.csv from cycle {a.first} "
+                 "(run with output.fields=true)")
         fields = []
         for f in files:
             x, y, r, dx, dy, rat = load(f, a.keep_rattlers)

@@ -16,6 +16,12 @@ import sys
 import numpy as np
 
 
+def fail(message):
+    """Bad input: the message on stderr and exit code 2, as `ratchet` does."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
 def mser(y):
     n = len(y)
     best, bv = 0, np.inf
@@ -54,5 +60,5 @@ def main(sweep):
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:
-        sys.exit(__doc__)
+        fail(__doc__)
     main(sys.argv[1])

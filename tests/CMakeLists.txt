@@ -62,7 +62,7 @@ find_program(RATCHET_SYSTEM_PYTHON python3)
 add_test(NAME scene_schema COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/scene_schema.py
                                    $<TARGET_FILE:ratchet> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scene_schema PROPERTIES TIMEOUT 120 LABELS cli)
-# The reproduction scripts (scripts/vortex_lifetimes.py, window_halves.py,
+# The reproduction scripts (scripts/vortex_lifetimes.py, window_halves.py, ensemble_stats.py,
 # branch_windows.py, stiffness_table.py) on run directories with known contents.
 add_test(NAME analysis_scripts COMMAND ${RATCHET_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis_scripts.py
                                        ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/analysis_scripts)

@@ -4,12 +4,15 @@ contents: scripts/vortex_lifetimes.py (averages over cycles FROM..TO, cells
 ended or alive at TO) scripts/window_halves.py (the MSER cut of a step,
 the quarters' fitted rates of a straight gamma_P) and scripts/branch_windows.py
 (a branch's rate against its source's over the same window) and
-scripts/stiffness_table.py (the tangent-stiffness ratio of a run's overlap).
+scripts/stiffness_table.py (the tangent-stiffness ratio of a run's overlap)
+and scripts/ensemble_stats.py (groups, per-packing and medians' exponents);
+their bad input exits 2, as `ratchet`'s does.
 
     tests/tools/analysis_scripts.py REPO_ROOT WORK_DIR
 """
 import csv
 import json
+import math
 import os
 import subprocess
 import sys
@@ -75,7 +78,7 @@ check("C_u(1) is the mean over cycles 3..10", abs(float(curve[1]["c_u"]) - 0.065
 
 r = script("vortex_lifetimes.py", "--to", "11", "--out", os.path.join(WORK, "vortex_bad"), run)
 check("--to beyond the run is refused, naming the fix",
-      r.returncode != 0 and "fewer than --to 11" in r.stderr and "ratchet resume" in r.stderr)
+      r.returncode == 2 and "fewer than --to 11" in r.stderr and "ratchet resume" in r.stderr)
 
 # A sweep of one finished run of 40 cycles: M_R steps down after cycle 10
 # (the MSER cut is 10), gamma_P grows by 2e-5 per cycle (both quarters' rate).
@@ -131,9 +134,9 @@ r = script("branch_windows.py", "--window", "11", "20", "--plot", os.path.join(W
 check("--plot draws the pair", r.returncode == 0 and all(
     os.path.getsize(os.path.join(WORK, "plot", f"branches.{e}")) > 2000 for e in ("png", "svg")))
 r = script("branch_windows.py", "--window", "11", "20", "--plot", os.path.join(WORK, "plot2"), src)
-check("--plot without a pair is refused, naming why", r.returncode != 0 and "branch.json" in r.stderr)
+check("--plot without a pair is refused, naming why", r.returncode == 2 and "branch.json" in r.stderr)
 r = script("branch_windows.py", "--window", "11", "30", src)
-check("a window beyond the run is refused, naming the fix", r.returncode != 0 and "ratchet resume" in r.stderr)
+check("a window beyond the run is refused, naming the fix", r.returncode == 2 and "ratchet resume" in r.stderr)
 
 # A collected stiffness sweep: one finished run at mean overlap 0.04 R (tangent
 # stiffness k_n sqrt(0.04 - 0.0004) = 0.19900 k_n), one not finished.
@@ -151,9 +154,65 @@ if rows:
     check("r from the last cycle's overlap", abs(float(rows[0]["r"]) - 0.066 / 0.19900) < 2e-3
           and rows[0]["m_r"] == "104.5" and rows[0]["zeta"] == "0.32")
 r = script("stiffness_table.py", os.path.join(WORK, "no_sweep"))
-check("a directory without table.csv is refused, naming the fix", r.returncode != 0 and "--collect" in r.stderr)
+check("a directory without table.csv is refused, naming the fix", r.returncode == 2 and "--collect" in r.stderr)
 r = script("stiffness_table.py", "--window", sw)
 check("an option is refused as an option, not read as a directory",
-      r.returncode != 0 and "unknown option --window" in r.stderr and "table.csv" not in r.stderr)
+      r.returncode == 2 and "unknown option --window" in r.stderr and "table.csv" not in r.stderr)
+
+# A mu row of 3 packings x mu = 0.05, 0.1, 0.2, 20 cycles each: the rate is
+# 1e-5 (mu/0.1)^-1.5 and M_R 100 (mu/0.1)^0.5 in every packing, except that
+# packing 3 has a burst at mu = 0.2 (its rate 1000x). Per packing the rate's
+# exponent is -1.5 in two and (log 1000 / log 4 - 1.5) higher in the third;
+# the per-value medians do not see the burst. A fourth run has 8 cycles.
+ens = os.path.join(WORK, "ens")
+n_run = 0
+for seed in (1, 2, 3):
+    for mu in (0.05, 0.1, 0.2):
+        rate = 1e-5 * (mu / 0.1) ** -1.5 * (1000 if (seed, mu) == (3, 0.2) else 1)
+        name = f"{n_run:04d}"
+        write_csv(os.path.join(ens, "runs", name, "cycles.csv"), ["cycle", "gamma_p", "m_r", "zeta"],
+                  [(n, rate * n, 100 * (mu / 0.1) ** 0.5, 0.3) for n in range(1, 21)])
+        with open(os.path.join(ens, "runs", name + ".json"), "w") as f:
+            json.dump({"contact": {"mu": mu, "tangential": "classic"}, "particles": {"seed": seed},
+                       "integration": {"integrator": "gear5", "dt_fraction": 0.5},
+                       "loading": {"t0": 40000, "p0": 0.001}}, f)
+        n_run += 1
+write_csv(os.path.join(ens, "runs", "0009", "cycles.csv"), ["cycle", "gamma_p", "m_r", "zeta"],
+          [(n, 1e-5 * n, 100, 0.3) for n in range(1, 9)])
+with open(os.path.join(ens, "runs", "0009.json"), "w") as f:
+    json.dump({"contact": {"mu": 0.1, "tangential": "classic"}, "particles": {"seed": 4},
+               "integration": {"integrator": "gear5", "dt_fraction": 0.5}, "loading": {"t0": 40000, "p0": 0.001}}, f)
+out = os.path.join(WORK, "ens_out")
+r = script("ensemble_stats.py", "--window", "11", "20", "--exponent", "contact.mu", "--exponent",
+           "contact.mu:0.05:0.1", "--out", out, "mu=" + ens)
+check("ensemble_stats runs", r.returncode == 0)
+groups = {x["group"]: x for x in csv.DictReader(open(os.path.join(out, "ensemble_groups.csv")))}
+check("one group per mu, three runs each; the short run skipped",
+      sorted(groups) == ["mu, mu=0.05", "mu, mu=0.1", "mu, mu=0.2"] and all(x["runs"] == "3" for x in groups.values())
+      and "mu:0009 (8 cycles)" in r.stdout)
+check("a group's rate is the mean of its runs' slopes",
+      abs(float(groups["mu, mu=0.1"]["rate_mean"]) - 1e-5) < 1e-12 and float(groups["mu, mu=0.1"]["rate_se"]) < 1e-15)
+exps = {}
+for line in r.stdout.splitlines():
+    c = [x.strip() for x in line.strip("|").split("|")]
+    if len(c) == 7 and c[0].startswith("contact.mu"):
+        exps[(c[0], c[2])] = c
+burst = math.log(1000) / math.log(4) / 3  # packing 3's excess, over 3 packings
+check("the rate's exponent per packing, burst included",
+      exps[("contact.mu", "rate")][3].startswith(f"{-1.5 + burst:.2f} ± ")
+      and exps[("contact.mu", "rate")][5].split() == ["-1.50", "-1.50", f"{-1.5 + 3 * burst:.2f}"])
+check("the medians' exponent is the burst-free -1.5, with a bootstrap error the burst makes nonzero",
+      exps[("contact.mu", "rate")][4].startswith("-1.50 ± ") and exps[("contact.mu", "rate")][4] != "-1.50 ± 0.00")
+check("M_R's exponents are 0.5 exactly", exps[("contact.mu", "m_r")][3:5] == ["0.50 ± 0.00", "0.50 ± 0.00"])
+check("KEY:LO:HI fits over that range alone (the burst is outside it)",
+      exps[("contact.mu:0.05:0.1", "rate")][3] == "-1.50 ± 0.00" and exps[("contact.mu:0.05:0.1", "rate")][6] == "0.05 0.1")
+r = script("ensemble_stats.py", "--exponent", "contact.mu:0.2:0.1", "mu=" + ens)
+check("a range with LO >= HI is bad input (exit 2), naming the form",
+      r.returncode == 2 and "KEY:LO:HI" in r.stderr)
+r = script("ensemble_stats.py", "mu=" + os.path.join(WORK, "no_sweep"))
+check("a directory without runs/ is bad input (exit 2), naming the fix",
+      r.returncode == 2 and "ratchet sweep" in r.stderr)
+r = script("window_halves.py")
+check("window_halves without its argument prints its usage, exit 2", r.returncode == 2 and "scripts/window_halves.py out/" in r.stderr)
 
 sys.exit(1 if failures else 0)
