@@ -4,7 +4,7 @@
 # branches that compare the two tangential laws on the same late states
 # (scripts/branch_sweep.sh) into out/<sweep name>_branches, in the order the
 # page needs them. Resumable: run it again and each step skips what is done
-# and resumes the rest from its checkpoints. About 39 CPU-hours in all (the
+# and resumes the rest from its checkpoints. About 42 CPU-hours in all (the
 # page's table gives each step's share).
 #   scripts/paper_campaign.sh [JOBS]    # JOBS runs at a time (default 2)
 set -euo pipefail
@@ -35,6 +35,7 @@ both_laws paper_rate_vs_mu_ds03 100 150 0000,0001,0002,0003,0004,0005,0006,0007,
 sweep paper_rate_vs_kt
 both_laws paper_rate_vs_kt 100 150 0000,0004,0008   # seed 1 at k_t/k_n = 0.0136, 0.136, 1
 sweep paper_resilient_vs_ds
+sweep paper_resilient_vs_ds_r
 sweep paper_resilient_vs_n
 sweep paper_stiffness_small_ds
 # The limit loop at N = 1000 (Figs. 1, 8), classic law.
