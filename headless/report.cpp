@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -200,7 +201,7 @@ struct Report {
   std::vector<VortexFigure> vortex_figs;
   std::vector<RegimeFigure> regime_figs;
   std::vector<FitRow> fits;
-  std::string md_tables, bl_md, regime_md, loop_md, vortex_md;
+  std::string md_tables, resilience_md, bl_md, regime_md, loop_md, vortex_md;
 };
 
 Sweep read_sweep(const ReportOptions& o) {
@@ -631,6 +632,98 @@ void add_gamma_p_figure(Report& rep, const Sweep& sw, const std::vector<Axis>& a
   rep.figures.push_back(f);
 }
 
+// M_R and zeta against N (the paper's Fig. 6), a curve per condition: at
+// each cycle the mean ± s.e. over the condition's samples, up to the last
+// cycle all of them reached. Its table says when each levels off: the first
+// cycle from which the mean stays within 1 % of its end value (M_R) or
+// 0.01 of it (zeta), the end value being the mean of the last 10 cycles.
+struct Resilience {
+  std::vector<double> n;
+  std::vector<MeanError> m_r, zeta;
+};
+Resilience resilience_of(const std::vector<const Run*>& g) {
+  Resilience c;
+  std::size_t len = std::numeric_limits<std::size_t>::max();
+  for (const Run* r : g) {
+    const bool has = r->cycles.count("cycle") && r->cycles.count("m_r") && r->cycles.count("zeta");
+    len = std::min(len, has ? r->cycles.at("cycle").size() : std::size_t{0});
+  }
+  for (std::size_t k = 0; k < len; ++k) {
+    std::vector<double> m, z;
+    for (const Run* r : g) m.push_back(r->cycles.at("m_r")[k]), z.push_back(r->cycles.at("zeta")[k]);
+    c.n.push_back(g.front()->cycles.at("cycle")[k]);
+    c.m_r.push_back(mean_error(m)), c.zeta.push_back(mean_error(z));
+  }
+  return c;
+}
+
+// The end value (mean of the last 10 cycles) and the first cycle from which
+// every value stays within tol of it (relative: tol times the end value).
+std::pair<double, int> level_from(const std::vector<double>& n, const std::vector<MeanError>& v, double tol,
+                                  bool relative) {
+  const std::size_t len = v.size(), tail = std::min<std::size_t>(10, len);
+  double end = 0;
+  for (std::size_t k = len - tail; k < len; ++k) end += v[k].mean / static_cast<double>(tail);
+  const double band = relative ? tol * std::abs(end) : tol;
+  std::size_t first = len;
+  while (first > 0 && std::abs(v[first - 1].mean - end) <= band) --first;
+  return {end, first < len ? static_cast<int>(n[first]) : -1};  // -1: drifting still at the last cycle
+}
+
+std::string from_text(int cycle) { return cycle < 0 ? "not level" : std::to_string(cycle); }
+
+void add_resilience_vs_n(Report& rep, const Sweep& sw, const std::vector<Axis>& axes) {
+  std::map<std::string, std::vector<const Run*>> groups;
+  for (const auto& r : sw.runs) groups[curve_name(r, axes, sw.keys, "")].push_back(&r);
+  Figure fm, fz;
+  fm.file = "m_r_vs_cycle.png", fz.file = "zeta_vs_cycle.png";
+  fm.title = "M_R / P0 against cycle N (mean ± s.e. over seeds, per condition)";
+  fz.title = "zeta against cycle N (mean ± s.e. over seeds, per condition)";
+  fm.xlabel = fz.xlabel = "cycle N";
+  fm.ylabel = "M_R / P0", fz.ylabel = "zeta";
+  // The paper's Fig. 6 gives no values, only what the curves do.
+  fm.notes = {"paper (Fig. 6): rises, level within a few cycles at small delta sigma, not by N = 1000 at 0.35"};
+  fz.notes = {"paper (Fig. 6): falls slightly, level within a few cycles at small delta sigma, not by 1000 at 0.35"};
+  std::string md = "\n### M_R and ζ against N\n\nPer condition, the mean over its samples at each cycle (up to the last "
+                   "cycle all reached); the end value is the mean over the last 10 of those cycles, and \"level from\" "
+                   "the first cycle from which the mean stays within 1 % of it (M_R) or 0.01 (ζ); \"not level\": even the last "
+                   "cycle is outside that band.\n\n"
+                   "| condition | runs | cycles | M_R / P0 at N = 1 | at the end | level from | ζ at N = 1 | at the end "
+                   "| level from |\n|---|---|---|---|---|---|---|---|---|\n";
+  int color = 0;
+  for (const auto& [name, g] : groups) {
+    const Resilience c = resilience_of(g);
+    if (c.n.empty()) continue;
+    const auto [m_end, m_from] = level_from(c.n, c.m_r, 0.01, true);
+    const auto [z_end, z_from] = level_from(c.n, c.zeta, 0.01, false);
+    md += "| " + name + " | " + std::to_string(g.size()) + " | " + std::to_string(c.n.size()) + " | " +
+          pm(c.m_r.front().mean, c.m_r.front().error) + " | " + fmt(m_end, 4) + " | " + from_text(m_from) +
+          " | " + pm(c.zeta.front().mean, c.zeta.front().error) + " | " + fmt(z_end, 3) + " | " +
+          from_text(z_from) + " |\n";
+    // The mean as a line; its error bars at about ten cycles, where they can be told apart.
+    const std::size_t every = std::max<std::size_t>(1, c.n.size() / 10);
+    for (auto [f, v] : {std::pair{&fm, &c.m_r}, std::pair{&fz, &c.zeta}}) {
+      FigSeries s, bars;
+      s.name = name;
+      s.color = bars.color = color;
+      bars.line = false;
+      s.x = c.n;
+      for (std::size_t k = 0; k < v->size(); ++k) {
+        s.y.push_back((*v)[k].mean);
+        if (k % every == 0 || k + 1 == v->size())
+          bars.x.push_back(c.n[k]), bars.y.push_back((*v)[k].mean), bars.err.push_back((*v)[k].error);
+      }
+      f->series.push_back(s);
+      f->series.push_back(bars);
+    }
+    ++color;
+  }
+  if (color > 8) fm.notes.push_back("(colours repeat after 8 conditions)"), fz.notes.push_back(fm.notes.back());
+  rep.resilience_md = md;
+  rep.figures.push_back(fm);
+  rep.figures.push_back(fz);
+}
+
 // The shown run's last cycle from its series.csv: the measured q (wall
 // stresses, P0), gamma, t / T0 within the cycle and the sliding fraction.
 struct LastCycle {
@@ -843,7 +936,7 @@ void write_report_md(const ReportOptions& o, const Sweep& sw, const Report& rep,
               "run over its own window (summary.json `window`, docs/model.md §8.11), compression-positive.\n";
   md += "Each plot is also written as SVG (same name, `.svg`); the paper's law is drawn in grey beside ours "
         "(its exponent through our mean where the paper gives no prefactor).\n";
-  md += rep.md_tables + rep.bl_md + rep.regime_md + rep.loop_md + rep.vortex_md;
+  md += rep.md_tables + rep.resilience_md + rep.bl_md + rep.regime_md + rep.loop_md + rep.vortex_md;
   md += "\n### Fits\n\n| quantity | against | curve | model | result | range | points | paper |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& f : rep.fits)
     md += "| " + f.quantity + " | " + f.x + " | " + f.curve + " | " + f.model + " | " + f.result + " | " + f.range +
@@ -884,6 +977,7 @@ int run_report(const ReportOptions& o) {
     add_regime_map(rep, sw.runs);
     const Run& shown = shown_run(sw.runs, o.run);
     add_gamma_p_figure(rep, sw, axes);
+    add_resilience_vs_n(rep, sw, axes);
     add_limit_loop(rep, shown);
     add_vortex_cells(rep, shown, sw.runs);
     write_fits_csv(sw.out, rep.fits);

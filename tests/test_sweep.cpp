@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "ratchet/run_dir.h"
 #include "test_util.h"
 
 namespace fs = std::filesystem;
@@ -350,6 +352,66 @@ TEST(Sweep, TheKtRowDrawsThePapersLawsBesideOurs) {
   const std::string fits = slurp(r / "fits.csv");
   EXPECT_NE(fits.find("exponent -0.3"), std::string::npos) << fits;
   EXPECT_NE(fits.find("exponent -0.28"), std::string::npos) << fits;
+}
+
+TEST(Sweep, ReportFollowsMRAndZetaOverTheCycles) {
+  // The paper's Fig. 6: M_R and zeta against N, a curve per condition. The
+  // runs' M_R and zeta are replaced by known curves: at delta sigma = 0.1
+  // the two samples' mean M_R is 140, 110, then 100 (the samples 5 above and
+  // below it from cycle 2 on, 0.2 from cycle 3), zeta 0.30, 0.25, 0.22,
+  // 0.21, then 0.2; at 0.3 M_R drifts, 100 + 2 (N - 1). The end value is the
+  // mean of the last 10 cycles; "level from" the first cycle from which the
+  // mean stays within 1 % of it (M_R) or 0.01 (zeta).
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << tiny_sweep(12, R"({"loading.delta_sigma": [0.1, 0.3], "particles.seed": [1, 2]})");
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string() + " --jobs 2", &out)) << out;
+  const double level_m[12] = {140, 110, 100, 100, 100, 100, 100, 100, 100, 100, 100, 100};
+  const double level_z[12] = {0.30, 0.25, 0.22, 0.21, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2};
+  for (int run_k = 0; run_k < 4; ++run_k) {
+    const fs::path csv = d / "o" / "runs" / ("000" + std::to_string(run_k)) / "cycles.csv";
+    std::stringstream in(slurp(csv));
+    std::string header, line, text;
+    std::getline(in, header);
+    std::vector<std::string> names;
+    for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
+    const auto col = [&](const char* n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+    const long m_col = col("m_r"), z_col = col("zeta");
+    ASSERT_LT(m_col, static_cast<long>(names.size()));
+    ASSERT_LT(z_col, static_cast<long>(names.size()));
+    text = header + "\n";
+    const double sign = run_k % 2 == 0 ? 1.0 : -1.0;  // seeds 1 and 2 either side of the mean
+    for (int k = 0; std::getline(in, line); ++k) {
+      std::vector<std::string> cells;
+      for (std::stringstream c(line); std::getline(c, header, ',');) cells.push_back(header);
+      const double spread = k == 0 ? 10.0 : k == 1 ? 5.0 : 0.2;
+      const double m = run_k < 2 ? level_m[k] + sign * spread : 100.0 + 2.0 * k + sign * spread;
+      cells[m_col] = std::to_string(m);
+      cells[z_col] = std::to_string(level_z[k] + sign * 0.01);
+      for (std::size_t c = 0; c < cells.size(); ++c) text += (c ? "," : "") + cells[c];
+      text += "\n";
+    }
+    std::ofstream(csv) << text;
+  }
+  ASSERT_EQ(0, run("report " + (d / "o").string(), &out)) << out;
+  const fs::path r = d / "o" / "report";
+  const std::string md = slurp(r / "report.md");
+  const std::size_t at = md.find("### M_R and ζ against N");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::string table = md.substr(at, md.find("\n###", at + 1) - at);
+  // 140 ± 10 at N = 1 (two samples 10 either side: s.e. 10); the end 100 and
+  // 0.203 (cycles 3-12); M_R level from cycle 3, zeta (0.22 is 0.017 off) from 4.
+  EXPECT_NE(table.find("| classic, delta_sigma=0.1 | 2 | 12 | 140 ± 10 | 100 | 3 | 0.3 ± 0.01 | 0.203 | 4 |"),
+            std::string::npos) << table;
+  // M_R 100 + 2 (N - 1): the end is 113, and not even the last cycle (122) is within 1 % of it.
+  EXPECT_NE(table.find("| classic, delta_sigma=0.3 | 2 | 12 | 100 ± 10 | 113 | not level | 0.3 ± 0.01 | 0.203 | 4 |"),
+            std::string::npos) << table;
+  // Both figures, with what the paper's Fig. 6 says beside ours.
+  for (const char* svg : {"m_r_vs_cycle.svg", "zeta_vs_cycle.svg"}) {
+    const std::string text = slurp(r / svg);
+    EXPECT_NE(text.find("paper (Fig. 6)"), std::string::npos) << svg;
+    EXPECT_NE(text.find("classic, delta_sigma=0.3"), std::string::npos) << svg;
+  }
 }
 
 TEST(Sweep, BundleAxisSetsKeysTogether) {
