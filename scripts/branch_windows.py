@@ -66,6 +66,7 @@ def windows_of(run, windows):
 def plot(pairs, out_dir):
     import matplotlib
     matplotlib.use("Agg")
+    matplotlib.rcParams["svg.hashsalt"] = "ratchet"
     import matplotlib.pyplot as plt
     os.makedirs(out_dir, exist_ok=True)
     # Left: the per-cycle increment (how fast); right: gamma_P gained since
@@ -101,7 +102,8 @@ def plot(pairs, out_dir):
     cum.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(os.path.join(out_dir, f"branches.{ext}"), dpi=110)
+        # No date and fixed ids in the SVG: the same runs give the same file.
+        fig.savefig(os.path.join(out_dir, f"branches.{ext}"), dpi=110, metadata={"Date": None} if ext == "svg" else None)
 
 
 def main():

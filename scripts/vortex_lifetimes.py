@@ -94,6 +94,7 @@ def main():
 
     import matplotlib
     matplotlib.use("Agg")
+    matplotlib.rcParams["svg.hashsalt"] = "ratchet"
     import matplotlib.pyplot as plt
     fig, (p1, p2) = plt.subplots(1, 2, figsize=(11, 4.2))
     k = np.array([c[0] for c in curve])
@@ -119,7 +120,8 @@ def main():
     p2.legend()
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(os.path.join(a.out, f"vortex_lifetimes.{ext}"), dpi=110)
+        # No date and fixed ids in the SVG: the same runs give the same file.
+        fig.savefig(os.path.join(a.out, f"vortex_lifetimes.{ext}"), dpi=110, metadata={"Date": None} if ext == "svg" else None)
     at = {c[0]: c for c in curve}
     pick = [x for x in (1, 5, 10, 20, 50, 100) if x in at]
     print("lag " + " ".join(f"{x:>6}" for x in pick))
