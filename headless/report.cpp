@@ -682,8 +682,8 @@ void add_resilience_vs_n(Report& rep, const Sweep& sw, const std::vector<Axis>& 
   fm.xlabel = fz.xlabel = "cycle N";
   fm.ylabel = "M_R / P0", fz.ylabel = "zeta";
   // The paper's Fig. 6 gives no values, only what the curves do.
-  fm.notes = {"paper (Fig. 6): rises, level within a few cycles at small delta sigma, not by N = 1000 at 0.35"};
-  fz.notes = {"paper (Fig. 6): falls slightly, level within a few cycles at small delta sigma, not by 1000 at 0.35"};
+  fm.notes = {"paper (Fig. 6): rises, level within a few cycles", "at small delta sigma, not by N = 1000 at 0.35"};
+  fz.notes = {"paper (Fig. 6): falls slightly, level within a few", "cycles at small delta sigma, not by N = 1000 at 0.35"};
   std::string md = "\n### M_R and ζ against N\n\nPer condition, the mean over its samples at each cycle (up to the last "
                    "cycle all reached); the end value is the mean over the last 10 of those cycles, and \"level from\" "
                    "the first cycle from which the mean stays within 1 % of it (M_R) or 0.01 (ζ); \"not level\": even the last "
@@ -719,6 +719,8 @@ void add_resilience_vs_n(Report& rep, const Sweep& sw, const std::vector<Axis>& 
     ++color;
   }
   if (color > 8) fm.notes.push_back("(colours repeat after 8 conditions)"), fz.notes.push_back(fm.notes.back());
+  // A legend line is about 3.5 % of the plot's height: room above the curves for all of them.
+  fm.legend_room = fz.legend_room = std::min(0.6, 0.035 * static_cast<double>(color + fm.notes.size()) + 0.03);
   rep.resilience_md = md;
   rep.figures.push_back(fm);
   rep.figures.push_back(fz);

@@ -58,6 +58,9 @@ struct Figure {
   // own against an axis the rate and M_R are drawn on log-log (zeta against
   // P0, mu, k_t/k_n), so that its figure reads beside theirs.
   bool log_x = false;
+  // The top fraction of the plot kept free of data, for the legend: curves
+  // that run the plot's whole width (M_R against N) leave no corner free.
+  double legend_room = 0.0;
 };
 
 struct VortexFigure {

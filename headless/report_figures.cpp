@@ -74,6 +74,7 @@ void draw_figure(const Figure& fig_in, float W, float H, RenderedImage& img) {
   std::vector<pl::Series> series;
   if (xlo <= xhi) {
     if (fig.y_include_zero) ylo = std::min(ylo, 0.0), yhi = std::max(yhi, 0.0);
+    if (fig.legend_room > 0 && fig.legend_room < 1) yhi += (yhi - ylo) * fig.legend_room / (1 - fig.legend_room);
     double first, step;
     nice_ticks(xlo, xhi, 6, first, step, ax.x);
     nice_ticks(ylo, yhi, 6, first, step, ax.y);

@@ -154,6 +154,7 @@ std::string figure_svg(const Figure& fig_in, int W, int H) {
     return o.str();
   }
   if (fig.y_include_zero) ylo = std::min(ylo, 0.0), yhi = std::max(yhi, 0.0);
+  if (fig.legend_room > 0 && fig.legend_room < 1) yhi += (yhi - ylo) * fig.legend_room / (1 - fig.legend_room);
   const Ticks tx = ticks(xlo, xhi, 6), ty = ticks(ylo, yhi, 6);
   auto X = [&](double v) { return x0 + (v - tx.lo) / (tx.hi - tx.lo) * (x1 - x0); };
   auto Y = [&](double v) { return y1 - (v - ty.lo) / (ty.hi - ty.lo) * (y1 - y0); };

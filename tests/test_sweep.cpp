@@ -359,7 +359,8 @@ TEST(Sweep, ReportFollowsMRAndZetaOverTheCycles) {
   // runs' M_R and zeta are replaced by known curves: at delta sigma = 0.1
   // the two samples' mean M_R is 140, 110, then 100 (the samples 5 above and
   // below it from cycle 2 on, 0.2 from cycle 3), zeta 0.30, 0.25, 0.22,
-  // 0.21, then 0.2; at 0.3 M_R drifts, 100 + 2 (N - 1). The end value is the
+  // 0.21, then 0.2; at 0.3 M_R swings between 230 and 110 from cycle to
+  // cycle, across the whole plot (no corner free for the legend). The end value is the
   // mean of the last 10 cycles; "level from" the first cycle from which the
   // mean stays within 1 % of it (M_R) or 0.01 (zeta).
   const fs::path d = tmpdir();
@@ -385,7 +386,7 @@ TEST(Sweep, ReportFollowsMRAndZetaOverTheCycles) {
       std::vector<std::string> cells;
       for (std::stringstream c(line); std::getline(c, header, ',');) cells.push_back(header);
       const double spread = k == 0 ? 10.0 : k == 1 ? 5.0 : 0.2;
-      const double m = run_k < 2 ? level_m[k] + sign * spread : 100.0 + 2.0 * k + sign * spread;
+      const double m = (run_k < 2 ? level_m[k] : k % 2 == 0 ? 230.0 : 110.0) + sign * spread;
       cells[m_col] = std::to_string(m);
       cells[z_col] = std::to_string(level_z[k] + sign * 0.01);
       for (std::size_t c = 0; c < cells.size(); ++c) text += (c ? "," : "") + cells[c];
@@ -403,14 +404,34 @@ TEST(Sweep, ReportFollowsMRAndZetaOverTheCycles) {
   // 0.203 (cycles 3-12); M_R level from cycle 3, zeta (0.22 is 0.017 off) from 4.
   EXPECT_NE(table.find("| classic, delta_sigma=0.1 | 2 | 12 | 140 ± 10 | 100 | 3 | 0.3 ± 0.01 | 0.203 | 4 |"),
             std::string::npos) << table;
-  // M_R 100 + 2 (N - 1): the end is 113, and not even the last cycle (122) is within 1 % of it.
-  EXPECT_NE(table.find("| classic, delta_sigma=0.3 | 2 | 12 | 100 ± 10 | 113 | not level | 0.3 ± 0.01 | 0.203 | 4 |"),
+  // M_R swinging 230, 110, ...: the end is 170, and no cycle is within 1 % of it.
+  EXPECT_NE(table.find("| classic, delta_sigma=0.3 | 2 | 12 | 230 ± 10 | 170 | not level | 0.3 ± 0.01 | 0.203 | 4 |"),
             std::string::npos) << table;
-  // Both figures, with what the paper's Fig. 6 says beside ours.
+  // Both figures, with what the paper's Fig. 6 says beside ours; the curves
+  // run the whole width, so the legend gets room above them and hides none
+  // of their points.
   for (const char* svg : {"m_r_vs_cycle.svg", "zeta_vs_cycle.svg"}) {
     const std::string text = slurp(r / svg);
     EXPECT_NE(text.find("paper (Fig. 6)"), std::string::npos) << svg;
     EXPECT_NE(text.find("classic, delta_sigma=0.3"), std::string::npos) << svg;
+    const std::size_t box = text.find("fill-opacity=\"0.88\"");
+    ASSERT_NE(box, std::string::npos) << svg;
+    double bx, by, bw, bh;
+    ASSERT_EQ(4, std::sscanf(text.c_str() + text.rfind("<rect", box), "<rect x=\"%lf\" y=\"%lf\" width=\"%lf\" height=\"%lf\"",
+                             &bx, &by, &bw, &bh))
+        << svg;
+    int points = 0;
+    for (std::size_t line = text.find("<polyline "); line < box; line = text.find("<polyline ", line + 1)) {
+      const std::size_t from = text.find("points=\"", line) + 8;
+      std::stringstream pts(text.substr(from, text.find('"', from) - from));
+      double px, py;
+      char comma;
+      while (pts >> px >> comma >> py) {
+        ++points;
+        EXPECT_FALSE(px >= bx && px <= bx + bw && py >= by && py <= by + bh) << svg << ": a point under the legend";
+      }
+    }
+    EXPECT_EQ(points, 24) << svg;  // two conditions, 12 cycles
   }
 }
 
