@@ -4,7 +4,7 @@
 # branches that compare the two tangential laws on the same late states
 # (scripts/branch_sweep.sh) into out/<sweep name>_branches, in the order the
 # page needs them. Resumable: run it again and each step skips what is done
-# and resumes the rest from its checkpoints. About 42 CPU-hours in all (the
+# and resumes the rest from its checkpoints. About 41 CPU-hours in all (the
 # page's table gives each step's share).
 #   scripts/paper_campaign.sh [JOBS]    # JOBS runs at a time (default 2)
 set -euo pipefail
