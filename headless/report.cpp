@@ -201,7 +201,7 @@ struct Report {
   std::vector<VortexFigure> vortex_figs;
   std::vector<RegimeFigure> regime_figs;
   std::vector<FitRow> fits;
-  std::string md_tables, resilience_md, bl_md, regime_md, loop_md, vortex_md;
+  std::string md_tables, resilience_md, resilience_csv, bl_md, regime_md, loop_md, vortex_md;
 };
 
 Sweep read_sweep(const ReportOptions& o) {
@@ -687,13 +687,23 @@ void add_resilience_vs_n(Report& rep, const Sweep& sw, const std::vector<Axis>& 
   std::string md = "\n### M_R and ζ against N\n\nPer condition, the mean over its samples at each cycle (up to the last "
                    "cycle all reached); the end value is the mean over the last 10 of those cycles, and \"level from\" "
                    "the first cycle from which the mean stays within 1 % of it (M_R) or 0.01 (ζ); \"not level\": even the last "
-                   "cycle is outside that band.\n\n"
+                   "cycle is outside that band. Every cycle's means: `resilience_vs_cycle.csv`.\n\n"
                    "| condition | runs | cycles | M_R / P0 at N = 1 | at the end | level from | ζ at N = 1 | at the end "
                    "| level from |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::string csv = "condition,runs,cycle,m_r,m_r_error,zeta,zeta_error\n";
+  auto num_text = [](double v, int prec) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    return std::string(b);
+  };
   int color = 0;
   for (const auto& [name, g] : groups) {
     const Resilience c = resilience_of(g);
     if (c.n.empty()) continue;
+    for (std::size_t k = 0; k < c.n.size(); ++k)
+      csv += "\"" + name + "\"," + std::to_string(g.size()) + "," + num_text(c.n[k], 6) + "," +
+             num_text(c.m_r[k].mean, 7) + "," + num_text(c.m_r[k].error, 3) + "," + num_text(c.zeta[k].mean, 6) + "," +
+             num_text(c.zeta[k].error, 3) + "\n";
     const auto [m_end, m_from] = level_from(c.n, c.m_r, 0.01, true);
     const auto [z_end, z_from] = level_from(c.n, c.zeta, 0.01, false);
     md += "| " + name + " | " + std::to_string(g.size()) + " | " + std::to_string(c.n.size()) + " | " +
@@ -722,6 +732,7 @@ void add_resilience_vs_n(Report& rep, const Sweep& sw, const std::vector<Axis>& 
   // A legend line is about 3.5 % of the plot's height: room above the curves for all of them.
   fm.legend_room = fz.legend_room = std::min(0.6, 0.035 * static_cast<double>(color + fm.notes.size()) + 0.03);
   rep.resilience_md = md;
+  rep.resilience_csv = csv;
   rep.figures.push_back(fm);
   rep.figures.push_back(fz);
 }
@@ -983,6 +994,7 @@ int run_report(const ReportOptions& o) {
     add_limit_loop(rep, shown);
     add_vortex_cells(rep, shown, sw.runs);
     write_fits_csv(sw.out, rep.fits);
+    std::ofstream(sw.out / "resilience_vs_cycle.csv") << rep.resilience_csv;
     const Written figs = write_figures(sw, rep, o.no_figures);
     write_report_md(o, sw, rep, figs);
     if (!o.quiet)

@@ -35,6 +35,22 @@ fs::path tmpdir() {
 int run(const std::string& args, std::string* output = nullptr) { return ratchet::test::run_cli(args, output, "sweep"); }
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
+// A report SVG's legend box (x, y, width, height) and where it starts in the text.
+struct Box {
+  double x = 0, y = 0, w = 0, h = 0;
+  std::size_t at = std::string::npos;
+  bool holds(double px, double py) const { return px >= x && px <= x + w && py >= y && py <= y + h; }
+};
+Box legend_box(const std::string& svg) {
+  Box b;
+  b.at = svg.find("fill-opacity=\"0.88\"");
+  if (b.at == std::string::npos ||
+      std::sscanf(svg.c_str() + svg.rfind("<rect", b.at), "<rect x=\"%lf\" y=\"%lf\" width=\"%lf\" height=\"%lf\"", &b.x,
+                  &b.y, &b.w, &b.h) != 4)
+    b.at = std::string::npos;
+  return b;
+}
+
 // 60 disks, t0 = 300 t_s: a few seconds per run.
 std::string tiny_sweep(int cycles, const std::string& grid) {
   return R"({"name": "tiny",
@@ -130,18 +146,14 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
   // rising A_H and rate plots have their last point in the top right).
   for (const char* svg : {"rate_vs_delta_sigma.svg", "m_r_vs_delta_sigma.svg", "a_h_vs_delta_sigma.svg"}) {
     const std::string text = slurp(d / "o" / "report" / svg);
-    const std::size_t box = text.find("fill-opacity=\"0.88\"");
-    ASSERT_NE(box, std::string::npos) << svg;
-    double bx, by, bw, bh;
-    ASSERT_EQ(4, std::sscanf(text.c_str() + text.rfind("<rect", box), "<rect x=\"%lf\" y=\"%lf\" width=\"%lf\" height=\"%lf\"",
-                             &bx, &by, &bw, &bh))
-        << svg;
+    const Box box = legend_box(text);
+    ASSERT_NE(box.at, std::string::npos) << svg;
     int points = 0;
-    for (std::size_t at = text.find("<circle "); at < box; at = text.find("<circle ", at + 1)) {
+    for (std::size_t at = text.find("<circle "); at < box.at; at = text.find("<circle ", at + 1)) {
       double cx, cy;
       ASSERT_EQ(2, std::sscanf(text.c_str() + at, "<circle cx=\"%lf\" cy=\"%lf\"", &cx, &cy));
       ++points;
-      EXPECT_FALSE(cx >= bx && cx <= bx + bw && cy >= by && cy <= by + bh) << svg << ": a point under the legend";
+      EXPECT_FALSE(box.holds(cx, cy)) << svg << ": a point under the legend";
     }
     EXPECT_GE(points, 2) << svg;
   }
@@ -414,25 +426,28 @@ TEST(Sweep, ReportFollowsMRAndZetaOverTheCycles) {
     const std::string text = slurp(r / svg);
     EXPECT_NE(text.find("paper (Fig. 6)"), std::string::npos) << svg;
     EXPECT_NE(text.find("classic, delta_sigma=0.3"), std::string::npos) << svg;
-    const std::size_t box = text.find("fill-opacity=\"0.88\"");
-    ASSERT_NE(box, std::string::npos) << svg;
-    double bx, by, bw, bh;
-    ASSERT_EQ(4, std::sscanf(text.c_str() + text.rfind("<rect", box), "<rect x=\"%lf\" y=\"%lf\" width=\"%lf\" height=\"%lf\"",
-                             &bx, &by, &bw, &bh))
-        << svg;
+    const Box box = legend_box(text);
+    ASSERT_NE(box.at, std::string::npos) << svg;
     int points = 0;
-    for (std::size_t line = text.find("<polyline "); line < box; line = text.find("<polyline ", line + 1)) {
+    for (std::size_t line = text.find("<polyline "); line < box.at; line = text.find("<polyline ", line + 1)) {
       const std::size_t from = text.find("points=\"", line) + 8;
       std::stringstream pts(text.substr(from, text.find('"', from) - from));
       double px, py;
       char comma;
       while (pts >> px >> comma >> py) {
         ++points;
-        EXPECT_FALSE(px >= bx && px <= bx + bw && py >= by && py <= by + bh) << svg << ": a point under the legend";
+        EXPECT_FALSE(box.holds(px, py)) << svg << ": a point under the legend";
       }
     }
     EXPECT_EQ(points, 24) << svg;  // two conditions, 12 cycles
   }
+  // Every cycle's means, as drawn: 12 cycles of each condition.
+  const std::string csv = slurp(r / "resilience_vs_cycle.csv");
+  EXPECT_EQ(csv.rfind("condition,runs,cycle,m_r,m_r_error,zeta,zeta_error\n", 0), 0u) << csv;
+  EXPECT_EQ(lines(csv), 25) << csv;
+  EXPECT_NE(csv.find("\"classic, delta_sigma=0.1\",2,1,140,10,0.3,0.01\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\"classic, delta_sigma=0.1\",2,2,110,5,0.25,0.01\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\"classic, delta_sigma=0.3\",2,2,110,5,0.25,0.01\n"), std::string::npos) << csv;
 }
 
 TEST(Sweep, BundleAxisSetsKeysTogether) {
