@@ -463,7 +463,7 @@ void begin_branch(Simulation& sim, RunOutput& out, const std::map<std::string, s
                   const Options& o, const std::string& branch_from) {
   Scene changed = sim.scene();
   for (const auto& a : o.sets) apply_override(changed, a);
-  out.truncate_to(meta, changed.analysis.persistence_lags);
+  out.truncate_to(meta, changed.analysis.persistence_lags, sim.cycles().size());
   sim.branch(changed);
   nlohmann::ordered_json b;
   b["from"] = fs::absolute(branch_from).lexically_normal().string();
@@ -484,7 +484,7 @@ int resume_command(Options& o, Frames& frames) {
   RunOutput out = RunOutput::reopen(o.out_dir);
   Simulation sim = load_checkpoint_input(out.checkpoint_path(), &meta);
   if (!o.branch_dir.empty()) begin_branch(sim, out, meta, o, branch_from);
-  else out.truncate_to(meta, sim.scene().analysis.persistence_lags);
+  else out.truncate_to(meta, sim.scene().analysis.persistence_lags, sim.cycles().size());
   frames.make(sim.scene());
   const RunHooks hooks = frames.hooks(o.out_dir, false, sim.time(), o.quiet);
   if (o.threads > 0) sim.set_threads(o.threads);

@@ -303,6 +303,11 @@ Curves curves_along(const Sweep& sw, const std::vector<Axis>& axes, const Axis& 
 struct Point {
   double x;
   MeanError rate, m_r, zeta, a_h, b_l, b_u, sliding;
+  // The fabric (docs/model.md §8.12): each run's mean over the cycles of its
+  // window that have it (runs of an earlier version have it only from a
+  // resume on), then over the runs that have any; the cycles it came from.
+  MeanError a_c_peak, a_n_peak, a_c_end, a_n_end;
+  int fabric_first = 0, fabric_last = 0;
   std::string regimes, window;
 };
 using Points = std::map<std::string, std::vector<Point>>;
@@ -317,6 +322,29 @@ Point point_of(double x, const std::vector<const Run*>& g) {
   };
   p.rate = col("rate"), p.m_r = col("m_r"), p.zeta = col("zeta"), p.a_h = col("a_h");
   p.b_l = col("b_l"), p.b_u = col("b_u"), p.sliding = col("sliding_mean");
+  auto fabric = [&](const char* c) {
+    std::vector<double> v;
+    for (const Run* r : g) {
+      const auto it = r->cycles.find(c);
+      const auto n = r->cycles.find("cycle");
+      if (it == r->cycles.end() || n == r->cycles.end()) continue;
+      const int from = r->row.contains("window_first") && r->row["window_first"].is_number()
+                           ? r->row["window_first"].get<int>() : 1;
+      double sum = 0.0;
+      int k = 0;
+      for (std::size_t i = 0; i < it->second.size() && i < n->second.size(); ++i) {
+        const int cycle = static_cast<int>(n->second[i]);
+        if (cycle < from || !std::isfinite(it->second[i])) continue;
+        sum += it->second[i], ++k;
+        p.fabric_first = p.fabric_first ? std::min(p.fabric_first, cycle) : cycle;
+        p.fabric_last = std::max(p.fabric_last, cycle);
+      }
+      if (k > 0) v.push_back(sum / k);
+    }
+    return mean_error(v);
+  };
+  p.a_c_peak = fabric("a_c_peak"), p.a_n_peak = fabric("a_n_peak");
+  p.a_c_end = fabric("a_c_end"), p.a_n_end = fabric("a_n_end");
   std::map<std::string, int> reg;
   for (const Run* r : g) reg[r->row.value("regime", "?")]++;
   for (const auto& [n, k] : reg) p.regimes += (p.regimes.empty() ? "" : ", ") + n + " " + std::to_string(k);
@@ -361,6 +389,35 @@ std::string ensemble_table(const Axis& ax, const Points& pts) {
                    "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [cname, ps] : pts)
     for (const auto& p : ps) md += "| " + cname + " | " + fmt(p.x) + point_cells(p);
+  return md;
+}
+
+// The contact network's anisotropy at each point (docs/model.md §8.12), when
+// some runs measured it: at the load's peak and at the cycle's end, contact
+// normals (a_c) and normal forces (a_n).
+std::string fabric_table(const Axis& ax, const Points& pts) {
+  bool any = false;
+  for (const auto& [cname, ps] : pts)
+    for (const auto& p : ps) any = any || p.a_c_peak.n > 0;
+  if (!any) return "";
+  std::string md = "\n### Fabric against " + ax.label +
+                   "\n\nThe contact network's anisotropy (docs/model.md §8.12), per run the mean over the cycles of its "
+                   "window that have it, then mean ± standard error over the runs.\n\n| curve | " + ax.short_name +
+                   " | runs | cycles | a_c peak | a_c end | a_n peak | a_n end | a_c + a_n, peak − end |\n"
+                   "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [cname, ps] : pts)
+    for (const auto& p : ps) {
+      if (p.a_c_peak.n == 0) {
+        md += "| " + cname + " | " + fmt(p.x) + " | 0 | – | – | – | – | – | – |\n";
+        continue;
+      }
+      const double rise = (p.a_c_peak.mean + p.a_n_peak.mean) - (p.a_c_end.mean + p.a_n_end.mean);
+      md += "| " + cname + " | " + fmt(p.x) + " | " + std::to_string(p.a_c_peak.n) + " | " +
+            std::to_string(p.fabric_first) + "–" + std::to_string(p.fabric_last) + " | " +
+            pm(p.a_c_peak.mean, p.a_c_peak.error) + " | " + pm(p.a_c_end.mean, p.a_c_end.error) + " | " +
+            pm(p.a_n_peak.mean, p.a_n_peak.error) + " | " + pm(p.a_n_end.mean, p.a_n_end.error) + " | " + fmt(rise) +
+            " |\n";
+    }
   return md;
 }
 
@@ -529,6 +586,7 @@ void add_axis(Report& rep, const Sweep& sw, const std::vector<Axis>& axes, const
   if (curves.empty()) return;  // no two points of one curve on this axis: the "Every condition" table has its runs
   const Points pts = points_along(curves, ax);
   rep.md_tables += ensemble_table(ax, pts);
+  rep.md_tables += fabric_table(ax, pts);
   add_quantity_figure(rep, kRate, &Point::rate, ax, curves, pts);
   add_quantity_figure(rep, kMR, &Point::m_r, ax, curves, pts);
   add_quantity_figure(rep, kZeta, &Point::zeta, ax, curves, pts);

@@ -108,6 +108,46 @@ double late_mean(const std::vector<CycleRecord>& c, std::size_t first, F f) {
   return s / static_cast<double>(c.size() - first);
 }
 
+std::vector<std::string> csv_names(const std::string& line) {
+  std::vector<std::string> names;
+  std::size_t from = 0;
+  for (std::size_t k = 0; k <= line.size(); ++k)
+    if (k == line.size() || line[k] == ',') names.push_back(line.substr(from, k - from)), from = k + 1;
+  return names;
+}
+
+int column_count(const char* header) {
+  std::string h = header;
+  if (!h.empty() && h.back() == '\n') h.pop_back();
+  return static_cast<int>(csv_names(h).size());
+}
+
+// cycles.csv of a run that an earlier version wrote, with fewer columns
+// (a prefix of today's): rewritten with today's header, its first `rows`
+// rows (the checkpoint's records) kept and padded with nan, what that
+// version did not measure. Through a temporary file, so that a crash leaves
+// either layout whole.
+void upgrade_cycles_csv(const fs::path& p, const std::vector<std::string>& lines, std::size_t rows, int old_columns) {
+  const int now = column_count(run_dir::kCyclesHeader);
+  if (lines.size() < rows + 1)
+    throw std::invalid_argument("'" + p.string() + "' holds " + std::to_string(lines.empty() ? 0 : lines.size() - 1) +
+                                " cycles, fewer than its checkpoint's " + std::to_string(rows) +
+                                ": it was changed or damaged; start the run again");
+  std::string pad;
+  for (int k = old_columns; k < now; ++k) pad += ",nan";
+  std::string text = run_dir::kCyclesHeader;
+  for (std::size_t k = 1; k <= rows; ++k) text += lines[k] + pad + "\n";
+  write_file_durably(p.string(), text, "cycles.csv");
+}
+
+std::vector<std::string> read_lines(const fs::path& p) {
+  std::ifstream f(p);
+  if (!f) throw std::runtime_error("cannot read '" + p.string() + "': " + std::strerror(errno));
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(f, l);) lines.push_back(l);
+  return lines;
+}
+
 }  // namespace
 
 std::string format_duration(double s) {
@@ -179,7 +219,8 @@ RunOutput RunOutput::reopen(const std::string& dir) {
   return o;
 }
 
-void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta, int persistence_lags) {
+void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta, int persistence_lags,
+                            std::size_t records) {
   // Cut the CSV files back to what they held when the checkpoint was taken:
   // rows written after it are recomputed, bit for bit.
   for (const char* name : {"series.csv", "cycles.csv"}) {
@@ -193,9 +234,37 @@ void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta, int
     if (ec || size < static_cast<std::uintmax_t>(it->second))
       throw std::invalid_argument("'" + p.string() + "' is shorter than when the checkpoint was written: it was " +
                                   "changed or damaged; start the run again");
-    fs::resize_file(p, static_cast<std::uintmax_t>(it->second), ec);
+  }
+  const fs::path cycles = fs::path(dir_) / "cycles.csv";
+  const int now = column_count(run_dir::kCyclesHeader);
+  // The columns when the checkpoint was taken (its meta has them since the
+  // fabric columns; before, the layout had 32).
+  const auto at = meta.find("cycles.csv.columns");
+  const int then = at == meta.end() ? 32 : static_cast<int>(at->second);
+  std::vector<std::string> lines = read_lines(cycles);
+  const std::vector<std::string> names = csv_names(lines.empty() ? std::string() : lines[0]);
+  const std::vector<std::string> want = csv_names(std::string(run_dir::kCyclesHeader, std::strlen(run_dir::kCyclesHeader) - 1));
+  const bool prefix = !names.empty() && names.size() <= want.size() && std::equal(names.begin(), names.end(), want.begin());
+  if (!prefix)
+    throw std::invalid_argument("'" + cycles.string() + "' has columns this version does not write (its header is '" +
+                                (lines.empty() ? std::string() : lines[0]) +
+                                "'): resume it with the version that wrote it, or start the run again");
+  const bool upgrade = static_cast<int>(names.size()) < now;
+  // Already rewritten with today's header after a checkpoint of the old
+  // layout (a crash before the next checkpoint): its byte count is the old
+  // layout's, so the checkpoint's rows are kept by count instead.
+  const bool rewritten = !upgrade && then < now;
+  for (const char* name : {"series.csv", "cycles.csv"}) {
+    if (rewritten && std::strcmp(name, "cycles.csv") == 0) {
+      upgrade_cycles_csv(cycles, lines, records, now);
+      continue;
+    }
+    const fs::path p = fs::path(dir_) / name;
+    std::error_code ec;
+    fs::resize_file(p, static_cast<std::uintmax_t>(meta.at(std::string(name) + ".bytes")), ec);
     if (ec) throw std::runtime_error("cannot truncate '" + p.string() + "': " + ec.message());
   }
+  if (upgrade) upgrade_cycles_csv(cycles, read_lines(cycles), records, static_cast<int>(names.size()));
   open_appending();
   const auto c = meta.find("vortex.cycle");
   vortex_.reopen(dir_, meta, c == meta.end() ? 0 : static_cast<int>(c->second), persistence_lags);
@@ -235,6 +304,7 @@ void RunOutput::checkpoint(const Simulation& sim) {
   std::map<std::string, std::int64_t> meta;
   meta["series.csv.bytes"] = file_size(series_);
   meta["cycles.csv.bytes"] = file_size(cycles_);
+  meta["cycles.csv.columns"] = column_count(run_dir::kCyclesHeader);
   if (vortex_.active()) {
     vortex_.add_meta(meta);
     meta["vortex.cycle"] = sim.cycle();

@@ -32,7 +32,10 @@ class RunOutput {
   void vtk(const Simulation& sim);
   void fields(const Simulation& sim);
   void summary(const Simulation& sim, double steps_per_s, const std::string& status);
-  void truncate_to(const std::map<std::string, std::int64_t>& meta, int persistence_lags);
+  // The run's files cut back to the checkpoint; `records`: the cycles it
+  // holds. A cycles.csv an earlier version wrote gains today's columns (nan
+  // in its old rows).
+  void truncate_to(const std::map<std::string, std::int64_t>& meta, int persistence_lags, std::size_t records);
 
   const std::string& dir() const { return dir_; }
   std::string checkpoint_path() const { return dir_ + "/checkpoint.bin"; }

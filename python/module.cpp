@@ -97,7 +97,8 @@ py::dict cycle_dict(const CycleRecord& c) {
   d["ratchet_contacts"] = static_cast<int>(c.ratchet_contacts);
   for (const auto& [k, v] : {std::pair<const char*, double>{"ratchet_dissipation", c.ratchet_dissipation},
                              {"ratchet_age", c.ratchet_age}, {"ratchet_in_cells", c.ratchet_in_cells},
-                             {"contacts_in_cells", c.contacts_in_cells}})
+                             {"contacts_in_cells", c.contacts_in_cells}, {"a_c_peak", c.a_c_peak},
+                             {"a_n_peak", c.a_n_peak}, {"a_c_end", c.a_c_end}, {"a_n_end", c.a_n_end}})
     d[k] = v;
   return d;
 }
@@ -124,6 +125,10 @@ py::dict cycle_columns(const std::vector<CycleRecord>& v) {
   d["ratchet_age"] = column<double>(v, [](const CycleRecord& c) { return c.ratchet_age; });
   d["ratchet_in_cells"] = column<double>(v, [](const CycleRecord& c) { return c.ratchet_in_cells; });
   d["contacts_in_cells"] = column<double>(v, [](const CycleRecord& c) { return c.contacts_in_cells; });
+  d["a_c_peak"] = column<double>(v, [](const CycleRecord& c) { return c.a_c_peak; });
+  d["a_n_peak"] = column<double>(v, [](const CycleRecord& c) { return c.a_n_peak; });
+  d["a_c_end"] = column<double>(v, [](const CycleRecord& c) { return c.a_c_end; });
+  d["a_n_end"] = column<double>(v, [](const CycleRecord& c) { return c.a_n_end; });
   return d;
 }
 
@@ -220,7 +225,7 @@ class PySimulation {
     std::map<std::string, std::int64_t> meta;
     RunOutput out = RunOutput::reopen(dir);
     p->sim_ = std::make_unique<Simulation>(load_checkpoint_input(out.checkpoint_path(), &meta));
-    out.truncate_to(meta, p->sim_->scene().analysis.persistence_lags);
+    out.truncate_to(meta, p->sim_->scene().analysis.persistence_lags, p->sim_->cycles().size());
     p->out_ = std::make_unique<RunOutput>(std::move(out));
 #ifdef RATCHET_PYTHON_RENDER
     const fs::path csv = fs::path(dir) / "series.csv";

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -44,6 +45,56 @@ TEST(Cli, ResumeIsBitExact) {
   for (const char* key : {"\"regime\"", "\"state_hash\"", "\"m_r\"", "\"zeta\"", "\"b_l\"", "\"b_u\"", "\"steps_per_s\"",
                           "\"version\"", "\"k_n\"", "\"fitted_strain_rate\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) out.push_back(l);
+  return out;
+}
+
+// A run that a version before the fabric columns wrote (tests/data/run_format4:
+// 60 disks, cycle 2 of 3, 32 columns) resumes: its cycles.csv gains today's
+// columns, nan in the two old rows, which keep their values; the new row
+// has them. Killed right after that row (before its checkpoint, which would
+// record the new layout) and resumed again, it ends the same.
+TEST(Cli, ResumeUpgradesAnOlderCyclesCsv) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / "ratchet_cli_upgrade";
+  fs::remove_all(tmp);
+  const fs::path data = fs::path(RATCHET_SOURCE_DIR) / "tests/data/run_format4";
+  fs::create_directories(tmp);
+  for (const char* d : {"once", "killed"}) fs::copy(data, tmp / d, fs::copy_options::recursive);
+  const std::vector<std::string> old = lines_of(slurp(data / "cycles.csv"));
+  ASSERT_EQ(old.size(), 3u);
+  ASSERT_EQ(std::count(old[0].begin(), old[0].end(), ','), 31);
+  ASSERT_EQ(0, run("resume " + (tmp / "once").string() + " --quiet --cycles 1"));
+  const std::string once = slurp(tmp / "once" / "cycles.csv");
+  const std::vector<std::string> rows = lines_of(once);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0], old[0] + ",a_c_peak,a_n_peak,a_c_end,a_n_end");
+  for (int k = 1; k <= 2; ++k) EXPECT_EQ(rows[k], old[k] + ",nan,nan,nan,nan");
+  EXPECT_EQ(rows[3].find("nan,nan,nan,nan"), std::string::npos) << rows[3];
+  EXPECT_EQ(std::count(rows[3].begin(), rows[3].end(), ','), 35);
+
+  ::setenv("RATCHET_TEST_KILL", "row:3", 1);
+  const int killed = run("resume " + (tmp / "killed").string() + " --quiet --cycles 1");
+  ::unsetenv("RATCHET_TEST_KILL");
+  ASSERT_NE(killed, 0);
+  EXPECT_EQ(lines_of(slurp(tmp / "killed" / "cycles.csv")).size(), 4u);  // rewritten, the row written, no checkpoint
+  ASSERT_EQ(0, run("resume " + (tmp / "killed").string() + " --quiet --cycles 1"));
+  EXPECT_EQ(slurp(tmp / "killed" / "cycles.csv"), once);
+  EXPECT_EQ(slurp(tmp / "killed" / "series.csv"), slurp(tmp / "once" / "series.csv"));
+
+  // A header this version does not write is named, not appended to.
+  fs::copy(data, tmp / "foreign", fs::copy_options::recursive);
+  std::string text = slurp(data / "cycles.csv");
+  text.replace(text.find("gamma_p"), 7, "gamma_q");
+  std::ofstream(tmp / "foreign" / "cycles.csv") << text;
+  std::string out;
+  EXPECT_EQ(2, run("resume " + (tmp / "foreign").string() + " --quiet", &out));
+  EXPECT_NE(out.find("has columns this version does not write"), std::string::npos) << out;
+  EXPECT_EQ(slurp(tmp / "foreign" / "cycles.csv"), text);
 }
 
 TEST(Cli, ExistingRunIsNotOverwritten) {
@@ -139,16 +190,20 @@ TEST(Cli, FieldsAreWrittenOnlyWhenAsked) {
   EXPECT_EQ(std::count(disp.begin(), disp.end(), '\n'), 61);  // header + 60 disks
   EXPECT_GT(std::count(cont.begin(), cont.end(), '\n'), 30);  // header + the contacts alive all cycle
   // The same physics with or without the fields: they are observers only.
-  // Only the last two columns, where the ratchet contacts and all contacts
-  // sit against the vortex cells, need the fields: nan without them.
+  // Only the two columns where the ratchet contacts and all contacts sit
+  // against the vortex cells (before the four fabric columns) need the
+  // fields: nan without them.
   auto cut = [](const std::string& csv, std::string* tail) {
     std::string out, line;
     std::stringstream ss(csv);
     while (std::getline(ss, line)) {
-      std::size_t at = line.size();
-      for (int k = 0; k < 2; ++k) at = line.rfind(',', at - 1);
-      out += line.substr(0, at) + "\n";
-      *tail = line.substr(at + 1);
+      std::size_t at = line.size(), end = at;
+      for (int k = 0; k < 6; ++k) {
+        at = line.rfind(',', at - 1);
+        if (k == 3) end = at;
+      }
+      out += line.substr(0, at) + line.substr(end) + "\n";
+      *tail = line.substr(at + 1, end - at - 1);
     }
     return out;
   };

@@ -14,6 +14,7 @@
 #include "sample_checkpoint.h"
 #include "test_util.h"
 #include "ratchet/scene_io.h"
+#include "ratchet/fabric.h"
 #include "ratchet/simulation.h"
 
 using namespace ratchet;
@@ -118,7 +119,7 @@ TEST(Checkpoint, ConsistentChecksumButImpossibleStateIsRefused) {
   const std::string bytes = slurp(path);
   // The file ends with: ... cycle (int32), cycle_step (int64), records
   // (count 0), samples (count ns, 3 doubles each), 8 doubles of cycle
-  // energies and peaks, six empty arrays (counts 0), the cycle's rattlers
+  // energies and peaks with the peak's fabric among them, six empty arrays (counts 0), the cycle's rattlers
   // (count, one byte per disk), the last cycle's (count 0), the prepared
   // state, the ratchet tracker (its flag, a double, the cycle's m contacts
   // of 56 bytes, three per-disk arrays, no runs, no last list), meta (count
@@ -126,7 +127,7 @@ TEST(Checkpoint, ConsistentChecksumButImpossibleStateIsRefused) {
   std::size_t at = std::string::npos;
   for (std::size_t m = 0; m < 200 && at == std::string::npos; ++m) {
     const std::size_t tracker = 1 + 8 + (8 + 56 * m) + 3 * (8 + 8 * 30) + 8 + 8;
-    const std::size_t tail = 8 * 8 + 6 * 8 + (8 + 30) + 8 + sizeof(PackingState) + tracker + 8 + 8;
+    const std::size_t tail = 8 * 8 + sizeof(Fabric) + 6 * 8 + (8 + 30) + 8 + sizeof(PackingState) + tracker + 8 + 8;
     std::uint64_t tracked;
     std::memcpy(&tracked, bytes.data() + bytes.size() - 8 - 8 - 8 - 8 - 3 * (8 + 8 * 30) - 56 * m - 8, 8);
     if (tracked != m) continue;

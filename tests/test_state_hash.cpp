@@ -27,6 +27,7 @@
 #include "disks.h"
 #include "io/binary.h"
 #include "observe/cycle_analysis.h"
+#include "ratchet/fabric.h"
 #include "ratchet/records.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
@@ -57,7 +58,8 @@ std::uint64_t full_state_hash(const Simulation& sim, const std::string& file) {
   std::filesystem::remove(file);
   BinaryReader b(data, file);
   for (int k = 0; k < 8; ++k) b.get<char>();
-  EXPECT_GE(b.get<std::uint32_t>(), 3u);
+  const std::uint32_t format = b.get<std::uint32_t>();
+  EXPECT_GE(format, 3u);
   b.get_str();  // version
   b.get_str();  // scene
   Hash h;
@@ -100,7 +102,9 @@ std::uint64_t full_state_hash(const Simulation& sim, const std::string& file) {
       h.add(v);
   }
   for (const CycleSample& c : b.get_vec<CycleSample>()) h.add(c.q), h.add(c.gamma), h.add(c.sliding);
-  for (int k = 0; k < 4; ++k) h.add(b.get<double>());  // eps_peak, e_kin0, e_el0
+  for (int k = 0; k < 2; ++k) h.add(b.get<double>());  // eps_peak
+  if (format >= 5) b.get<Fabric>();                      // the peak's fabric: an observer, as the columns
+  for (int k = 0; k < 2; ++k) h.add(b.get<double>());  // e_kin0, e_el0
   h.add(b.get<EnergyAccumulators>());
   for (int k = 0; k < 4; ++k) h.add_raw(b.get_vec<double>());  // x_start, y_start, field_dx, field_dy
   struct Embedded {

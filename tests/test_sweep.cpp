@@ -366,6 +366,64 @@ TEST(Sweep, TheKtRowDrawsThePapersLawsBesideOurs) {
   EXPECT_NE(fits.find("exponent -0.28"), std::string::npos) << fits;
 }
 
+// The fabric table (docs/model.md §8.12): per run the mean over the cycles
+// of its window (the second half: 4-6 of 6) that have the columns, then
+// over the runs that have any. The runs' fabric is replaced by known values:
+// run k has a_c_peak 0.1 + 0.01 k, a_n_peak 0.3 + 0.02 k, a_c_end 0.05,
+// a_n_end 0.1 in the window but nan at cycle 5 (a cycle without them), 5 before
+// it; run 2 (delta sigma 0.3, seed 1) has none (a run of an earlier version).
+TEST(Sweep, ReportTablesTheFabric) {
+  const fs::path d = tmpdir();
+  std::ofstream(d / "s.json") << tiny_sweep(6, R"({"loading.delta_sigma": [0.1, 0.3], "particles.seed": [1, 2]})");
+  std::string out;
+  ASSERT_EQ(0, run("sweep " + (d / "s.json").string() + " --out " + (d / "o").string() + " --jobs 2", &out)) << out;
+  for (int run_k = 0; run_k < 4; ++run_k) {
+    const fs::path csv = d / "o" / "runs" / ("000" + std::to_string(run_k)) / "cycles.csv";
+    std::stringstream in(slurp(csv));
+    std::string header, line, cell;
+    std::getline(in, header);
+    std::vector<std::string> names;
+    for (std::stringstream h(header); std::getline(h, cell, ',');) names.push_back(cell);
+    std::string text = header + "\n";
+    for (int cycle = 1; std::getline(in, line); ++cycle) {
+      std::vector<std::string> cells;
+      for (std::stringstream c(line); std::getline(c, cell, ',');) cells.push_back(cell);
+      const auto set = [&](const char* n, double v) {
+        const auto at = std::find(names.begin(), names.end(), n) - names.begin();
+        ASSERT_LT(at, static_cast<long>(cells.size())) << n;
+        cells[at] = run_k == 2 || cycle == 5 ? "nan" : std::to_string(cycle < 4 ? 5.0 : v);
+      };
+      set("a_c_peak", 0.1 + 0.01 * run_k);
+      set("a_n_peak", 0.3 + 0.02 * run_k);
+      set("a_c_end", 0.05);
+      set("a_n_end", 0.1);
+      for (std::size_t c = 0; c < cells.size(); ++c) text += (c ? "," : "") + cells[c];
+      text += "\n";
+    }
+    std::ofstream(csv) << text;
+  }
+  ASSERT_EQ(0, run("report " + (d / "o").string(), &out)) << out;
+  const std::string md = slurp(d / "o" / "report" / "report.md");
+  const std::size_t at = md.find("### Fabric against");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::string table = md.substr(at, md.find("\n###", at + 1) - at);
+  // 0.1: runs 0 and 1, a_c peak 0.105 +- 0.005, a_n peak 0.31 +- 0.01; the
+  // rise (0.105 + 0.31) - (0.05 + 0.1).
+  EXPECT_NE(table.find("| classic | 0.1 | 2 | 4–6 | 0.105 ± 0.005 | 0.05 | 0.31 ± 0.01 | 0.1 | 0.265 |"),
+            std::string::npos) << table;
+  // 0.3: run 3 alone.
+  EXPECT_NE(table.find("| classic | 0.3 | 1 | 4–6 | 0.13 | 0.05 | 0.36 | 0.1 | 0.34 |"), std::string::npos) << table;
+  // Runs without the columns give no table.
+  for (int run_k = 0; run_k < 4; ++run_k) {
+    const fs::path csv = d / "o" / "runs" / ("000" + std::to_string(run_k)) / "cycles.csv";
+    std::string text = slurp(csv);
+    for (std::size_t p = text.find("a_c_peak"); p != std::string::npos; p = text.find("a_c_peak")) text.replace(p, 8, "x_c_peak");
+    std::ofstream(csv) << text;
+  }
+  ASSERT_EQ(0, run("report " + (d / "o").string(), &out)) << out;
+  EXPECT_EQ(slurp(d / "o" / "report" / "report.md").find("### Fabric against"), std::string::npos);
+}
+
 TEST(Sweep, ReportFollowsMRAndZetaOverTheCycles) {
   // The paper's Fig. 6: M_R and zeta against N, a curve per condition. The
   // runs' M_R and zeta are replaced by known curves: at delta sigma = 0.1

@@ -166,6 +166,7 @@ bool Simulation::step() {
   if (2 * k == spc) {
     m.eps_peak[0] = m.eps(0);
     m.eps_peak[1] = m.eps(1);
+    m.fabric_peak = m.fabric_now(scene_.analysis.rattler_contacts);
   }
   if (k < spc) return false;
 
@@ -186,6 +187,11 @@ bool Simulation::step() {
   rec.z = st.z;
   rec.z_nr = st.z_nr;
   rec.overlap_mean = st.overlap_mean;
+  const Fabric end = m.fabric_now(scene_.analysis.rattler_contacts);
+  rec.a_c_peak = m.fabric_peak.a_c;
+  rec.a_n_peak = m.fabric_peak.a_n;
+  rec.a_c_end = end.a_c;
+  rec.a_n_end = end.a_n;
   for (std::uint8_t v : m.cycle_rattler) rec.rattlers += v;
   m.last_rattler = m.cycle_rattler;
   if (w.ledger && std::isfinite(m.e_kin0)) {  // e_kin0 is NaN when the ledger started mid-cycle

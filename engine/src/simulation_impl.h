@@ -7,6 +7,7 @@
 // io/checkpoint.cpp (the checkpoint format).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -14,6 +15,7 @@
 
 #include "observe/cycle_analysis.h"
 #include "observe/ratchet_contacts.h"
+#include "ratchet/fabric.h"
 #include "ratchet/rattlers.h"
 #include "ratchet/simulation.h"
 #include "run_checks.h"
@@ -40,6 +42,7 @@ struct Simulation::Impl {
   // The current cycle.
   std::vector<CycleSample> samples;
   double eps_peak[2] = {0.0, 0.0};
+  Fabric fabric_peak;           // at the same instant as eps_peak
   double e_kin0 = 0.0, e_el0 = 0.0;
   EnergyAccumulators acc0;
   std::vector<double> x_start, y_start;       // fields
@@ -93,6 +96,20 @@ struct Simulation::Impl {
     st.rattler_fraction = st.rattlers / n;
     st.overlap_mean = touching ? overlap / static_cast<double>(touching) / r_mean : 0.0;
     return st;
+  }
+  // The contact network's anisotropy now, over the touching disk-disk
+  // contacts between disks that are not rattlers at this instant.
+  Fabric fabric_now(int min_contacts) const {
+    const Disks& d = world.disks;
+    const std::vector<std::uint8_t> rat = rattlers_now(min_contacts);
+    std::vector<double> nx, ny, fn;
+    for (const Pair& p : world.contacts.pairs) {
+      if (!p.touching || rat[static_cast<std::size_t>(p.i)] || rat[static_cast<std::size_t>(p.j)]) continue;
+      nx.push_back(d.x[p.i] - d.x[p.j]);
+      ny.push_back(d.y[p.i] - d.y[p.j]);
+      fn.push_back(std::max(p.fn, 0.0));
+    }
+    return contact_fabric(nx, ny, fn);
   }
   void add_rattlers(const Scene& sc) {
     const std::vector<std::uint8_t> now = rattlers_now(sc.analysis.rattler_contacts);

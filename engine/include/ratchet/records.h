@@ -54,6 +54,13 @@ struct CycleRecord {
   double ratchet_age = 0.0;
   double ratchet_in_cells = std::numeric_limits<double>::quiet_NaN();
   double contacts_in_cells = std::numeric_limits<double>::quiet_NaN();
+  // The contact network's anisotropy (ratchet/fabric.h, docs/model.md#fabric)
+  // over the contacts between non-rattlers: at the peak of the cycle's load
+  // (mid-cycle) and at its end (NaN in records of runs that predate them).
+  double a_c_peak = std::numeric_limits<double>::quiet_NaN();
+  double a_n_peak = std::numeric_limits<double>::quiet_NaN();
+  double a_c_end = std::numeric_limits<double>::quiet_NaN();
+  double a_n_end = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The packing at one instant (prepare's report, the viewer's status): solid

@@ -30,6 +30,11 @@ struct CycleRecordFormat3 {
   double v[27];
 };
 static_assert(offsetof(CycleRecord, overlap_mean) + sizeof(double) == sizeof(CycleRecordFormat3));
+// And as format 4 stored it: up to contacts_in_cells.
+struct CycleRecordFormat4 {
+  double v[32];
+};
+static_assert(offsetof(CycleRecord, contacts_in_cells) + sizeof(double) == sizeof(CycleRecordFormat4));
 
 // The header first: a file of another version is named as such, even when
 // its layout (or its checksum) differs from ours. Leaves `b` after the
@@ -157,8 +162,14 @@ void read_protocol(BinaryReader& b, Simulation::Impl& m, std::uint32_t format) {
   m.L0[1] = b.get<double>();
   m.cycle = b.get<int>();
   m.cycle_step = b.get<long long>();
-  if (format >= 4) {
+  if (format >= 5) {
     m.records = b.get_vec<CycleRecord>();
+  } else if (format == 4) {  // the records before the fabric columns
+    for (const auto& old : b.get_vec<CycleRecordFormat4>()) {
+      CycleRecord r;
+      std::memcpy(static_cast<void*>(&r), &old, sizeof old);
+      m.records.push_back(r);
+    }
   } else if (format == 3) {  // the records before the ratchet columns
     for (const auto& old : b.get_vec<CycleRecordFormat3>()) {
       CycleRecord r;
@@ -175,6 +186,7 @@ void read_protocol(BinaryReader& b, Simulation::Impl& m, std::uint32_t format) {
   m.samples = b.get_vec<CycleSample>();
   m.eps_peak[0] = b.get<double>();
   m.eps_peak[1] = b.get<double>();
+  if (format >= 5) m.fabric_peak = b.get<Fabric>();
   m.e_kin0 = b.get<double>();
   m.e_el0 = b.get<double>();
   m.acc0 = b.get<EnergyAccumulators>();
@@ -304,6 +316,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::map<std::st
   b.put_vec(m.samples);
   b.put(m.eps_peak[0]);
   b.put(m.eps_peak[1]);
+  b.put(m.fabric_peak);
   b.put(m.e_kin0);
   b.put(m.e_el0);
   b.put(m.acc0);

@@ -9,12 +9,13 @@
 namespace ratchet {
 
 constexpr char kMagic[8] = {'R', 'A', 'T', 'C', 'H', 'C', 'K', 'P'};
-// 4: the ratchet-contact tracker, and the cycle records' ratchet columns.
+// 5: the cycle records' fabric columns, and the fabric at the cycle's peak so far.
+// 4 (still read): the ratchet-contact tracker, and the cycle records' ratchet columns.
 // 3 (still read): the rattlers of the cycle so far and of the last one, and the cycle
 // records' rattler columns. 2 (still read): the disks in the engine's
 // internal order, followed by their input ids (integration.disk_order).
 // 1 (still read): no ids, the disks in input order.
-constexpr std::uint32_t kCheckpointFormat = 4;
+constexpr std::uint32_t kCheckpointFormat = 5;
 constexpr std::uint32_t kOldestCheckpointFormat = 1;
 
 }  // namespace ratchet

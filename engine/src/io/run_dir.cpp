@@ -24,7 +24,7 @@ const char* const kSeriesHeader = "t,sigma1,sigma2,sigma1_wall,sigma2_wall,eps1,
 const char* const kCyclesHeader =
     "cycle,t,gamma_p,rate,eps1,eps2,eps1_r,eps2_r,gamma_r,m_r,zeta,a_h,b_l,b_u,sliding_mean,sliding_peak,phi,z,"
     "work,d_kinetic,d_elastic,friction,viscous,imbalance,rattlers,z_nr,overlap_mean,ratchet_contacts,ratchet_dissipation,"
-    "ratchet_age,ratchet_in_cells,contacts_in_cells\n";
+    "ratchet_age,ratchet_in_cells,contacts_in_cells,a_c_peak,a_n_peak,a_c_end,a_n_end\n";
 
 std::string series_row(const SeriesSample& s) {
   char row[512];
@@ -37,12 +37,12 @@ std::string cycles_row(const CycleRecord& c) {
   char row[1024];
   std::snprintf(row, sizeof row,
                 "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g\n",
+                "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
                 c.cycle, c.t, c.gamma_p, c.rate, c.eps1, c.eps2, c.eps1_r, c.eps2_r, c.gamma_r, c.m_r, c.zeta, c.a_h,
                 c.b_l, c.b_u, c.sliding_mean, c.sliding_peak, c.phi, c.z, c.work, c.d_kinetic, c.d_elastic,
                 c.friction, c.viscous, c.imbalance, static_cast<int>(c.rattlers), c.z_nr, c.overlap_mean,
                 static_cast<int>(c.ratchet_contacts), c.ratchet_dissipation, c.ratchet_age, c.ratchet_in_cells,
-                c.contacts_in_cells);
+                c.contacts_in_cells, c.a_c_peak, c.a_n_peak, c.a_c_end, c.a_n_end);
   return row;
 }
 
