@@ -122,9 +122,9 @@ PaperLaw paper_law(const std::string& q, const std::string& x) {
   if (q == "m_r" && x == "loading.p0") return slope(0.34 - 1.0, "paper: k-theta n = 0.34, slope -0.66 (through our mean)");
   if (q == "m_r" && x == "contact.kt_over_kn") return slope(-0.28, "paper: slope -0.28 (through our mean)");
   if (q == "m_r" && x == "loading.delta_sigma")
-    return {PaperLaw::polynomial, {335.7, -316.8, 229.1}, 0.0, "paper: 335.7 - 316.8 x + 229.1 x^2"};
+    return {PaperLaw::polynomial, {335.7, -316.8, 229.1}, 0.0, "paper, Fig. 13 at its conditions: 335.7 - 316.8 x + 229.1 x^2"};
   if (q == "zeta" && x == "loading.delta_sigma")
-    return {PaperLaw::polynomial, {0.336, -0.208, 3.061}, 0.0, "paper: 0.336 - 0.208 x + 3.061 x^2"};
+    return {PaperLaw::polynomial, {0.336, -0.208, 3.061}, 0.0, "paper, Fig. 13 at its conditions: 0.336 - 0.208 x + 3.061 x^2"};
   // Its Fig. 15 marks the value its zeta keeps below k_t/k_n = 0.001 and falls under above.
   if (q == "zeta" && x == "contact.kt_over_kn")
     return {PaperLaw::polynomial, {0.35, 0.0, 0.0}, 0.0, "paper: zeta = 0.35 (its value below k_t/k_n = 0.001)"};

@@ -162,7 +162,7 @@ TEST(Sweep, RunsMergesAndSkipsFinishedRuns) {
   const std::string a_h = slurp(d / "o" / "report" / "a_h_vs_delta_sigma.svg");
   EXPECT_NE(a_h.find("paper: slope 3 (through our mean)"), std::string::npos) << a_h;
   EXPECT_NE(a_h.find("fit classic"), std::string::npos) << a_h;
-  EXPECT_NE(slurp(d / "o" / "report" / "m_r_vs_delta_sigma.svg").find("paper: 335.7 - 316.8 x + 229.1 x^2"),
+  EXPECT_NE(slurp(d / "o" / "report" / "m_r_vs_delta_sigma.svg").find("paper, Fig. 13 at its conditions: 335.7 - 316.8 x + 229.1 x^2"),
             std::string::npos);
   // The windows: as run (the second half of 3 cycles: cycles 2..3), or
   // recomputed from cycles.csv; 3 cycles are too few to be steady.
