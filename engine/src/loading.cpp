@@ -37,6 +37,7 @@ static void begin_cycle(Simulation::Impl& m, const Scene& sc) {
   const double p0 = sc.loading.p0 * sc.contact.k_n;
   m.samples.push_back({(m.wall_stress(1) - m.wall_stress(0)) / p0, m.eps(1) - m.eps(0), m.sliding_fraction()});
   m.cycle_rattler.assign(w.disks.size(), 0);
+  m.fabric_peak = Fabric{};  // NaN until this cycle's peak measures it
   m.add_rattlers(sc);
   m.ratchet.begin_cycle(w.disks, w.contacts, m.ratchet_law());
   if (w.ledger) {
