@@ -5,7 +5,8 @@ ended or alive at TO) scripts/window_halves.py (the MSER cut of a step,
 the quarters' fitted rates of a straight gamma_P) and scripts/branch_windows.py
 (a branch's rate against its source's over the same window) and
 scripts/stiffness_table.py (the tangent-stiffness ratio of a run's overlap)
-and scripts/ensemble_stats.py (groups, per-packing and medians' exponents);
+and scripts/ensemble_stats.py (groups, per-packing and medians' exponents)
+and scripts/run_table.py (per run: the sample, the rate and the means over a window);
 their bad input exits 2, as `ratchet`'s does.
 
     tests/tools/analysis_scripts.py REPO_ROOT WORK_DIR
@@ -214,5 +215,35 @@ check("a directory without runs/ is bad input (exit 2), naming the fix",
       r.returncode == 2 and "ratchet sweep" in r.stderr)
 r = script("window_halves.py")
 check("window_halves without its argument prints its usage, exit 2", r.returncode == 2 and "scripts/window_halves.py out/" in r.stderr)
+
+# scripts/run_table.py: a sweep of three runs. 0000 has 10 cycles, gamma_P
+# = 0.001 N, M_R = 100 + N, the fabric measured from cycle 8 on (a_c_peak
+# = N / 100); 0001 has 5 cycles (short of the window: left out); 0002 was
+# written before the fabric columns.
+tab = os.path.join(WORK, "table_sweep")
+fab = ["a_c_peak", "a_c_end", "a_n_peak", "a_n_end"]
+for name, cycles, fabric in (("0000", 10, True), ("0001", 5, True), ("0002", 10, False)):
+    d = os.path.join(tab, "runs", name)
+    head = ["cycle", "gamma_p", "m_r", "zeta", "sliding_mean"] + (fab if fabric else [])
+    write_csv(os.path.join(d, "cycles.csv"), head,
+              [[n, 0.001 * n, 100 + n, 0.3, 0.05] + ([n / 100 if n >= 8 else "nan", 0.01, 0.2, "nan"] if fabric else [])
+               for n in range(1, cycles + 1)])
+    json.dump({"loading": {"delta_sigma": 0.2}, "particles": {"seed": int(name) + 1}}, open(os.path.join(d, "scene.json"), "w"))
+    json.dump({"preparation": {"phi": 0.83, "z": 3.9, "z_nr": 4.0}, "regime": {"name": "ratcheting"}},
+              open(os.path.join(d, "summary.json"), "w"))
+r = script("run_table.py", "--window", "6", "10", tab)
+rows = list(csv.DictReader(r.stdout.splitlines()))
+check("run_table: the runs with the whole window, in order", r.returncode == 0 and [x["run"] for x in rows] == ["0000", "0002"])
+check("run_table: the slope of gamma_P, the means over cycles 6-10, the sample and the conditions",
+      abs(float(rows[0]["rate"]) - 0.001) < 1e-12 and float(rows[0]["m_r"]) == 108 and rows[0]["seed"] == "1"
+      and rows[0]["delta_sigma"] == "0.2" and rows[0]["z_nr"] == "4" and rows[0]["regime"] == "ratcheting")
+check("run_table: the fabric over the window's cycles that have it, nan where none has",
+      abs(float(rows[0]["a_c_peak"]) - 0.09) < 1e-12 and float(rows[0]["a_n_peak"]) == 0.2
+      and rows[0]["a_n_end"] == "nan" and all(rows[1][k] == "nan" for k in fab))
+r = script("run_table.py", "--window", "6", "6", tab)
+check("run_table: a window of one cycle is bad input (exit 2)", r.returncode == 2 and "A < B" in r.stderr)
+r = script("run_table.py", os.path.join(WORK, "no_sweep"))
+check("run_table: a directory without runs/ is bad input (exit 2), naming the fix",
+      r.returncode == 2 and "ratchet sweep" in r.stderr)
 
 sys.exit(1 if failures else 0)
