@@ -5,15 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "ratchet/fabric.h"
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
+#include "test_util.h"
 
 namespace ratchet {
 namespace {
@@ -107,12 +105,6 @@ TEST(Fabric, InARunFollowsTheLoad) {
   EXPECT_GT(r.a_n_peak, r.a_n_end);
 }
 
-bool same_record(const CycleRecord& a, const CycleRecord& b) {
-  constexpr std::size_t from = offsetof(CycleRecord, t);
-  return a.cycle == b.cycle && std::memcmp(reinterpret_cast<const char*>(&a) + from,
-                                           reinterpret_cast<const char*>(&b) + from, sizeof(CycleRecord) - from) == 0;
-}
-
 // A checkpoint between the peak and the cycle's end keeps the peak's fabric.
 TEST(Fabric, PeakSurvivesAMidCycleCheckpoint) {
   Simulation sim(n400());
@@ -126,21 +118,15 @@ TEST(Fabric, PeakSurvivesAMidCycleCheckpoint) {
   sim.run_cycle();
   back.run_cycle();
   EXPECT_TRUE(std::isfinite(back.cycles().back().a_c_peak));
-  EXPECT_TRUE(same_record(sim.cycles().back(), back.cycles().back()));
+  EXPECT_TRUE(test::same_record(sim.cycles().back(), back.cycles().back()));
 }
 
 // A checkpoint of format 4 (tests/data/run_format4: 60 disks at cycle 2 of 3)
 // loads with its records, which have no fabric; the next cycle has it.
 TEST(Fabric, FormatFourCheckpointLoads) {
   const std::string file = RATCHET_SOURCE_DIR "/tests/data/run_format4/checkpoint.bin";
-  std::ifstream f(file, std::ios::binary);
-  std::stringstream text;
-  text << f.rdbuf();
-  const std::string bytes = text.str();
-  ASSERT_GT(bytes.size(), 12u);
-  std::uint32_t format;
-  std::memcpy(&format, bytes.data() + 8, 4);
-  ASSERT_EQ(format, 4u);
+  const std::string bytes = test::slurp(file);
+  ASSERT_EQ(test::checkpoint_format(bytes), 4u);
   Simulation old = Simulation::load_checkpoint_data(bytes, file);
   ASSERT_EQ(old.cycles().size(), 2u);
   for (const CycleRecord& r : old.cycles()) {

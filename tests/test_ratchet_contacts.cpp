@@ -17,17 +17,14 @@
 #include "ratchet/scene_io.h"
 #include "ratchet/simulation.h"
 #include "ratchet/vortex.h"
+#include "test_util.h"
 #include "world_fixture.h"
 
 namespace ratchet {
 namespace {
 
 // Field by field (bitwise: NaN equals NaN), the padding after `cycle` left out.
-bool same_record(const CycleRecord& a, const CycleRecord& b) {
-  constexpr std::size_t from = offsetof(CycleRecord, t);
-  return a.cycle == b.cycle && std::memcmp(reinterpret_cast<const char*>(&a) + from,
-                                           reinterpret_cast<const char*>(&b) + from, sizeof(CycleRecord) - from) == 0;
-}
+using test::same_record;
 
 // Four disks of radius R in two touching pairs (0, 1) and (2, 3), each pair
 // along x (n from j to i is -x for i left of j, t = (-n_y, n_x) = (0, -1)).
@@ -303,18 +300,12 @@ TEST(RatchetContacts, RunAgainstLedgerAndThroughCheckpoint) {
 
 // A checkpoint of format 3 (before the tracker: the image tests' input as it
 // was, kept in tests/data) loads with its records; its cycles report no
-// ratchet contacts, the next cycle does, and re-saved (format 4) it
+// ratchet contacts, the next cycle does, and re-saved (today's format) it
 // continues identically.
 TEST(RatchetContacts, FormatThreeCheckpointLoads) {
   const std::string file = RATCHET_SOURCE_DIR "/tests/data/checkpoint_format3.bin";
-  std::ifstream f(file, std::ios::binary);
-  std::stringstream text;
-  text << f.rdbuf();
-  const std::string bytes = text.str();
-  ASSERT_GT(bytes.size(), 12u);
-  std::uint32_t format;
-  std::memcpy(&format, bytes.data() + 8, 4);
-  ASSERT_EQ(format, 3u);
+  const std::string bytes = test::slurp(file);
+  ASSERT_EQ(test::checkpoint_format(bytes), 3u);
   Simulation old = Simulation::load_checkpoint_data(bytes, file);
   ASSERT_EQ(old.cycles().size(), 2u);
   for (const CycleRecord& r : old.cycles()) {
