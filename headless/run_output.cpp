@@ -108,19 +108,7 @@ double late_mean(const std::vector<CycleRecord>& c, std::size_t first, F f) {
   return s / static_cast<double>(c.size() - first);
 }
 
-std::vector<std::string> csv_names(const std::string& line) {
-  std::vector<std::string> names;
-  std::size_t from = 0;
-  for (std::size_t k = 0; k <= line.size(); ++k)
-    if (k == line.size() || line[k] == ',') names.push_back(line.substr(from, k - from)), from = k + 1;
-  return names;
-}
-
-int column_count(const char* header) {
-  std::string h = header;
-  if (!h.empty() && h.back() == '\n') h.pop_back();
-  return static_cast<int>(csv_names(h).size());
-}
+int cycles_columns() { return static_cast<int>(run_dir::header_names(run_dir::kCyclesHeader).size()); }
 
 // cycles.csv of a run that an earlier version wrote, with fewer columns
 // (a prefix of today's): rewritten with today's header, its first `rows`
@@ -128,7 +116,7 @@ int column_count(const char* header) {
 // version did not measure. Through a temporary file, so that a crash leaves
 // either layout whole.
 void upgrade_cycles_csv(const fs::path& p, const std::vector<std::string>& lines, std::size_t rows, int old_columns) {
-  const int now = column_count(run_dir::kCyclesHeader);
+  const int now = cycles_columns();
   if (lines.size() < rows + 1)
     throw std::invalid_argument("'" + p.string() + "' holds " + std::to_string(lines.empty() ? 0 : lines.size() - 1) +
                                 " cycles, fewer than its checkpoint's " + std::to_string(rows) +
@@ -236,14 +224,14 @@ void RunOutput::truncate_to(const std::map<std::string, std::int64_t>& meta, int
                                   "changed or damaged; start the run again");
   }
   const fs::path cycles = fs::path(dir_) / "cycles.csv";
-  const int now = column_count(run_dir::kCyclesHeader);
+  const std::vector<std::string> want = run_dir::header_names(run_dir::kCyclesHeader);
+  const int now = static_cast<int>(want.size());
   // The columns when the checkpoint was taken (its meta has them since the
   // fabric columns; before, the layout had 32).
   const auto at = meta.find("cycles.csv.columns");
   const int then = at == meta.end() ? 32 : static_cast<int>(at->second);
   std::vector<std::string> lines = read_lines(cycles);
-  const std::vector<std::string> names = csv_names(lines.empty() ? std::string() : lines[0]);
-  const std::vector<std::string> want = csv_names(std::string(run_dir::kCyclesHeader, std::strlen(run_dir::kCyclesHeader) - 1));
+  const std::vector<std::string> names = run_dir::header_names(lines.empty() ? std::string() : lines[0]);
   const bool prefix = !names.empty() && names.size() <= want.size() && std::equal(names.begin(), names.end(), want.begin());
   if (!prefix)
     throw std::invalid_argument("'" + cycles.string() + "' has columns this version does not write (its header is '" +
@@ -304,7 +292,7 @@ void RunOutput::checkpoint(const Simulation& sim) {
   std::map<std::string, std::int64_t> meta;
   meta["series.csv.bytes"] = file_size(series_);
   meta["cycles.csv.bytes"] = file_size(cycles_);
-  meta["cycles.csv.columns"] = column_count(run_dir::kCyclesHeader);
+  meta["cycles.csv.columns"] = cycles_columns();
   if (vortex_.active()) {
     vortex_.add_meta(meta);
     meta["vortex.cycle"] = sim.cycle();

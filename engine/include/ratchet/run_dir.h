@@ -30,6 +30,8 @@ extern const char* const kSeriesHeader;
 extern const char* const kCyclesHeader;
 std::string series_row(const SeriesSample& s);
 std::string cycles_row(const CycleRecord& c);
+// The column names of a header line (a trailing newline dropped).
+std::vector<std::string> header_names(const std::string& line);
 
 // A CSV file with a header line as columns by name.
 using Columns = std::map<std::string, std::vector<double>>;

@@ -46,15 +46,16 @@ std::string cycles_row(const CycleRecord& c) {
   return row;
 }
 
-namespace {
-
 std::vector<std::string> header_names(const std::string& line) {
   std::vector<std::string> names;
   std::stringstream ss(line);
   std::string n;
   while (std::getline(ss, n, ',')) names.push_back(n);
+  if (!names.empty() && !names.back().empty() && names.back().back() == '\n') names.back().pop_back();
   return names;
 }
+
+namespace {
 
 }  // namespace
 
